@@ -1,0 +1,67 @@
+//! Located diagnostics: every rejection names the file, line, column and wheel.
+
+use std::fmt;
+
+/// One problem found in a description, with where it is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line of the offending value (or of the enclosing item).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is at fault: `wheel "caster"`, `wheel 3`, or `None` for the robot as a whole.
+    pub subject: Option<String>,
+    /// What is wrong and what would be right.
+    pub message: String,
+    /// The text of the offending line, for reports that quote it.
+    pub source_line: String,
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 {
+            write!(f, "{}: ", self.file)?;
+        } else {
+            write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
+        }
+        if let Some(subject) = &self.subject {
+            write!(f, "{subject}: ")?;
+        }
+        f.write_str(&self.message)
+    }
+}
+
+impl Diagnostic {
+    /// The diagnostic followed by the offending line and a caret under the column, as a
+    /// compiler would show it.
+    pub fn with_source(&self) -> String {
+        let width = self.line.to_string().len();
+        let pad = " ".repeat(width);
+        let caret = " ".repeat(self.column.saturating_sub(1));
+        format!(
+            "{self}\n{pad} |\n{line} | {src}\n{pad} | {caret}^",
+            line = self.line,
+            src = self.source_line
+        )
+    }
+}
+
+/// Every problem found in one file, in file order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Errors(pub Vec<Diagnostic>);
+
+impl fmt::Display for Errors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, d) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str("\n")?;
+            }
+            write!(f, "{d}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Errors {}

@@ -1,0 +1,59 @@
+//! The `wmr` robot description model: read and validate a description, classify the
+//! robot (Campion's five types), select the paper's equations for each wheel, and solve
+//! the kinematics generically at run time.
+//!
+//! One model serves the derive (at compile time), the `wmr` command line and the tests.
+//!
+//! ```
+//! let text = "name: diff\nwheels:\n  - {name: left, kind: fixed, position: {x: 0, y: 0.2}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: right, kind: fixed, position: {x: 0, y: -0.2}, beta: 1.5707963267948966, radius: 0.1}\n";
+//! let model = wmr_model::Model::parse("diff.yaml", text).unwrap();
+//! assert_eq!(model.class.robot_type.number(), 2);
+//! ```
+#![deny(missing_docs)]
+
+pub mod classify;
+pub mod constraints;
+pub mod description;
+pub mod error;
+pub mod locate;
+pub mod solver;
+
+pub use classify::Classification;
+pub use description::{Description, KindParams, Wheel};
+pub use error::{Diagnostic, Errors};
+pub use solver::{FkError, IkError, Odometry, Rates, Solution, WheelReading, WheelSolution};
+
+/// A validated, classified robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// What the file says.
+    pub description: Description,
+    /// What follows from it.
+    pub class: Classification,
+}
+
+impl Model {
+    /// Parses, validates and classifies a description. `file` names it in diagnostics.
+    pub fn parse(file: &str, text: &str) -> Result<Model, Errors> {
+        let description = description::parse(file, text)?;
+        let class = classify::classify(&description)?;
+        Ok(Model { description, class })
+    }
+
+    /// Reads a file and parses it; the path as given names it in diagnostics.
+    pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, Errors> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        match std::fs::read_to_string(path) {
+            Ok(text) => Model::parse(&file, &text),
+            Err(e) => Err(Errors(vec![Diagnostic {
+                file,
+                line: 0,
+                column: 0,
+                subject: None,
+                message: format!("cannot read the description: {e}"),
+                source_line: String::new(),
+            }])),
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! Math without `std`: every transcendental function the controllers use, through libm.
+//!
+//! In `no_std`, `f64::sin` and friends do not exist; generated code and the runtime call
+//! them only through [`Float`], so one implementation serves `f32` and `f64`.
+
+/// A floating-point scalar a controller can be generated for (`f32` or `f64`).
+pub trait Float:
+    Copy
+    + PartialOrd
+    + core::fmt::Debug
+    + core::ops::Add<Output = Self>
+    + core::ops::Sub<Output = Self>
+    + core::ops::Mul<Output = Self>
+    + core::ops::Div<Output = Self>
+    + core::ops::Neg<Output = Self>
+{
+    /// Zero.
+    const ZERO: Self;
+    /// One.
+    const ONE: Self;
+    /// Pi.
+    const PI: Self;
+    /// Converts an `f64` literal (rounding for `f32`).
+    fn from_f64(x: f64) -> Self;
+    /// Widens to `f64`.
+    fn to_f64(self) -> f64;
+    /// Sine.
+    fn sin(self) -> Self;
+    /// Cosine.
+    fn cos(self) -> Self;
+    /// Four-quadrant arctangent of `self / x`.
+    fn atan2(self, x: Self) -> Self;
+    /// Two-quadrant arctangent.
+    fn atan(self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// `sqrt(self^2 + y^2)` without undue overflow.
+    fn hypot(self, y: Self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// Whether the value is neither infinite nor NaN.
+    fn is_finite(self) -> bool;
+}
+
+macro_rules! impl_float {
+    ($t:ty, $sin:ident, $cos:ident, $atan2:ident, $atan:ident, $sqrt:ident, $hypot:ident, $fabs:ident, $pi:expr) => {
+        impl Float for $t {
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            const PI: Self = $pi;
+            #[inline]
+            fn from_f64(x: f64) -> Self {
+                x as $t
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                libm::$sin(self)
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                libm::$cos(self)
+            }
+            #[inline]
+            fn atan2(self, x: Self) -> Self {
+                libm::$atan2(self, x)
+            }
+            #[inline]
+            fn atan(self) -> Self {
+                libm::$atan(self)
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                libm::$sqrt(self)
+            }
+            #[inline]
+            fn hypot(self, y: Self) -> Self {
+                libm::$hypot(self, y)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                libm::$fabs(self)
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
+            }
+        }
+    };
+}
+
+impl_float!(f64, sin, cos, atan2, atan, sqrt, hypot, fabs, core::f64::consts::PI);
+impl_float!(f32, sinf, cosf, atan2f, atanf, sqrtf, hypotf, fabsf, core::f32::consts::PI);
