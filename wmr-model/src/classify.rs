@@ -5,8 +5,14 @@
 use crate::constraints::{Row, rolling, sliding};
 use crate::description::{Description, KindParams, diagnostic};
 use crate::error::Errors;
-use nalgebra::{Dyn, Matrix3, OMatrix, SVD, U3};
+use nalgebra::{DMatrix, SVD};
 use wmr_runtime::{AxleCase, RobotType, WheelKind};
+
+/// Convergence threshold of the SVD iterations: nalgebra's own default. A larger one
+/// stops early and leaves errors far above rounding.
+pub(crate) const SVD_EPS: f64 = 5.0 * f64::EPSILON;
+/// Iteration bound, so that no input can make the SVD loop forever.
+pub(crate) const SVD_ITERATIONS: usize = 1000;
 
 /// Relative tolerance of the rank decisions, on rows scaled to unit size.
 const RANK_TOLERANCE: f64 = 1.0e-9;
@@ -53,10 +59,10 @@ pub fn length_scale(d: &Description) -> f64 {
 
 /// A matrix of body-velocity rows, with omega scaled by the robot's size so that every
 /// entry is a velocity of comparable magnitude.
-fn matrix(rows: &[Row], scale: f64) -> OMatrix<f64, Dyn, U3> {
+fn matrix(rows: &[Row], scale: f64) -> DMatrix<f64> {
     // At least three rows so that V is complete (zero rows change nothing).
     let n = rows.len().max(3);
-    OMatrix::<f64, Dyn, U3>::from_fn(n, |i, j| match rows.get(i) {
+    DMatrix::<f64>::from_fn(n, 3, |i, j| match rows.get(i) {
         Some(r) => {
             let v = if j == 2 { r[2] / scale } else { r[j] };
             let norm = (r[0] * r[0] + r[1] * r[1] + (r[2] / scale).powi(2)).sqrt();
@@ -72,8 +78,8 @@ pub(crate) fn rank_and_null(rows: &[Row], scale: f64) -> Option<(usize, Vec<[f64
     if m.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let svd = SVD::try_new(m, false, true, 1.0e-14, 10_000)?;
-    let v_t: Matrix3<f64> = svd.v_t?.fixed_rows::<3>(0).into();
+    let svd = SVD::try_new(m, false, true, SVD_EPS, SVD_ITERATIONS)?;
+    let v_t = svd.v_t?;
     let sigma = &svd.singular_values;
     let top = sigma.iter().copied().fold(0.0, f64::max);
     let rank = sigma.iter().filter(|s| **s > RANK_TOLERANCE * top.max(1.0)).count();
@@ -200,10 +206,9 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     } else {
         AxleCase::OffAxle
     };
-    let constraint_wheel = fixed.iter().copied().max_by(|&a, &b| {
-        let lever = |i: usize| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs();
-        lever(a).total_cmp(&lever(b))
-    });
+    // The first of the fixed wheels with the longest lever (ties: file order).
+    let lever = |i: usize| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs();
+    let constraint_wheel = fixed.iter().copied().min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
     let orientables: Vec<usize> = (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Orientable).collect();
     let orientable_off_origin = orientables.len() > 1
         || orientables.iter().any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);

@@ -7,7 +7,7 @@ use crate::Model;
 use crate::classify::rank_and_null;
 use crate::constraints::{Row, dot, rolling, sliding};
 use crate::description::{KindParams, Wheel};
-use nalgebra::{DVector, OMatrix, SVD, U3, Dyn};
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use std::fmt;
 use wmr_runtime::{AxleCase, Posture, STANDSTILL_SPEED, Velocity, WheelKind};
@@ -98,11 +98,11 @@ impl fmt::Display for IkError {
             IkError::MissingOmega(why) => f.write_str(why),
             IkError::OmegaContradicts { wheel, given, required } => write!(
                 f,
-                "omega = {given} rad/s contradicts the sliding constraint of fixed wheel \"{wheel}\" (eq. 12), which requires omega = {required} rad/s for this linear velocity; omit omega to have it completed"
+                "omega = {given:.6} rad/s contradicts the sliding constraint of fixed wheel \"{wheel}\" (eq. 12), which requires omega = {required:.6} rad/s for this linear velocity; omit omega to have it completed"
             ),
             IkError::LateralVelocity { wheel, lateral } => write!(
                 f,
-                "the origin of R is on the axle of fixed wheel \"{wheel}\", so it cannot move along that axle (eq. 11), but the velocity has {lateral} m/s along it; give a velocity along the rolling direction"
+                "the origin of R is on the axle of fixed wheel \"{wheel}\", so it cannot move along that axle (eq. 11), but the velocity has {lateral:.6} m/s along it; give a velocity along the rolling direction"
             ),
         }
     }
@@ -326,10 +326,12 @@ impl Model {
             return Err(FkError::Singular { rank });
         }
         // Solve for (u, v, w * scale) so that the columns are commensurate.
-        let m = OMatrix::<f64, Dyn, U3>::from_fn(rows.len(), |i, j| if j == 2 { rows[i][2] / scale } else { rows[i][j] });
-        let b = DVector::from_vec(rhs.clone());
-        let svd = SVD::try_new(m.clone(), true, true, 1.0e-14, 10_000).ok_or(FkError::Singular { rank })?;
-        let sol = svd.solve(&b, 1.0e-12).map_err(|_| FkError::Singular { rank })?;
+        let m = DMatrix::<f64>::from_fn(rows.len(), 3, |i, j| if j == 2 { rows[i][2] / scale } else { rows[i][j] });
+        let b = DVector::from_vec(rhs);
+        // Householder QR: least squares without squaring the conditioning.
+        let qr = m.clone().qr();
+        let qtb = qr.q().transpose() * &b;
+        let sol = qr.r().solve_upper_triangular(&qtb).ok_or(FkError::Singular { rank })?;
         let eta = [sol[0], sol[1], sol[2] / scale];
         let residual = (&m * &sol - &b).norm();
         let (s, c) = theta.sin_cos();

@@ -1,0 +1,90 @@
+//! Helpers shared by the integration tests: the catalogue, admissible velocities, and
+//! the no-slip check against the constraint rows (the ground truth).
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use wmr::model::constraints::{Motion, residual_scale, residuals};
+use wmr::model::{KindParams, Model, Solution};
+use wmr::{AxleCase, Posture, Velocity};
+
+/// Every description in `robots/`, sorted by file name.
+pub fn catalogue() -> Vec<(PathBuf, Model)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("robots/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let m = Model::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            (p, m)
+        })
+        .collect()
+}
+
+/// An admissible velocity for the model, from three free numbers: the full velocity for
+/// full maneuverability, (vx, vy) with omega left to complete off axle, and a velocity
+/// along the rolling direction with a free omega on axle.
+pub fn admissible(model: &Model, theta: f64, a: f64, b: f64, w: f64) -> Velocity {
+    let c = &model.class;
+    match (c.axle, c.constraint_wheel) {
+        (AxleCase::OnAxle, Some(i)) => {
+            let beta = model.description.wheels[i].beta;
+            // In R, the velocity must be along (-sin beta, cos beta) (eq. 11).
+            let (u, v) = (-a * beta.sin(), a * beta.cos());
+            let (s, co) = theta.sin_cos();
+            Velocity::new(u * co - v * s, u * s + v * co, w)
+        }
+        (AxleCase::OffAxle, _) => Velocity::linear(a, b),
+        _ => Velocity::new(a, b, w),
+    }
+}
+
+/// The body velocity (u, v, w) of a solution, computed here from its G velocity (eq. 4).
+pub fn body(solution: &Solution, theta: f64) -> [f64; 3] {
+    let v = solution.velocity;
+    let (s, c) = theta.sin_cos();
+    [v.vx * c + v.vy * s, -v.vx * s + v.vy * c, v.omega]
+}
+
+/// Largest relative no-slip residual over every wheel's two equations (eqs. 1-3).
+pub fn worst_residual(model: &Model, solution: &Solution, theta: f64) -> f64 {
+    let eta = body(solution, theta);
+    model
+        .description
+        .wheels
+        .iter()
+        .zip(&solution.wheels)
+        .map(|(w, s)| {
+            let m = Motion {
+                phi_dot: s.phi_dot,
+                beta: s.beta.unwrap_or(w.beta),
+                beta_dot: s.beta_dot.unwrap_or(0.0),
+                roller_phi_dot: s.roller_phi_dot.unwrap_or(0.0),
+            };
+            let [r1, r2] = residuals(w, eta, &m);
+            r1.abs().max(r2.abs()) / residual_scale(w, eta, &m).max(1e-300)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Random sensed angles: castors get the given angle, others keep the initial ones.
+pub fn angles(model: &Model, castor: f64) -> Vec<f64> {
+    model
+        .description
+        .wheels
+        .iter()
+        .map(|w| match w.params {
+            KindParams::Castor { .. } => castor,
+            _ => w.beta,
+        })
+        .collect()
+}
+
+/// A posture from three numbers.
+pub fn posture(x: f64, y: f64, theta: f64) -> Posture {
+    Posture::new(x, y, theta)
+}
