@@ -151,7 +151,7 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         return Err(wheel_error(
             i,
             format!(
-                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\": fixed wheels on two different axles pin the instantaneous centre of rotation where the axles cross (rank C1f = 2), so the robot could only spin about that point, which is none of the five types; put every fixed wheel on one common axle, or make this one orientable or castor"
+                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor"
             ),
         ));
     }

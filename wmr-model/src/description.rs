@@ -313,7 +313,7 @@ impl<'a> Checker<'a> {
                     .enumerate()
                     .map(|(i, w)| self.wheel(i, w, degrees))
                     .collect();
-                self.duplicate_names(&wheels);
+                self.duplicate_names(list);
                 wheels.into_iter().flatten().collect()
             }
             Some(v) => {
@@ -341,21 +341,21 @@ impl<'a> Checker<'a> {
         })
     }
 
-    fn duplicate_names(&mut self, wheels: &[Option<Wheel>]) {
-        for (i, w) in wheels.iter().enumerate() {
-            let Some(w) = w else { continue };
-            let first = wheels[..i]
-                .iter()
-                .position(|o| o.as_ref().is_some_and(|o| o.name == w.name));
-            if let Some(j) = first {
-                let line = wheels[j].as_ref().map_or(0, |o| o.at.0);
+    /// Names are checked on the raw entries, so that a duplicate is reported even when
+    /// either wheel has other problems.
+    fn duplicate_names(&mut self, list: &[Value]) {
+        let names: Vec<Option<&str>> = list.iter().map(|w| w.get("name").and_then(Value::as_str)).collect();
+        for (i, name) in names.iter().enumerate() {
+            let Some(name) = name else { continue };
+            if let Some(j) = names[..i].iter().position(|n| n == &Some(*name)) {
+                let path = |k: usize| vec![Seg::Key("wheels"), Seg::Index(k), Seg::Key("name")];
+                let (line, _) = self.position_of(&path(j), Target::Value);
                 self.report(
-                    vec![Seg::Key("wheels"), Seg::Index(i), Seg::Key("name")],
+                    path(i),
                     Target::Value,
                     Some(&format!("wheel {}", i + 1)),
                     format!(
-                        "name `{}` is already used by wheel {} (line {line}); wheel names must be unique",
-                        w.name,
+                        "name `{name}` is already used by wheel {} (line {line}); wheel names must be unique",
                         j + 1
                     ),
                 );
@@ -451,7 +451,7 @@ impl<'a> Checker<'a> {
                 path,
                 Target::Value,
                 subject,
-                format!("`{key}` = {x} m is out of range: lengths are metres, at most {MAX_LENGTH:e} in magnitude"),
+                format!("`{key}` = {x:e} m is out of range: lengths are metres, at most {MAX_LENGTH:e} in magnitude"),
             );
             return None;
         }
