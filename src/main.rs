@@ -7,7 +7,11 @@ use wmr::model::{Model, Solution};
 use wmr::{AxleCase, Posture, Velocity, WheelKind};
 
 #[derive(Parser)]
-#[command(name = "wmr", version, about = "Inspect and solve wheeled mobile robot descriptions")]
+#[command(
+    name = "wmr",
+    version,
+    about = "Inspect and solve wheeled mobile robot descriptions"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -46,11 +50,22 @@ enum Command {
 fn parse_numbers<const MIN: usize, const MAX: usize>(s: &str) -> Result<Vec<f64>, String> {
     let values: Vec<f64> = s
         .split(',')
-        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("`{p}` is not a number")))
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{p}` is not a number"))
+        })
         .collect::<Result<_, _>>()?;
     if values.len() < MIN || values.len() > MAX {
-        let want = if MIN == MAX { format!("{MIN}") } else { format!("{MIN} or {MAX}") };
-        return Err(format!("expected {want} comma-separated numbers, found {}", values.len()));
+        let want = if MIN == MAX {
+            format!("{MIN}")
+        } else {
+            format!("{MIN} or {MAX}")
+        };
+        return Err(format!(
+            "expected {want} comma-separated numbers, found {}",
+            values.len()
+        ));
     }
     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
         return Err(format!("{v} is not a finite number"));
@@ -72,8 +87,13 @@ fn parse_velocity(s: &str) -> Result<Velocity, String> {
 }
 
 fn parse_beta(s: &str) -> Result<(String, f64), String> {
-    let (name, angle) = s.split_once('=').ok_or("expected WHEEL=ANGLE, e.g. caster=0.3")?;
-    let angle: f64 = angle.trim().parse().map_err(|_| format!("`{angle}` is not a number"))?;
+    let (name, angle) = s
+        .split_once('=')
+        .ok_or("expected WHEEL=ANGLE, e.g. caster=0.3")?;
+    let angle: f64 = angle
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{angle}` is not a number"))?;
     if !angle.is_finite() {
         return Err(format!("{angle} is not a finite angle"));
     }
@@ -102,7 +122,13 @@ fn load(file: &str) -> Result<Model, String> {
         let shown: Vec<String> = errors
             .0
             .iter()
-            .map(|d| if d.line == 0 { format!("error: {d}") } else { format!("error: {}", d.with_source()) })
+            .map(|d| {
+                if d.line == 0 {
+                    format!("error: {d}")
+                } else {
+                    format!("error: {}", d.with_source())
+                }
+            })
             .collect();
         shown.join("\n")
     })
@@ -112,16 +138,29 @@ fn run(command: Command) -> Result<String, String> {
     match command {
         Command::Inspect { file, json } => {
             let model = load(&file)?;
-            Ok(if json { to_json(&InspectJson::new(&model)) } else { inspect_report(&model) })
+            Ok(if json {
+                to_json(&InspectJson::new(&model))
+            } else {
+                inspect_report(&model)
+            })
         }
-        Command::Ik { file, posture, velocity, betas, json } => {
+        Command::Ik {
+            file,
+            posture,
+            velocity,
+            betas,
+            json,
+        } => {
             let model = load(&file)?;
             let mut angles = model.initial_angles();
             for (name, angle) in betas {
                 let wheels = &model.description.wheels;
                 let i = wheels.iter().position(|w| w.name == name).ok_or_else(|| {
                     let names: Vec<&str> = wheels.iter().map(|w| w.name.as_str()).collect();
-                    format!("error: --beta {name}=...: no wheel named `{name}` (wheels: {})", names.join(", "))
+                    format!(
+                        "error: --beta {name}=...: no wheel named `{name}` (wheels: {})",
+                        names.join(", ")
+                    )
                 })?;
                 if matches!(wheels[i].kind(), WheelKind::Fixed | WheelKind::Swedish) {
                     return Err(format!(
@@ -131,8 +170,14 @@ fn run(command: Command) -> Result<String, String> {
                 }
                 angles[i] = angle;
             }
-            let solution = model.inverse(&posture, &velocity, &angles).map_err(|e| format!("error: {e}"))?;
-            Ok(if json { to_json(&solution) } else { ik_report(&model, &solution, velocity.omega.is_none()) })
+            let solution = model
+                .inverse(&posture, &velocity, &angles)
+                .map_err(|e| format!("error: {e}"))?;
+            Ok(if json {
+                to_json(&solution)
+            } else {
+                ik_report(&model, &solution, velocity.omega.is_none())
+            })
         }
     }
 }
@@ -207,7 +252,11 @@ fn inspect_report(model: &Model) -> String {
     if let Some(text) = &d.description {
         let _ = writeln!(out, "  {}", text.trim());
     }
-    let g = if t.full_maneuverability() { "full" } else { "restricted" };
+    let g = if t.full_maneuverability() {
+        "full"
+    } else {
+        "restricted"
+    };
     let _ = writeln!(
         out,
         "type {}: mobility m = {}, steerability s = {}, maneuverability g = {} ({g})",
@@ -218,14 +267,26 @@ fn inspect_report(model: &Model) -> String {
     );
     let axle = match c.axle {
         AxleCase::NoFixedWheel => "no fixed wheel".to_string(),
-        AxleCase::OnAxle => "origin of R on the fixed wheels' axle (omega must be given: eq. 11)".to_string(),
-        AxleCase::OffAxle => "origin of R off the fixed wheels' axle (omega completed by eq. 12)".to_string(),
+        AxleCase::OnAxle => {
+            "origin of R on the fixed wheels' axle (omega must be given: eq. 11)".to_string()
+        }
+        AxleCase::OffAxle => {
+            "origin of R off the fixed wheels' axle (omega completed by eq. 12)".to_string()
+        }
     };
     let _ = writeln!(out, "axle: {axle}");
     let _ = writeln!(out, "references: {}", c.references.join(", "));
-    let _ = writeln!(out, "reference condition (Table 4): {}", c.reference_condition);
+    let _ = writeln!(
+        out,
+        "reference condition (Table 4): {}",
+        c.reference_condition
+    );
     if !c.velocity_equations.is_empty() {
-        let _ = writeln!(out, "robot velocity: eqs. {}", c.velocity_equations.join(", "));
+        let _ = writeln!(
+            out,
+            "robot velocity: eqs. {}",
+            c.velocity_equations.join(", ")
+        );
     }
     let _ = writeln!(
         out,
@@ -245,7 +306,10 @@ fn inspect_report(model: &Model) -> String {
             w.radius,
             yes(w.driven),
             yes(w.steering_actuated()),
-            eqs.iter().map(|e| format!("({e})")).collect::<Vec<_>>().join(" ")
+            eqs.iter()
+                .map(|e| format!("({e})"))
+                .collect::<Vec<_>>()
+                .join(" ")
         );
     }
     out
@@ -255,8 +319,16 @@ fn ik_report(model: &Model, s: &Solution, completed: bool) -> String {
     use std::fmt::Write;
     let mut out = String::new();
     let v = s.velocity;
-    let how = if completed { " (omega completed by eq. 12)" } else { "" };
-    let _ = writeln!(out, "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s{how}", v.vx, v.vy, v.omega);
+    let how = if completed {
+        " (omega completed by eq. 12)"
+    } else {
+        ""
+    };
+    let _ = writeln!(
+        out,
+        "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s{how}",
+        v.vx, v.vy, v.omega
+    );
     let _ = writeln!(
         out,
         "\n{:<14} {:<10} {:>12} {:>12} {:>12} {:>14}",

@@ -82,14 +82,19 @@ pub(crate) fn rank_and_null(rows: &[Row], scale: f64) -> Option<(usize, Vec<[f64
     let v_t = svd.v_t?;
     let sigma = &svd.singular_values;
     let top = sigma.iter().copied().fold(0.0, f64::max);
-    let rank = sigma.iter().filter(|s| **s > RANK_TOLERANCE * top.max(1.0)).count();
-    let null = (rank..3).map(|i| [v_t[(i, 0)], v_t[(i, 1)], v_t[(i, 2)]]).collect();
+    let rank = sigma
+        .iter()
+        .filter(|s| **s > RANK_TOLERANCE * top.max(1.0))
+        .count();
+    let null = (rank..3)
+        .map(|i| [v_t[(i, 0)], v_t[(i, 1)], v_t[(i, 2)]])
+        .collect();
     Some((rank, null))
 }
 
 /// Deterministic, well-spread sample coefficients for generic configurations.
 const SAMPLES: [[f64; 3]; 6] = [
-    [0.7071, -0.3827, 0.5878],
+    [0.7213, -0.3827, 0.5878],
     [-0.2588, 0.9239, 0.1951],
     [0.4540, 0.1564, -0.8910],
     [0.9511, 0.3090, 0.3420],
@@ -120,16 +125,29 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     let scale = length_scale(d);
     let robot_error = |message: String| {
         let (line, column) = d.wheels_at;
-        Errors(vec![diagnostic(&d.file, &d.text, line, column, None, message)])
+        Errors(vec![diagnostic(
+            &d.file, &d.text, line, column, None, message,
+        )])
     };
     let wheel_error = |i: usize, message: String| -> Errors {
         let w = &d.wheels[i];
-        Errors(vec![diagnostic(&d.file, &d.text, w.at.0, w.at.1, Some(format!("wheel \"{}\"", w.name)), message)])
+        Errors(vec![diagnostic(
+            &d.file,
+            &d.text,
+            w.at.0,
+            w.at.1,
+            Some(format!("wheel \"{}\"", w.name)),
+            message,
+        )])
     };
-    let failed = || robot_error("the geometry is numerically degenerate (non-finite products): check the lengths and angles".to_string());
+    let failed = || {
+        robot_error("the geometry is numerically degenerate (non-finite products): check the lengths and angles".to_string())
+    };
 
     // C1f, wheel by wheel, so that a rejection can name the wheel that breaks it.
-    let fixed: Vec<usize> = (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Fixed).collect();
+    let fixed: Vec<usize> = (0..d.wheels.len())
+        .filter(|&i| d.wheels[i].kind() == WheelKind::Fixed)
+        .collect();
     let mut c1f: Vec<Row> = Vec::new();
     let mut raised_at = [None; 4]; // the fixed wheel that first brought rank C1f to 1, 2, 3
     for &i in &fixed {
@@ -142,9 +160,7 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     if let Some(i) = raised_at[3] {
         return Err(wheel_error(
             i,
-            format!(
-                "the fixed wheels allow no motion (rank C1f = 3, m = 0): with this wheel, no single point lies on every fixed wheel's axle, so there is no instantaneous centre of rotation; make some fixed wheels orientable or castor"
-            ),
+            "the fixed wheels allow no motion (rank C1f = 3, m = 0): with this wheel, no single point lies on every fixed wheel's axle, so there is no instantaneous centre of rotation; make some fixed wheels orientable or castor".to_string(),
         ));
     }
     if let Some(i) = raised_at[2] {
@@ -168,7 +184,9 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
             }
         }
         eta[2] /= scale; // back to rad/s
-        let Some(betas) = steering_for(d, eta) else { continue };
+        let Some(betas) = steering_for(d, eta) else {
+            continue;
+        };
         let mut rows = c1f.clone();
         for (w, b) in d.wheels.iter().zip(&betas) {
             if w.kind() == WheelKind::Orientable {
@@ -201,17 +219,26 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
 
     let axle = if fixed.is_empty() {
         AxleCase::NoFixedWheel
-    } else if fixed.iter().all(|&i| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs() <= 1.0e-9 * scale) {
+    } else if fixed.iter().all(|&i| {
+        sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs() <= 1.0e-9 * scale
+    }) {
         AxleCase::OnAxle
     } else {
         AxleCase::OffAxle
     };
     // The first of the fixed wheels with the longest lever (ties: file order).
     let lever = |i: usize| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs();
-    let constraint_wheel = fixed.iter().copied().min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
-    let orientables: Vec<usize> = (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Orientable).collect();
+    let constraint_wheel = fixed
+        .iter()
+        .copied()
+        .min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
+    let orientables: Vec<usize> = (0..d.wheels.len())
+        .filter(|&i| d.wheels[i].kind() == WheelKind::Orientable)
+        .collect();
     let orientable_off_origin = orientables.len() > 1
-        || orientables.iter().any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
+        || orientables
+            .iter()
+            .any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
 
     let (references, reference_condition, velocity_equations): (&[&str], &str, Vec<&str>) =
         match (robot_type, axle) {
@@ -249,17 +276,25 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         .iter()
         .map(|w| {
             let mut eqs: Vec<&'static str> = match (w.params, axle) {
-                (KindParams::Fixed, AxleCase::OnAxle) if robot_type == RobotType::Type2 => vec!["14", "29"],
+                (KindParams::Fixed, AxleCase::OnAxle) if robot_type == RobotType::Type2 => {
+                    vec!["14", "29"]
+                }
                 (KindParams::Fixed, AxleCase::OnAxle) => vec!["14"],
                 (KindParams::Fixed, _) => vec!["16"],
                 (KindParams::Orientable { .. }, AxleCase::OffAxle) => vec!["15", "16"],
                 (KindParams::Orientable { .. }, AxleCase::OnAxle) => vec!["13", "14", "34", "35"],
-                (KindParams::Orientable { .. }, AxleCase::NoFixedWheel) if orientable_off_origin => vec!["8", "10"],
+                (KindParams::Orientable { .. }, AxleCase::NoFixedWheel)
+                    if orientable_off_origin =>
+                {
+                    vec!["8", "10"]
+                }
                 (KindParams::Orientable { .. }, AxleCase::NoFixedWheel) => vec!["36", "37"],
                 (KindParams::Castor { .. }, _) => vec!["17", "18"],
                 (KindParams::Swedish { .. }, _) => vec!["19", "20"],
             };
-            if let KindParams::Orientable { steering_range: Some(range) } = w.params
+            if let KindParams::Orientable {
+                steering_range: Some(range),
+            } = w.params
                 && two_quadrant(range)
             {
                 eqs.push("43");
@@ -306,7 +341,9 @@ fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(
             }
         }
         eta[2] /= scale;
-        let Some(betas) = steering_for(d, eta) else { continue };
+        let Some(betas) = steering_for(d, eta) else {
+            continue;
+        };
         let mut constraint: Vec<Row> = c1f.to_vec();
         let mut actuated: Vec<Row> = Vec::new();
         for (w, &b) in d.wheels.iter().zip(&betas) {
@@ -320,7 +357,11 @@ fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(
                         actuated.push(rolling(x, y, b));
                     }
                 }
-                KindParams::Castor { offset, delta, steered } => {
+                KindParams::Castor {
+                    offset,
+                    delta,
+                    steered,
+                } => {
                     // A generic sensed castor angle, different for each sample.
                     let beta = w.beta + 0.9 * (k as f64 + 1.0);
                     let cd = delta.cos();
@@ -362,4 +403,3 @@ fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(
     }
     Ok(())
 }
-

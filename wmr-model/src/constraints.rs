@@ -57,19 +57,26 @@ pub fn residuals(wheel: &Wheel, eta: [f64; 3], m: &Motion) -> [f64; 2] {
             dot(sliding(x, y, m.beta), eta),
             dot(rolling(x, y, m.beta), eta) + r * m.phi_dot,
         ],
-        KindParams::Castor { offset: d, delta, .. } => {
+        KindParams::Castor {
+            offset: d, delta, ..
+        } => {
             let b = m.beta + delta;
             let (sd, cd) = delta.sin_cos();
             let s1 = sliding(x, y, b);
             let r2 = rolling(x, y, b);
             [
                 s1[0] * eta[0] + s1[1] * eta[1] + (s1[2] - d * cd) * eta[2] - d * cd * m.beta_dot,
-                r2[0] * eta[0] + r2[1] * eta[1] + (r2[2] + d * sd) * eta[2]
+                r2[0] * eta[0]
+                    + r2[1] * eta[1]
+                    + (r2[2] + d * sd) * eta[2]
                     + d * sd * m.beta_dot
                     + r * m.phi_dot,
             ]
         }
-        KindParams::Swedish { gamma, roller_radius } => {
+        KindParams::Swedish {
+            gamma,
+            roller_radius,
+        } => {
             let g = wheel.beta + gamma;
             let (sg, cg) = gamma.sin_cos();
             [

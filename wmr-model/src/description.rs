@@ -16,6 +16,9 @@ pub const MAX_WHEELS: usize = 16;
 /// lengths bounded keeps every product in the kinematics finite.
 pub const MAX_LENGTH: f64 = 1.0e6;
 
+/// Smallest accepted wheel or roller radius (metres): the rotation rates divide by it.
+pub const MIN_RADIUS: f64 = 1.0e-6;
+
 /// Below this, an offset, sin(gamma) or cos(delta) counts as zero: the equations would
 /// divide by it (eqs. 17, 18, 19, 20).
 pub const ZERO_TOLERANCE: f64 = 1.0e-9;
@@ -133,9 +136,9 @@ const KINDS: &str = "`fixed`, `orientable`, `castor` or `swedish`";
 const RUST_KEYWORDS: &[&str] = &[
     "abstract", "as", "async", "await", "become", "box", "break", "const", "continue", "crate",
     "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if", "impl",
-    "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub",
-    "ref", "return", "self", "static", "struct", "super", "trait", "true", "try", "type",
-    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+    "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
+    "return", "self", "static", "struct", "super", "trait", "true", "try", "type", "typeof",
+    "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
 ];
 
 /// Which kinds a wheel key belongs to, and why it exists, for "does not belong" messages.
@@ -150,7 +153,10 @@ fn key_kinds(key: &str) -> Option<(&'static [WheelKind], &'static str)> {
         ),
         "gamma" => (&[Swedish], "only Swedish wheels have rollers"),
         "roller_radius" => (&[Swedish], "only Swedish wheels have rollers"),
-        "steering_range" => (&[Orientable], "only orientable wheels have a steering range"),
+        "steering_range" => (
+            &[Orientable],
+            "only orientable wheels have a steering range",
+        ),
         _ => return None,
     })
 }
@@ -162,10 +168,16 @@ pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
         Err(err) => {
             let (line, column) = err.location().map_or((1, 1), |l| (l.line(), l.column()));
             let message = yaml_message(&err);
-            return Err(Errors(vec![diagnostic(file, text, line, column, None, message)]));
+            return Err(Errors(vec![diagnostic(
+                file, text, line, column, None, message,
+            )]));
         }
     };
-    let mut cx = Checker { file, text, problems: Vec::new() };
+    let mut cx = Checker {
+        file,
+        text,
+        problems: Vec::new(),
+    };
     let description = cx.top(&root);
     if cx.problems.is_empty() {
         description.ok_or_else(|| Errors(Vec::new()))
@@ -190,8 +202,19 @@ pub(crate) fn diagnostic(
     subject: Option<String>,
     message: String,
 ) -> Diagnostic {
-    let source_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("").to_string();
-    Diagnostic { file: file.to_string(), line, column, subject, message, source_line }
+    let source_line = text
+        .lines()
+        .nth(line.saturating_sub(1))
+        .unwrap_or("")
+        .to_string();
+    Diagnostic {
+        file: file.to_string(),
+        line,
+        column,
+        subject,
+        message,
+        source_line,
+    }
 }
 
 struct Problem {
@@ -215,7 +238,12 @@ struct WheelCx {
 impl<'a> Checker<'a> {
     fn report(&mut self, path: Vec<Seg>, target: Target, subject: Option<&str>, message: String) {
         let subject = subject.map(str::to_string);
-        self.problems.push(Problem { path, target, subject, message });
+        self.problems.push(Problem {
+            path,
+            target,
+            subject,
+            message,
+        });
     }
 
     fn into_errors(self) -> Errors {
@@ -224,7 +252,13 @@ impl<'a> Checker<'a> {
             .into_iter()
             .map(|p| {
                 let (line, column) = locate(self.text, &p.path, p.target)
-                    .or_else(|| locate(self.text, &p.path[..p.path.len().saturating_sub(1)], Target::Value))
+                    .or_else(|| {
+                        locate(
+                            self.text,
+                            &p.path[..p.path.len().saturating_sub(1)],
+                            Target::Value,
+                        )
+                    })
                     .unwrap_or((1, 1));
                 diagnostic(self.file, self.text, line, column, p.subject, p.message)
             })
@@ -270,7 +304,12 @@ impl<'a> Checker<'a> {
 
         let name = match map.get("name") {
             None => {
-                self.missing(&[], "name", None, "the robot's identifier, e.g. `name: my_robot`");
+                self.missing(
+                    &[],
+                    "name",
+                    None,
+                    "the robot's identifier, e.g. `name: my_robot`",
+                );
                 None
             }
             Some(v) => self.identifier(v, vec![Seg::Key("name")], None, "robot name"),
@@ -344,7 +383,10 @@ impl<'a> Checker<'a> {
     /// Names are checked on the raw entries, so that a duplicate is reported even when
     /// either wheel has other problems.
     fn duplicate_names(&mut self, list: &[Value]) {
-        let names: Vec<Option<&str>> = list.iter().map(|w| w.get("name").and_then(Value::as_str)).collect();
+        let names: Vec<Option<&str>> = list
+            .iter()
+            .map(|w| w.get("name").and_then(Value::as_str))
+            .collect();
         for (i, name) in names.iter().enumerate() {
             let Some(name) = name else { continue };
             if let Some(j) = names[..i].iter().position(|n| n == &Some(*name)) {
@@ -374,7 +416,12 @@ impl<'a> Checker<'a> {
                         Some(c) => format!("did you mean `{c}`?"),
                         None => format!("expected one of {}", list(allowed)),
                     };
-                    self.report(path, Target::Key, subject, format!("unknown key `{k}`: {hint}"));
+                    self.report(
+                        path,
+                        Target::Key,
+                        subject,
+                        format!("unknown key `{k}`: {hint}"),
+                    );
                 }
                 None => {
                     let found = describe(key);
@@ -382,7 +429,10 @@ impl<'a> Checker<'a> {
                         at.to_vec(),
                         Target::Value,
                         subject,
-                        format!("keys must be text, found {found}; expected one of {}", list(allowed)),
+                        format!(
+                            "keys must be text, found {found}; expected one of {}",
+                            list(allowed)
+                        ),
                     );
                 }
             }
@@ -390,13 +440,29 @@ impl<'a> Checker<'a> {
     }
 
     fn missing(&mut self, at: &[Seg], key: &str, subject: Option<&str>, what: &str) {
-        self.report(at.to_vec(), Target::Value, subject, format!("missing key `{key}`: {what}"));
+        self.report(
+            at.to_vec(),
+            Target::Value,
+            subject,
+            format!("missing key `{key}`: {what}"),
+        );
     }
 
-    fn identifier(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, what: &str) -> Option<String> {
+    fn identifier(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        what: &str,
+    ) -> Option<String> {
         let Some(s) = v.as_str() else {
             let found = describe(v);
-            self.report(path, Target::Value, subject, format!("{what} must be an identifier like `left_wheel`, found {found}"));
+            self.report(
+                path,
+                Target::Value,
+                subject,
+                format!("{what} must be an identifier like `left_wheel`, found {found}"),
+            );
             return None;
         };
         let mut chars = s.chars();
@@ -427,24 +493,46 @@ impl<'a> Checker<'a> {
     }
 
     /// A finite number at `path`, or a reported problem. `degrees` converts angles.
-    fn number(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, key: &str) -> Option<f64> {
+    fn number(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        key: &str,
+    ) -> Option<f64> {
         match v {
             Value::Number(n) => match n.as_f64() {
                 Some(x) if x.is_finite() => Some(x),
                 _ => {
-                    self.report(path, Target::Value, subject, format!("`{key}` must be a finite number, found {n}"));
+                    self.report(
+                        path,
+                        Target::Value,
+                        subject,
+                        format!("`{key}` must be a finite number, found {n}"),
+                    );
                     None
                 }
             },
             other => {
                 let found = describe(other);
-                self.report(path, Target::Value, subject, format!("`{key}` must be a number, found {found}"));
+                self.report(
+                    path,
+                    Target::Value,
+                    subject,
+                    format!("`{key}` must be a number, found {found}"),
+                );
                 None
             }
         }
     }
 
-    fn length(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, key: &str) -> Option<f64> {
+    fn length(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        key: &str,
+    ) -> Option<f64> {
         let x = self.number(v, path.clone(), subject, key)?;
         if x.abs() > MAX_LENGTH {
             self.report(
@@ -458,17 +546,35 @@ impl<'a> Checker<'a> {
         Some(x)
     }
 
-    fn angle(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, key: &str, degrees: bool) -> Option<f64> {
+    fn angle(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        key: &str,
+        degrees: bool,
+    ) -> Option<f64> {
         let x = self.number(v, path, subject, key)?;
         Some(if degrees { x.to_radians() } else { x })
     }
 
-    fn boolean(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, key: &str) -> Option<bool> {
+    fn boolean(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        key: &str,
+    ) -> Option<bool> {
         match v {
             Value::Bool(b) => Some(*b),
             other => {
                 let found = describe(other);
-                self.report(path, Target::Value, subject, format!("`{key}` must be `true` or `false`, found {found}"));
+                self.report(
+                    path,
+                    Target::Value,
+                    subject,
+                    format!("`{key}` must be `true` or `false`, found {found}"),
+                );
                 None
             }
         }
@@ -505,7 +611,12 @@ impl<'a> Checker<'a> {
 
         let name = match map.get("name") {
             None => {
-                self.missing(&at, "name", subject, "a unique identifier, e.g. `name: left`");
+                self.missing(
+                    &at,
+                    "name",
+                    subject,
+                    "a unique identifier, e.g. `name: left`",
+                );
                 None
             }
             Some(n) => self.identifier(n, here("name"), subject, "wheel name"),
@@ -522,13 +633,23 @@ impl<'a> Checker<'a> {
                 "castor" => Some(WheelKind::Castor),
                 "swedish" => Some(WheelKind::Swedish),
                 other => {
-                    self.report(here("kind"), Target::Value, subject, format!("unknown kind `{other}`: expected {KINDS}"));
+                    self.report(
+                        here("kind"),
+                        Target::Value,
+                        subject,
+                        format!("unknown kind `{other}`: expected {KINDS}"),
+                    );
                     None
                 }
             },
             Some(other) => {
                 let found = describe(other);
-                self.report(here("kind"), Target::Value, subject, format!("`kind` must be {KINDS}, found {found}"));
+                self.report(
+                    here("kind"),
+                    Target::Value,
+                    subject,
+                    format!("`kind` must be {KINDS}, found {found}"),
+                );
                 None
             }
         };
@@ -564,7 +685,12 @@ impl<'a> Checker<'a> {
             None => match kind {
                 Some(WheelKind::Fixed) | Some(WheelKind::Swedish) => {
                     let k = kind.map_or("", WheelKind::as_str);
-                    self.missing(&at, "beta", subject, &format!("a {k} wheel needs its constant axle angle"));
+                    self.missing(
+                        &at,
+                        "beta",
+                        subject,
+                        &format!("a {k} wheel needs its constant axle angle"),
+                    );
                     None
                 }
                 _ => Some(0.0),
@@ -582,12 +708,18 @@ impl<'a> Checker<'a> {
             WheelKind::Orientable => {
                 let range = match map.get("steering_range") {
                     None => Some(None),
-                    Some(r) => self.range(r, here("steering_range"), subject, degrees).map(Some),
+                    Some(r) => self
+                        .range(r, here("steering_range"), subject, degrees)
+                        .map(Some),
                 };
                 if let (Some(Some((lo, hi))), Some(b)) = (range, beta)
                     && !(lo..=hi).contains(&b)
                 {
-                    let path = if map.contains_key("beta") { here("beta") } else { here("steering_range") };
+                    let path = if map.contains_key("beta") {
+                        here("beta")
+                    } else {
+                        here("steering_range")
+                    };
                     self.report(
                         path,
                         Target::Value,
@@ -602,7 +734,12 @@ impl<'a> Checker<'a> {
             WheelKind::Castor => {
                 let offset = match map.get("offset") {
                     None => {
-                        self.missing(&at, "offset", subject, "the steering-link length d != 0 (paper Fig. 1)");
+                        self.missing(
+                            &at,
+                            "offset",
+                            subject,
+                            "the steering-link length d != 0 (paper Fig. 1)",
+                        );
                         None
                     }
                     Some(d) => {
@@ -640,12 +777,21 @@ impl<'a> Checker<'a> {
                     None => Some(false),
                     Some(s) => self.boolean(s, here("steered"), subject, "steered"),
                 };
-                Some(KindParams::Castor { offset: offset?, delta: delta?, steered: steered? })
+                Some(KindParams::Castor {
+                    offset: offset?,
+                    delta: delta?,
+                    steered: steered?,
+                })
             }
             WheelKind::Swedish => {
                 let gamma = match map.get("gamma") {
                     None => {
-                        self.missing(&at, "gamma", subject, "the roller angle (45 degrees: mecanum, 90 degrees: omni)");
+                        self.missing(
+                            &at,
+                            "gamma",
+                            subject,
+                            "the roller angle (45 degrees: mecanum, 90 degrees: omni)",
+                        );
                         None
                     }
                     Some(v) => match self.angle(v, here("gamma"), subject, "gamma", degrees) {
@@ -663,12 +809,26 @@ impl<'a> Checker<'a> {
                 };
                 let roller_radius = match map.get("roller_radius") {
                     None => {
-                        self.missing(&at, "roller_radius", subject, "the roller radius r_r > 0, in metres");
+                        self.missing(
+                            &at,
+                            "roller_radius",
+                            subject,
+                            "the roller radius r_r > 0, in metres",
+                        );
                         None
                     }
-                    Some(r) => self.positive(r, here("roller_radius"), subject, "roller_radius", "the roller radius r_r"),
+                    Some(r) => self.positive(
+                        r,
+                        here("roller_radius"),
+                        subject,
+                        "roller_radius",
+                        "the roller radius r_r",
+                    ),
                 };
-                Some(KindParams::Swedish { gamma: gamma?, roller_radius: roller_radius? })
+                Some(KindParams::Swedish {
+                    gamma: gamma?,
+                    roller_radius: roller_radius?,
+                })
             }
         };
 
@@ -686,26 +846,67 @@ impl<'a> Checker<'a> {
         })
     }
 
-    fn positive(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, key: &str, what: &str) -> Option<f64> {
+    fn positive(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        key: &str,
+        what: &str,
+    ) -> Option<f64> {
         let r = self.length(v, path.clone(), subject, key)?;
         if r <= 0.0 {
-            self.report(path, Target::Value, subject, format!("{what} must be positive, found {r}; give it in metres, e.g. `{key}: 0.1`"));
+            self.report(
+                path,
+                Target::Value,
+                subject,
+                format!("{what} must be positive, found {r}; give it in metres, e.g. `{key}: 0.1`"),
+            );
+            return None;
+        }
+        if r < MIN_RADIUS {
+            self.report(
+                path,
+                Target::Value,
+                subject,
+                format!(
+                    "{what} = {r:e} m is too small: at least {MIN_RADIUS:e} m (radii are metres)"
+                ),
+            );
             return None;
         }
         Some(r)
     }
 
-    fn position(&mut self, v: Option<&Value>, at: &[Seg], cx: &WheelCx, degrees: bool) -> Option<(f64, f64)> {
+    fn position(
+        &mut self,
+        v: Option<&Value>,
+        at: &[Seg],
+        cx: &WheelCx,
+        degrees: bool,
+    ) -> Option<(f64, f64)> {
         let subject = Some(cx.subject.as_str());
         let mut path = at.to_vec();
         path.push(Seg::Key("position"));
         let Some(v) = v else {
-            self.missing(at, "position", subject, "polar `{l: L, alpha: A}` or Cartesian `{x: X, y: Y}`, in frame R, metres");
+            self.missing(
+                at,
+                "position",
+                subject,
+                "polar `{l: L, alpha: A}` or Cartesian `{x: X, y: Y}`, in frame R, metres",
+            );
             return None;
         };
         let Some(map) = v.as_mapping() else {
             let found = describe(v);
-            self.report(path, Target::Value, subject, format!("`position` must be `{{l: L, alpha: A}}` or `{{x: X, y: Y}}`, found {found}"));
+            self.report(
+                path,
+                Target::Value,
+                subject,
+                format!(
+                    "`position` must be `{{l: L, alpha: A}}` or `{{x: X, y: Y}}`, found {found}"
+                ),
+            );
             return None;
         };
         let has = |k: &str| map.contains_key(k);
@@ -726,7 +927,12 @@ impl<'a> Checker<'a> {
         let (a, b) = (allowed[0], allowed[1]);
         for k in [a, b] {
             if !has(k) {
-                self.missing(&path, k, subject, &format!("a position is `{{{a}: .., {b}: ..}}`"));
+                self.missing(
+                    &path,
+                    k,
+                    subject,
+                    &format!("a position is `{{{a}: .., {b}: ..}}`"),
+                );
             }
         }
         if self.problems.len() > before {
@@ -749,12 +955,23 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn range(&mut self, v: &Value, path: Vec<Seg>, subject: Option<&str>, degrees: bool) -> Option<(f64, f64)> {
+    fn range(
+        &mut self,
+        v: &Value,
+        path: Vec<Seg>,
+        subject: Option<&str>,
+        degrees: bool,
+    ) -> Option<(f64, f64)> {
         let items = match v.as_sequence() {
             Some(s) if s.len() == 2 => s,
             _ => {
                 let found = describe(v);
-                self.report(path, Target::Value, subject, format!("`steering_range` must be `[min, max]`, found {found}"));
+                self.report(
+                    path,
+                    Target::Value,
+                    subject,
+                    format!("`steering_range` must be `[min, max]`, found {found}"),
+                );
                 return None;
             }
         };
@@ -767,7 +984,11 @@ impl<'a> Checker<'a> {
         let hi = self.angle(&items[1], item(1), subject, "steering_range", degrees);
         let (lo, hi) = (lo?, hi?);
         if lo >= hi {
-            let what = if lo == hi { "is empty" } else { "has min > max" };
+            let what = if lo == hi {
+                "is empty"
+            } else {
+                "has min > max"
+            };
             self.report(
                 path,
                 Target::Value,
@@ -794,7 +1015,10 @@ fn describe(v: &Value) -> String {
 }
 
 fn list(keys: &[&str]) -> String {
-    keys.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+    keys.iter()
+        .map(|k| format!("`{k}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The allowed key nearest to a misspelt one, if it is near enough to be a typo.
@@ -815,7 +1039,11 @@ fn edit_distance(a: &str, b: &str) -> usize {
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
             let cur = row[j + 1];
-            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(row[j]).min(cur) };
+            row[j + 1] = if ca == *cb {
+                prev
+            } else {
+                1 + prev.min(row[j]).min(cur)
+            };
             prev = cur;
         }
     }
@@ -825,7 +1053,13 @@ fn edit_distance(a: &str, b: &str) -> usize {
 fn suggest_identifier(s: &str) -> String {
     let mut out: String = s
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect();
     if !out.starts_with(|c: char| c.is_ascii_lowercase()) {
         out.insert(0, 'w');

@@ -113,7 +113,10 @@ impl<'de> Visitor<'de> for Walk<'_> {
                 return Ok(());
             }
         }
-        seq.next_element_seed(Walk { path: rest, target: self.target })?;
+        seq.next_element_seed(Walk {
+            path: rest,
+            target: self.target,
+        })?;
         Ok(())
     }
 
@@ -127,7 +130,10 @@ impl<'de> Visitor<'de> for Walk<'_> {
         let at_key = rest.is_empty() && self.target == Target::Key;
         while let Some(found) = map.next_key_seed(KeySeed { want, at_key })? {
             if found {
-                return map.next_value_seed(Walk { path: rest, target: self.target });
+                return map.next_value_seed(Walk {
+                    path: rest,
+                    target: self.target,
+                });
             }
             map.next_value::<IgnoredAny>()?;
         }
@@ -137,7 +143,11 @@ impl<'de> Visitor<'de> for Walk<'_> {
 
 impl Walk<'_> {
     fn leaf<E: de::Error>(self) -> Result<(), E> {
-        if self.path.is_empty() { Err(mark()) } else { Ok(()) }
+        if self.path.is_empty() {
+            Err(mark())
+        } else {
+            Ok(())
+        }
     }
 }
 
@@ -203,7 +213,12 @@ mod tests {
         let p = |s: &[Seg], t| locate(DOC, s, t);
         assert_eq!(p(&[Seg::Key("name")], Target::Value), Some((1, 7)));
         assert_eq!(p(&[Seg::Key("wheels")], Target::Key), Some((2, 1)));
-        let y = [Seg::Key("wheels"), Seg::Index(0), Seg::Key("position"), Seg::Key("y")];
+        let y = [
+            Seg::Key("wheels"),
+            Seg::Index(0),
+            Seg::Key("position"),
+            Seg::Key("y"),
+        ];
         assert_eq!(p(&y, Target::Value), Some((4, 27)));
         let r = [Seg::Key("wheels"), Seg::Index(1), Seg::Key("radius")];
         assert_eq!(p(&r, Target::Key), Some((6, 5)));

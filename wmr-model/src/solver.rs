@@ -96,7 +96,11 @@ impl fmt::Display for IkError {
                 write!(f, "{found} sensed angles given for {expected} wheels")
             }
             IkError::MissingOmega(why) => f.write_str(why),
-            IkError::OmegaContradicts { wheel, given, required } => write!(
+            IkError::OmegaContradicts {
+                wheel,
+                given,
+                required,
+            } => write!(
                 f,
                 "omega = {given:.6} rad/s contradicts the sliding constraint of fixed wheel \"{wheel}\" (eq. 12), which requires omega = {required:.6} rad/s for this linear velocity; omit omega to have it completed"
             ),
@@ -170,7 +174,13 @@ impl std::error::Error for FkError {}
 /// Orientable-wheel inverse kinematics (eqs. 7-10, 43): the steering angle and rotation
 /// rate for contact-point velocity (-A, B), choosing the reachable branch.
 /// Returns (beta, phi_dot, reorient).
-pub fn orientable_ik(a: f64, b: f64, radius: f64, range: Option<(f64, f64)>, previous: f64) -> (f64, f64, bool) {
+pub fn orientable_ik(
+    a: f64,
+    b: f64,
+    radius: f64,
+    range: Option<(f64, f64)>,
+    previous: f64,
+) -> (f64, f64, bool) {
     let n = a.hypot(b);
     if n <= STANDSTILL_SPEED {
         // At standstill the angle is undefined: hold it, do not spin.
@@ -191,13 +201,23 @@ pub fn orientable_ik(a: f64, b: f64, radius: f64, range: Option<(f64, f64)>, pre
     let last_in = k_of(((hi - beta) / pi).floor());
     let candidates = [near - 1.0, near, near + 1.0, first_in, last_in];
     let angle = |k: f64| beta + k * pi;
-    let sign = |k: f64| if (k as i64).rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+    let sign = |k: f64| {
+        if (k as i64).rem_euclid(2) == 0 {
+            1.0
+        } else {
+            -1.0
+        }
+    };
     let inside = |x: f64| x >= lo - 1.0e-12 && x <= hi + 1.0e-12;
     let reachable = candidates
         .iter()
         .copied()
         .filter(|&k| inside(angle(k)))
-        .min_by(|&p, &q| (angle(p) - previous).abs().total_cmp(&(angle(q) - previous).abs()));
+        .min_by(|&p, &q| {
+            (angle(p) - previous)
+                .abs()
+                .total_cmp(&(angle(q) - previous).abs())
+        });
     match reachable {
         Some(k) => (angle(k), sign(k) * phi_dot, false),
         None => {
@@ -223,8 +243,18 @@ impl Model {
     /// full maneuverability takes (vx, vy, omega) as given; off the fixed axle omega
     /// follows from eq. (12); on it, omega must be given and the velocity must be along
     /// the rolling direction (eq. 11). Returns the body velocity (u, v, w) and G's rates.
-    pub fn complete(&self, posture: &Posture, velocity: &Velocity) -> Result<([f64; 3], Rates), IkError> {
-        let finite = |v: f64, what| if v.is_finite() { Ok(()) } else { Err(IkError::NonFinite(what)) };
+    pub fn complete(
+        &self,
+        posture: &Posture,
+        velocity: &Velocity,
+    ) -> Result<([f64; 3], Rates), IkError> {
+        let finite = |v: f64, what| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(IkError::NonFinite(what))
+            }
+        };
         finite(posture.x, "posture x")?;
         finite(posture.y, "posture y")?;
         finite(posture.theta, "posture theta")?;
@@ -242,9 +272,14 @@ impl Model {
                 let row = sliding(w.x, w.y, w.beta);
                 let required = -(row[0] * u + row[1] * v) / row[2]; // eq. (12)
                 if let Some(given) = velocity.omega {
-                    let tol = 1.0e-9 * (required.abs().max(given.abs()) + (u.abs() + v.abs()) / class.scale);
+                    let tol = 1.0e-9
+                        * (required.abs().max(given.abs()) + (u.abs() + v.abs()) / class.scale);
                     if (given - required).abs() > tol {
-                        return Err(IkError::OmegaContradicts { wheel: w.name.clone(), given, required });
+                        return Err(IkError::OmegaContradicts {
+                            wheel: w.name.clone(),
+                            given,
+                            required,
+                        });
                     }
                 }
                 required
@@ -254,7 +289,10 @@ impl Model {
                 let row = sliding(w.x, w.y, w.beta);
                 let lateral = row[0] * u + row[1] * v; // eq. (11)
                 if lateral.abs() > 1.0e-9 * (u.abs() + v.abs()) {
-                    return Err(IkError::LateralVelocity { wheel: w.name.clone(), lateral });
+                    return Err(IkError::LateralVelocity {
+                        wheel: w.name.clone(),
+                        lateral,
+                    });
                 }
                 velocity.omega.ok_or(IkError::MissingOmega(
                     "the origin of R is on the fixed wheels' axle, so the linear velocity does not fix omega: give omega (eqs. 28, 33: omega = turning rate of the path)",
@@ -266,24 +304,54 @@ impl Model {
                 _ => "a type 5 robot has full maneuverability: give omega as well as vx, vy",
             }))?,
         };
-        let rates = Rates { vx: velocity.vx, vy: velocity.vy, omega };
+        let rates = Rates {
+            vx: velocity.vx,
+            vy: velocity.vy,
+            omega,
+        };
         Ok(([u, v, omega], rates))
     }
 
     /// Inverse kinematics: the motions of every wheel for a robot velocity at a posture.
     /// `angles` holds, per wheel, the previous steering angle (orientable) or the sensed
     /// one (castor); entries of fixed and Swedish wheels are ignored.
-    pub fn inverse(&self, posture: &Posture, velocity: &Velocity, angles: &[f64]) -> Result<Solution, IkError> {
+    pub fn inverse(
+        &self,
+        posture: &Posture,
+        velocity: &Velocity,
+        angles: &[f64],
+    ) -> Result<Solution, IkError> {
         let wheels = &self.description.wheels;
         if angles.len() != wheels.len() {
-            return Err(IkError::AngleCount { expected: wheels.len(), found: angles.len() });
+            return Err(IkError::AngleCount {
+                expected: wheels.len(),
+                found: angles.len(),
+            });
         }
         if angles.iter().any(|a| !a.is_finite()) {
             return Err(IkError::NonFinite("a sensed steering angle"));
         }
         let (eta, rates) = self.complete(posture, velocity)?;
-        let wheels = wheels.iter().zip(angles).map(|(w, &prev)| wheel_ik(w, eta, prev)).collect();
-        Ok(Solution { velocity: rates, wheels })
+        let wheels: Vec<WheelSolution> = wheels
+            .iter()
+            .zip(angles)
+            .map(|(w, &prev)| wheel_ik(w, eta, prev))
+            .collect();
+        let finite = |o: Option<f64>| o.is_none_or(f64::is_finite);
+        if wheels.iter().any(|w| {
+            !w.phi_dot.is_finite()
+                || !finite(w.beta)
+                || !finite(w.beta_dot)
+                || !finite(w.roller_phi_dot)
+        }) {
+            return Err(IkError::NonFinite(
+                "a wheel motion (the velocity is too large for this geometry)",
+            ));
+        }
+        Ok(Solution {
+            velocity: rates,
+            wheels,
+        })
     }
 
     /// The readings a robot's sensors would give for a solution: the rotation rate of
@@ -296,7 +364,11 @@ impl Model {
             .map(|(w, s)| WheelReading {
                 phi_dot: w.driven.then_some(s.phi_dot),
                 beta: s.beta.unwrap_or(w.beta),
-                beta_dot: if w.steering_actuated() { s.beta_dot } else { None },
+                beta_dot: if w.steering_actuated() {
+                    s.beta_dot
+                } else {
+                    None
+                },
             })
             .collect()
     }
@@ -306,13 +378,19 @@ impl Model {
     pub fn forward(&self, theta: f64, readings: &[WheelReading]) -> Result<Odometry, FkError> {
         let wheels = &self.description.wheels;
         if readings.len() != wheels.len() {
-            return Err(FkError::ReadingCount { expected: wheels.len(), found: readings.len() });
+            return Err(FkError::ReadingCount {
+                expected: wheels.len(),
+                found: readings.len(),
+            });
         }
         if !theta.is_finite() {
             return Err(FkError::NonFinite("heading theta"));
         }
         let finite = |o: Option<f64>| o.is_none_or(f64::is_finite);
-        if readings.iter().any(|r| !r.beta.is_finite() || !finite(r.phi_dot) || !finite(r.beta_dot)) {
+        if readings
+            .iter()
+            .any(|r| !r.beta.is_finite() || !finite(r.phi_dot) || !finite(r.beta_dot))
+        {
             return Err(FkError::NonFinite("a wheel reading"));
         }
         let mut rows: Vec<Row> = Vec::new();
@@ -326,16 +404,29 @@ impl Model {
             return Err(FkError::Singular { rank });
         }
         // Solve for (u, v, w * scale) so that the columns are commensurate.
-        let m = DMatrix::<f64>::from_fn(rows.len(), 3, |i, j| if j == 2 { rows[i][2] / scale } else { rows[i][j] });
+        let m = DMatrix::<f64>::from_fn(rows.len(), 3, |i, j| {
+            if j == 2 {
+                rows[i][2] / scale
+            } else {
+                rows[i][j]
+            }
+        });
         let b = DVector::from_vec(rhs);
         // Householder QR: least squares without squaring the conditioning.
         let qr = m.clone().qr();
         let qtb = qr.q().transpose() * &b;
-        let sol = qr.r().solve_upper_triangular(&qtb).ok_or(FkError::Singular { rank })?;
+        let sol = qr
+            .r()
+            .solve_upper_triangular(&qtb)
+            .ok_or(FkError::Singular { rank })?;
         let eta = [sol[0], sol[1], sol[2] / scale];
         let residual = (&m * &sol - &b).norm();
         let (s, c) = theta.sin_cos();
-        let velocity = Rates { vx: eta[0] * c - eta[1] * s, vy: eta[0] * s + eta[1] * c, omega: eta[2] };
+        let velocity = Rates {
+            vx: eta[0] * c - eta[1] * s,
+            vy: eta[0] * s + eta[1] * c,
+            omega: eta[2],
+        };
         Ok(Odometry { velocity, residual })
     }
 }
@@ -364,14 +455,19 @@ fn wheel_ik(w: &Wheel, eta: [f64; 3], previous: f64) -> WheelSolution {
             out.phi_dot = phi_dot;
             out.reorient = reorient;
         }
-        KindParams::Castor { offset: d, delta, .. } => {
+        KindParams::Castor {
+            offset: d, delta, ..
+        } => {
             let row = sliding(x, y, previous + delta);
             let dc = d * delta.cos();
             out.beta = Some(previous);
             out.beta_dot = Some((row[0] * u + row[1] * v + (row[2] - dc) * om) / dc); // eq. (17)
             out.phi_dot = -dot(rolling(x, y, previous), eta) / (r * delta.cos()); // eq. (18)
         }
-        KindParams::Swedish { gamma, roller_radius } => {
+        KindParams::Swedish {
+            gamma,
+            roller_radius,
+        } => {
             let sg = gamma.sin();
             out.phi_dot = -dot(sliding(x, y, w.beta + gamma), eta) / (r * sg); // eq. (19)
             out.roller_phi_dot = Some(dot(sliding(x, y, w.beta), eta) / (roller_radius * sg)); // eq. (20)
@@ -391,13 +487,19 @@ fn known_rows(w: &Wheel, r: &WheelReading, rows: &mut Vec<Row>, rhs: &mut Vec<f6
     };
     match w.params {
         KindParams::Fixed | KindParams::Orientable { .. } => {
-            let beta = if w.kind() == WheelKind::Fixed { w.beta } else { r.beta };
+            let beta = if w.kind() == WheelKind::Fixed {
+                w.beta
+            } else {
+                r.beta
+            };
             push(sliding(x, y, beta), 0.0);
             if let Some(p) = r.phi_dot {
                 push(rolling(x, y, beta), -rad * p);
             }
         }
-        KindParams::Castor { offset: d, delta, .. } => {
+        KindParams::Castor {
+            offset: d, delta, ..
+        } => {
             let (sd, cd) = delta.sin_cos();
             let b = r.beta + delta;
             match (r.beta_dot, r.phi_dot) {

@@ -1,0 +1,241 @@
+//! The `wmr` command line: JSON shapes, the values against the no-slip equations, and
+//! exit status 2 with the diagnostic on stderr for every bad description or argument.
+
+mod common;
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn wmr(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wmr"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("wmr runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = wmr(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn inspect_json_has_the_documented_shape() {
+    let v = json(&["inspect", "robots/forklift.yaml", "--json"]);
+    let expected: Value = serde_json::from_str(
+        r#"{"name": "forklift", "type": 4, "mobility": 1, "steerability": 1, "maneuverability": 2,
+            "on_axle": false, "references": ["x", "y"],
+            "reference_condition": "chi C0 (stop and reorient the orientable wheel at chi jumps)",
+            "wheels": [
+              {"name": "left", "kind": "fixed", "equations": ["16"], "driven": true, "steered": false},
+              {"name": "right", "kind": "fixed", "equations": ["16"], "driven": true, "steered": false},
+              {"name": "steer", "kind": "orientable", "equations": ["15", "16", "43"], "driven": true, "steered": true}]}"#,
+    )
+    .unwrap();
+    assert_eq!(v, expected);
+    let v = json(&["inspect", "robots/swerve.yaml", "--json"]);
+    assert_eq!(v["type"], 5);
+    assert_eq!(v["references"], serde_json::json!(["x", "y", "theta"]));
+}
+
+#[test]
+fn inspect_report_names_type_and_equations() {
+    let out = wmr(&["inspect", "robots/car.yaml"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains(
+            "type 4: mobility m = 1, steerability s = 1, maneuverability g = 2 (restricted)"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("axle: origin of R on the fixed wheels' axle"),
+        "{text}"
+    );
+    assert!(text.contains("(13) (14) (34) (35)"), "{text}");
+}
+
+#[test]
+fn ik_json_matches_the_model_and_the_no_slip_equations() {
+    for (path, model) in common::catalogue() {
+        let file = path.to_string_lossy().to_string();
+        let theta = 0.4;
+        let v = common::admissible(&model, theta, 0.3, -0.7, 0.25);
+        let vel = match v.omega {
+            Some(w) => format!("{},{},{w}", v.vx, v.vy),
+            None => format!("{},{}", v.vx, v.vy),
+        };
+        let mut args = vec![
+            "ik".to_string(),
+            file.clone(),
+            "--posture".into(),
+            format!("1,-2,{theta}"),
+            "--velocity".into(),
+            vel,
+            "--json".into(),
+        ];
+        let mut angles = model.initial_angles();
+        for (i, w) in model.description.wheels.iter().enumerate() {
+            if w.kind() == wmr::WheelKind::Castor {
+                angles[i] = 0.7;
+                args.push("--beta".into());
+                args.push(format!("{}=0.7", w.name));
+            }
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = json(&args);
+        let sol = model
+            .inverse(&common::posture(1.0, -2.0, theta), &v, &angles)
+            .unwrap();
+        assert_eq!(out, serde_json::to_value(&sol).unwrap(), "{file}");
+        assert!(common::worst_residual(&model, &sol, theta) < 1e-9, "{file}");
+        let wheels = out["wheels"].as_array().unwrap();
+        assert_eq!(wheels.len(), model.description.wheels.len());
+        for (w, d) in wheels.iter().zip(&model.description.wheels) {
+            assert_eq!(w["name"], d.name.as_str());
+            let has = |k: &str| w.get(k).is_some();
+            match d.kind() {
+                wmr::WheelKind::Fixed => {
+                    assert!(!has("beta") && !has("beta_dot") && !has("roller_phi_dot"))
+                }
+                wmr::WheelKind::Orientable => assert!(has("beta") && !has("beta_dot")),
+                wmr::WheelKind::Castor => assert!(has("beta") && has("beta_dot")),
+                wmr::WheelKind::Swedish => assert!(has("roller_phi_dot") && !has("beta")),
+            }
+        }
+    }
+}
+
+#[test]
+fn ik_flags_reorientation() {
+    // Straight sideways in R for the forklift: beta = +/- pi/2, at the range's edge;
+    // past it (slightly backward) the branch flips, never out of range.
+    let v = json(&[
+        "ik",
+        "robots/forklift.yaml",
+        "--posture",
+        "0,0,0",
+        "--velocity",
+        "1,-0.01",
+        "--json",
+    ]);
+    let steer = &v["wheels"][2];
+    assert!(steer.get("reorient").is_none());
+    assert!(steer["beta"].as_f64().unwrap().abs() <= std::f64::consts::FRAC_PI_2);
+}
+
+#[test]
+fn bad_descriptions_and_arguments_exit_2() {
+    let dir = std::env::temp_dir().join(format!("wmr-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.yaml");
+    std::fs::write(&bad, "name: bad\nwheels:\n  - name: caster\n    kind: castor\n    position: {x: 1, y: 0}\n    offset: 0\n    radius: 0.1\n").unwrap();
+    let bad = bad.to_string_lossy().to_string();
+    let out = wmr(&["inspect", &bad]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.starts_with(&format!(
+            "error: {bad}:6:13: wheel \"caster\": offset must be non-zero (a castor with d = 0 is a centred orientable wheel: use kind: orientable)\n  |\n6 |     offset: 0\n  |             ^"
+        )),
+        "{err}"
+    );
+    let cases: &[&[&str]] = &[
+        &["inspect", "robots/nope.yaml"],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0",
+            "--velocity",
+            "1,0",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,0",
+            "--velocity",
+            "1",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,x",
+            "--velocity",
+            "1,0",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,0",
+            "--velocity",
+            "1,0,0",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,0",
+            "--velocity",
+            "1,0",
+            "--beta",
+            "wheel=1",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,0",
+            "--velocity",
+            "1,0",
+            "--beta",
+            "left=1",
+        ],
+        &[
+            "ik",
+            "robots/swerve.yaml",
+            "--posture",
+            "0,0,0",
+            "--velocity",
+            "1,0",
+        ],
+        &[
+            "ik",
+            "robots/forklift.yaml",
+            "--posture",
+            "0,0,NaN",
+            "--velocity",
+            "1,0",
+        ],
+        &["frobnicate"],
+    ];
+    for args in cases {
+        let out = wmr(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty(), "{args:?}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+    let out = wmr(&[
+        "ik",
+        "robots/forklift.yaml",
+        "--posture",
+        "0,0,0",
+        "--velocity",
+        "1,0",
+        "--beta",
+        "wheel=1",
+    ]);
+    assert_eq!(
+        String::from_utf8(out.stderr).unwrap(),
+        "error: --beta wheel=...: no wheel named `wheel` (wheels: left, right, steer)\n"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
