@@ -43,19 +43,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (ex, ey) = (pr[0] - p.x, pr[1] - p.y);
         // Position control, eq. (5): pdot_control = pdot_ref + A_c (p_ref - p).
         let v = Velocity::linear(vr[0] + a * ex, vr[1] + a * ey);
-        let sol = model.inverse(&p, &v, &angles)?;
+        let sol = model.inverse(&p, &v, &angles).map_err(|e| e.to_string())?;
         let steer = &sol.wheels[2];
-        let beta = steer.beta.unwrap_or(last_beta);
+        let beta = steer.command.beta().unwrap_or(last_beta);
         if (beta - last_beta).abs() > 0.5 {
-            println!(
-                "  {t:6.3}  steering angle steps by {:+.3} rad",
-                beta - last_beta
-            );
+            println!("  {t:6.3}  steering angle steps by {:+.3} rad", beta - last_beta);
         }
         if k % 1000 == 0 {
             println!(
                 "  {t:6.3}  {ex:8.5}  {ey:8.5}  {beta:12.5}  {:13.5}",
-                steer.phi_dot
+                steer.command.phi_dot()
             );
         }
         last_beta = beta;

@@ -7,11 +7,7 @@ use wmr::model::{Model, Solution};
 use wmr::{AxleCase, Posture, Velocity, WheelKind};
 
 #[derive(Parser)]
-#[command(
-    name = "wmr",
-    version,
-    about = "Inspect and solve wheeled mobile robot descriptions"
-)]
+#[command(name = "wmr", version, about = "Inspect and solve wheeled mobile robot descriptions")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -50,22 +46,11 @@ enum Command {
 fn parse_numbers<const MIN: usize, const MAX: usize>(s: &str) -> Result<Vec<f64>, String> {
     let values: Vec<f64> = s
         .split(',')
-        .map(|p| {
-            p.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("`{p}` is not a number"))
-        })
+        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("`{p}` is not a number")))
         .collect::<Result<_, _>>()?;
     if values.len() < MIN || values.len() > MAX {
-        let want = if MIN == MAX {
-            format!("{MIN}")
-        } else {
-            format!("{MIN} or {MAX}")
-        };
-        return Err(format!(
-            "expected {want} comma-separated numbers, found {}",
-            values.len()
-        ));
+        let want = if MIN == MAX { format!("{MIN}") } else { format!("{MIN} or {MAX}") };
+        return Err(format!("expected {want} comma-separated numbers, found {}", values.len()));
     }
     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
         return Err(format!("{v} is not a finite number"));
@@ -87,13 +72,8 @@ fn parse_velocity(s: &str) -> Result<Velocity, String> {
 }
 
 fn parse_beta(s: &str) -> Result<(String, f64), String> {
-    let (name, angle) = s
-        .split_once('=')
-        .ok_or("expected WHEEL=ANGLE, e.g. caster=0.3")?;
-    let angle: f64 = angle
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{angle}` is not a number"))?;
+    let (name, angle) = s.split_once('=').ok_or("expected WHEEL=ANGLE, e.g. caster=0.3")?;
+    let angle: f64 = angle.trim().parse().map_err(|_| format!("`{angle}` is not a number"))?;
     if !angle.is_finite() {
         return Err(format!("{angle} is not a finite angle"));
     }
@@ -138,19 +118,9 @@ fn run(command: Command) -> Result<String, String> {
     match command {
         Command::Inspect { file, json } => {
             let model = load(&file)?;
-            Ok(if json {
-                to_json(&InspectJson::new(&model))
-            } else {
-                inspect_report(&model)
-            })
+            Ok(if json { to_json(&InspectJson::new(&model)) } else { inspect_report(&model) })
         }
-        Command::Ik {
-            file,
-            posture,
-            velocity,
-            betas,
-            json,
-        } => {
+        Command::Ik { file, posture, velocity, betas, json } => {
             let model = load(&file)?;
             let mut angles = model.initial_angles();
             for (name, angle) in betas {
@@ -170,9 +140,8 @@ fn run(command: Command) -> Result<String, String> {
                 }
                 angles[i] = angle;
             }
-            let solution = model
-                .inverse(&posture, &velocity, &angles)
-                .map_err(|e| format!("error: {e}"))?;
+            let solution =
+                model.inverse(&posture, &velocity, &angles).map_err(|e| format!("error: {e}"))?;
             Ok(if json {
                 to_json(&solution)
             } else {
@@ -252,11 +221,7 @@ fn inspect_report(model: &Model) -> String {
     if let Some(text) = &d.description {
         let _ = writeln!(out, "  {}", text.trim());
     }
-    let g = if t.full_maneuverability() {
-        "full"
-    } else {
-        "restricted"
-    };
+    let g = if t.full_maneuverability() { "full" } else { "restricted" };
     let _ = writeln!(
         out,
         "type {}: mobility m = {}, steerability s = {}, maneuverability g = {} ({g})",
@@ -276,17 +241,9 @@ fn inspect_report(model: &Model) -> String {
     };
     let _ = writeln!(out, "axle: {axle}");
     let _ = writeln!(out, "references: {}", c.references.join(", "));
-    let _ = writeln!(
-        out,
-        "reference condition (Table 4): {}",
-        c.reference_condition
-    );
+    let _ = writeln!(out, "reference condition (Table 4): {}", c.reference_condition);
     if !c.velocity_equations.is_empty() {
-        let _ = writeln!(
-            out,
-            "robot velocity: eqs. {}",
-            c.velocity_equations.join(", ")
-        );
+        let _ = writeln!(out, "robot velocity: eqs. {}", c.velocity_equations.join(", "));
     }
     let _ = writeln!(
         out,
@@ -306,10 +263,7 @@ fn inspect_report(model: &Model) -> String {
             w.radius,
             yes(w.driven),
             yes(w.steering_actuated()),
-            eqs.iter()
-                .map(|e| format!("({e})"))
-                .collect::<Vec<_>>()
-                .join(" ")
+            eqs.iter().map(|e| format!("({e})")).collect::<Vec<_>>().join(" ")
         );
     }
     out
@@ -319,11 +273,7 @@ fn ik_report(model: &Model, s: &Solution, completed: bool) -> String {
     use std::fmt::Write;
     let mut out = String::new();
     let v = s.velocity;
-    let how = if completed {
-        " (omega completed by eq. 12)"
-    } else {
-        ""
-    };
+    let how = if completed { " (omega completed by eq. 12)" } else { "" };
     let _ = writeln!(
         out,
         "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s{how}",
@@ -336,33 +286,32 @@ fn ik_report(model: &Model, s: &Solution, completed: bool) -> String {
     );
     let opt = |o: Option<f64>| o.map_or("-".to_string(), |x| format!("{x:.6}"));
     for w in &s.wheels {
+        let c = &w.command;
         let _ = writeln!(
             out,
             "{:<14} {:<10} {:>12.6} {:>12} {:>12} {:>14}",
             w.name,
-            w.kind.as_str(),
-            w.phi_dot,
-            opt(w.beta),
-            opt(w.beta_dot),
-            opt(w.roller_phi_dot)
+            c.kind().as_str(),
+            c.phi_dot(),
+            opt(c.beta()),
+            opt(c.beta_dot()),
+            opt(c.roller_phi_dot())
         );
     }
-    for w in s.wheels.iter().filter(|w| w.reorient) {
-        let range = model
-            .description
-            .wheels
-            .iter()
-            .find(|d| d.name == w.name)
-            .and_then(|d| match d.params {
-                wmr::model::KindParams::Orientable { steering_range } => steering_range,
-                _ => None,
+    for w in s.wheels.iter().filter(|w| w.command.reorient()) {
+        let range =
+            model.description.wheels.iter().find(|d| d.name == w.name).and_then(|d| {
+                match d.params {
+                    wmr::model::KindParams::Orientable { steering_range } => steering_range,
+                    _ => None,
+                }
             });
         if let Some((lo, hi)) = range {
             let _ = writeln!(
                 out,
                 "\nwheel \"{}\" must stop and reorient: this velocity needs beta = {:.6} rad, outside its steering range [{lo:.6}, {hi:.6}]",
                 w.name,
-                w.beta.unwrap_or(0.0)
+                w.command.beta().unwrap_or(0.0)
             );
         }
     }

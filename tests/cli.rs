@@ -16,11 +16,7 @@ fn wmr(args: &[&str]) -> Output {
 
 fn json(args: &[&str]) -> Value {
     let out = wmr(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
@@ -53,10 +49,7 @@ fn inspect_report_names_type_and_equations() {
         ),
         "{text}"
     );
-    assert!(
-        text.contains("axle: origin of R on the fixed wheels' axle"),
-        "{text}"
-    );
+    assert!(text.contains("axle: origin of R on the fixed wheels' axle"), "{text}");
     assert!(text.contains("(13) (14) (34) (35)"), "{text}");
 }
 
@@ -89,9 +82,7 @@ fn ik_json_matches_the_model_and_the_no_slip_equations() {
         }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let out = json(&args);
-        let sol = model
-            .inverse(&common::posture(1.0, -2.0, theta), &v, &angles)
-            .unwrap();
+        let sol = model.inverse(&common::posture(1.0, -2.0, theta), &v, &angles).unwrap();
         assert_eq!(out, serde_json::to_value(&sol).unwrap(), "{file}");
         assert!(common::worst_residual(&model, &sol, theta) < 1e-9, "{file}");
         let wheels = out["wheels"].as_array().unwrap();
@@ -147,38 +138,10 @@ fn bad_descriptions_and_arguments_exit_2() {
     );
     let cases: &[&[&str]] = &[
         &["inspect", "robots/nope.yaml"],
-        &[
-            "ik",
-            "robots/forklift.yaml",
-            "--posture",
-            "0,0",
-            "--velocity",
-            "1,0",
-        ],
-        &[
-            "ik",
-            "robots/forklift.yaml",
-            "--posture",
-            "0,0,0",
-            "--velocity",
-            "1",
-        ],
-        &[
-            "ik",
-            "robots/forklift.yaml",
-            "--posture",
-            "0,0,x",
-            "--velocity",
-            "1,0",
-        ],
-        &[
-            "ik",
-            "robots/forklift.yaml",
-            "--posture",
-            "0,0,0",
-            "--velocity",
-            "1,0,0",
-        ],
+        &["ik", "robots/forklift.yaml", "--posture", "0,0", "--velocity", "1,0"],
+        &["ik", "robots/forklift.yaml", "--posture", "0,0,0", "--velocity", "1"],
+        &["ik", "robots/forklift.yaml", "--posture", "0,0,x", "--velocity", "1,0"],
+        &["ik", "robots/forklift.yaml", "--posture", "0,0,0", "--velocity", "1,0,0"],
         &[
             "ik",
             "robots/forklift.yaml",
@@ -199,22 +162,8 @@ fn bad_descriptions_and_arguments_exit_2() {
             "--beta",
             "left=1",
         ],
-        &[
-            "ik",
-            "robots/swerve.yaml",
-            "--posture",
-            "0,0,0",
-            "--velocity",
-            "1,0",
-        ],
-        &[
-            "ik",
-            "robots/forklift.yaml",
-            "--posture",
-            "0,0,NaN",
-            "--velocity",
-            "1,0",
-        ],
+        &["ik", "robots/swerve.yaml", "--posture", "0,0,0", "--velocity", "1,0"],
+        &["ik", "robots/forklift.yaml", "--posture", "0,0,NaN", "--velocity", "1,0"],
         &["frobnicate"],
     ];
     for args in cases {

@@ -13,34 +13,14 @@ use wmr::{AxleCase, RobotType};
 const EXPECTED: &[(&str, u8, AxleCase, &[&str])] = &[
     ("bicycle", 4, AxleCase::OffAxle, &["x", "y"]),
     ("car", 4, AxleCase::OnAxle, &["x", "y"]),
-    (
-        "centre_steered",
-        3,
-        AxleCase::NoFixedWheel,
-        &["x", "y", "theta"],
-    ),
+    ("centre_steered", 3, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
     ("differential_drive", 2, AxleCase::OnAxle, &["x", "y"]),
-    (
-        "differential_drive_ahead",
-        2,
-        AxleCase::OffAxle,
-        &["x", "y"],
-    ),
+    ("differential_drive_ahead", 2, AxleCase::OffAxle, &["x", "y"]),
     ("forklift", 4, AxleCase::OffAxle, &["x", "y"]),
     ("mecanum", 1, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
     ("omni3", 1, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
-    (
-        "powered_castor",
-        1,
-        AxleCase::NoFixedWheel,
-        &["x", "y", "theta"],
-    ),
-    (
-        "steered_castors",
-        3,
-        AxleCase::NoFixedWheel,
-        &["x", "y", "theta"],
-    ),
+    ("powered_castor", 1, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
+    ("steered_castors", 3, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
     ("swerve", 5, AxleCase::NoFixedWheel, &["x", "y", "theta"]),
 ];
 
@@ -56,36 +36,21 @@ fn catalogue_classifies_as_designed() {
         assert_eq!(m.class.axle, *axle, "{name}: axle case");
         assert_eq!(m.class.references, *refs, "{name}: references");
         let rt = m.class.robot_type;
-        assert_eq!(
-            rt.maneuverability(),
-            if rt.full_maneuverability() { 3 } else { 2 }
-        );
+        assert_eq!(rt.maneuverability(), if rt.full_maneuverability() { 3 } else { 2 });
     }
-    let types: std::collections::BTreeSet<u8> = models
-        .iter()
-        .map(|(_, m)| m.class.robot_type.number())
-        .collect();
-    assert_eq!(
-        types.into_iter().collect::<Vec<_>>(),
-        vec![1, 2, 3, 4, 5],
-        "all five types"
-    );
+    let types: std::collections::BTreeSet<u8> =
+        models.iter().map(|(_, m)| m.class.robot_type.number()).collect();
+    assert_eq!(types.into_iter().collect::<Vec<_>>(), vec![1, 2, 3, 4, 5], "all five types");
 }
 
 #[test]
 fn equations_per_wheel_follow_section_5() {
     let models = catalogue();
     let eqs = |name: &str| {
-        let (_, m) = models
-            .iter()
-            .find(|(_, m)| m.description.name == name)
-            .unwrap();
+        let (_, m) = models.iter().find(|(_, m)| m.description.name == name).unwrap();
         m.class.wheel_equations.clone()
     };
-    assert_eq!(
-        eqs("forklift"),
-        vec![vec!["16"], vec!["16"], vec!["15", "16", "43"]]
-    );
+    assert_eq!(eqs("forklift"), vec![vec!["16"], vec!["16"], vec!["15", "16", "43"]]);
     assert_eq!(eqs("car")[0], vec!["14"]);
     assert_eq!(eqs("car")[2], vec!["13", "14", "34", "35"]);
     assert_eq!(eqs("differential_drive")[0], vec!["14", "29"]);
@@ -145,11 +110,11 @@ proptest! {
         let sol = model.inverse(&posture(0.0, 0.0, theta), &wmr::Velocity::linear(vx, vy), &model.initial_angles()).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
         prop_assert!(close(sol.velocity.omega, omega));
-        prop_assert!(close(sol.wheels[0].phi_dot, phi1));
-        prop_assert!(close(sol.wheels[1].phi_dot, phi2));
-        prop_assert!(close(sol.wheels[2].beta.unwrap(), beta3));
-        prop_assert!(close(sol.wheels[2].phi_dot, phi3b));
-        prop_assert!(!sol.wheels[2].reorient);
+        prop_assert!(close(sol.wheels[0].command.phi_dot(), phi1));
+        prop_assert!(close(sol.wheels[1].command.phi_dot(), phi2));
+        prop_assert!(close(sol.wheels[2].command.beta().unwrap(), beta3));
+        prop_assert!(close(sol.wheels[2].command.phi_dot(), phi3b));
+        prop_assert!(!sol.wheels[2].command.reorient());
     }
 
     /// Classification does not change when the whole description is rotated about the
@@ -193,23 +158,15 @@ fn model(text: &str) -> Model {
 
 #[test]
 fn steering_range_picks_the_reachable_branch_and_flags_reorientation() {
-    let m = catalogue()
-        .into_iter()
-        .find(|(_, m)| m.description.name == "forklift")
-        .unwrap()
-        .1;
+    let m = catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap().1;
     // Straight backward in R (u = 0, v < 0): four-quadrant beta = pi, out of
     // [-pi/2, pi/2]; the branch beta - pi = 0 is reachable with phi_dot flipped.
     let sol = m
-        .inverse(
-            &posture(0.0, 0.0, 0.0),
-            &wmr::Velocity::linear(0.0, -1.0),
-            &m.initial_angles(),
-        )
+        .inverse(&posture(0.0, 0.0, 0.0), &wmr::Velocity::linear(0.0, -1.0), &m.initial_angles())
         .unwrap();
     let steer = &sol.wheels[2];
-    assert!(steer.beta.unwrap().abs() < 1e-12);
-    assert!((steer.phi_dot - 1.0 / 0.19).abs() < 1e-12);
+    assert!(steer.command.beta().unwrap().abs() < 1e-12);
+    assert!((steer.command.phi_dot() - 1.0 / 0.19).abs() < 1e-12);
 
     // A narrow range that no branch of the needed angle reaches.
     let narrow = model(
@@ -224,9 +181,9 @@ fn steering_range_picks_the_reachable_branch_and_flags_reorientation() {
             &narrow.initial_angles(),
         )
         .unwrap();
-    assert!(sol.wheels[1].reorient, "needs {:?}", sol.wheels[1].beta);
+    assert!(sol.wheels[1].command.reorient(), "needs {:?}", sol.wheels[1].command.beta());
     let needed = 2.0f64.atan2(0.01);
-    let got = sol.wheels[1].beta.unwrap();
+    let got = sol.wheels[1].command.beta().unwrap();
     assert!(
         (got - needed).abs() < 1e-12 || (got - (needed - std::f64::consts::PI)).abs() < 1e-12,
         "{got}"
@@ -240,41 +197,23 @@ fn steering_range_picks_the_reachable_branch_and_flags_reorientation() {
 
 #[test]
 fn standstill_keeps_the_previous_angle() {
-    let m = catalogue()
-        .into_iter()
-        .find(|(_, m)| m.description.name == "swerve")
-        .unwrap()
-        .1;
+    let m = catalogue().into_iter().find(|(_, m)| m.description.name == "swerve").unwrap().1;
     let prev = vec![0.3, -0.7, 1.1, 2.0];
-    let sol = m
-        .inverse(
-            &posture(1.0, 2.0, 0.5),
-            &wmr::Velocity::new(0.0, 0.0, 0.0),
-            &prev,
-        )
-        .unwrap();
+    let sol =
+        m.inverse(&posture(1.0, 2.0, 0.5), &wmr::Velocity::new(0.0, 0.0, 0.0), &prev).unwrap();
     for (w, p) in sol.wheels.iter().zip(&prev) {
-        assert_eq!(w.beta, Some(*p));
-        assert_eq!(w.phi_dot, 0.0);
+        assert_eq!(w.command.beta(), Some(*p));
+        assert_eq!(w.command.phi_dot(), 0.0);
     }
 }
 
 #[test]
 fn restricted_robots_complete_or_check_omega() {
     let models = catalogue();
-    let get = |n: &str| {
-        models
-            .iter()
-            .find(|(_, m)| m.description.name == n)
-            .unwrap()
-            .1
-            .clone()
-    };
+    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
     let fork = get("forklift");
     let p = posture(0.0, 0.0, 0.3);
-    let done = fork
-        .inverse(&p, &wmr::Velocity::linear(0.2, 0.5), &fork.initial_angles())
-        .unwrap();
+    let done = fork.inverse(&p, &wmr::Velocity::linear(0.2, 0.5), &fork.initial_angles()).unwrap();
     let (s, c) = 0.3f64.sin_cos();
     assert!((done.velocity.omega - -(0.2 * c + 0.5 * s) / 1.45).abs() < 1e-15); // (39)
     let ok = fork.inverse(
@@ -283,13 +222,8 @@ fn restricted_robots_complete_or_check_omega() {
         &fork.initial_angles(),
     );
     assert!(ok.is_ok());
-    let err = fork
-        .inverse(
-            &p,
-            &wmr::Velocity::new(0.2, 0.5, 0.0),
-            &fork.initial_angles(),
-        )
-        .unwrap_err();
+    let err =
+        fork.inverse(&p, &wmr::Velocity::new(0.2, 0.5, 0.0), &fork.initial_angles()).unwrap_err();
     assert_eq!(
         err.to_string(),
         format!(
@@ -299,17 +233,9 @@ fn restricted_robots_complete_or_check_omega() {
     );
     let diff = get("differential_drive");
     let err = diff
-        .inverse(
-            &posture(0.0, 0.0, 0.0),
-            &wmr::Velocity::linear(1.0, 0.0),
-            &diff.initial_angles(),
-        )
+        .inverse(&posture(0.0, 0.0, 0.0), &wmr::Velocity::linear(1.0, 0.0), &diff.initial_angles())
         .unwrap_err();
-    assert!(
-        err.to_string()
-            .starts_with("the origin of R is on the fixed wheels' axle"),
-        "{err}"
-    );
+    assert!(err.to_string().starts_with("the origin of R is on the fixed wheels' axle"), "{err}");
     let err = diff
         .inverse(
             &posture(0.0, 0.0, 0.0),
@@ -322,23 +248,14 @@ fn restricted_robots_complete_or_check_omega() {
         "the origin of R is on the axle of fixed wheel \"left\", so it cannot move along that axle (eq. 11), but the velocity has 0.500000 m/s along it; give a velocity along the rolling direction"
     );
     let swerve = get("swerve");
-    let err = swerve
-        .inverse(
-            &p,
-            &wmr::Velocity::linear(1.0, 0.0),
-            &swerve.initial_angles(),
-        )
-        .unwrap_err();
+    let err =
+        swerve.inverse(&p, &wmr::Velocity::linear(1.0, 0.0), &swerve.initial_angles()).unwrap_err();
     assert_eq!(
         err.to_string(),
         "a type 5 robot has full maneuverability: give omega as well as vx, vy"
     );
     let err = swerve
-        .inverse(
-            &p,
-            &wmr::Velocity::new(f64::NAN, 0.0, 0.0),
-            &swerve.initial_angles(),
-        )
+        .inverse(&p, &wmr::Velocity::new(f64::NAN, 0.0, 0.0), &swerve.initial_angles())
         .unwrap_err();
     assert_eq!(err.to_string(), "velocity vx is not a finite number");
     assert_eq!(swerve.class.robot_type, RobotType::Type5);
@@ -354,11 +271,7 @@ fn forward_reports_slip_and_singular_readings() {
         .1
         .clone();
     let sol = diff
-        .inverse(
-            &posture(0.0, 0.0, 0.0),
-            &wmr::Velocity::linear(1.0, 0.2),
-            &diff.initial_angles(),
-        )
+        .inverse(&posture(0.0, 0.0, 0.0), &wmr::Velocity::linear(1.0, 0.2), &diff.initial_angles())
         .unwrap();
     let mut readings = diff.readings(&sol);
     assert!(diff.forward(0.0, &readings).unwrap().residual < 1e-12);
@@ -368,35 +281,17 @@ fn forward_reports_slip_and_singular_readings() {
     let slipped = diff.forward(0.0, &readings).unwrap();
     assert!(slipped.residual < 1e-12);
     // ...while the over-determined forklift (three driven wheels for m = 1) shows it.
-    let fork = models
-        .iter()
-        .find(|(_, m)| m.description.name == "forklift")
-        .unwrap()
-        .1
-        .clone();
+    let fork = models.iter().find(|(_, m)| m.description.name == "forklift").unwrap().1.clone();
     let sol = fork
-        .inverse(
-            &posture(0.0, 0.0, 0.0),
-            &wmr::Velocity::linear(0.3, 1.0),
-            &fork.initial_angles(),
-        )
+        .inverse(&posture(0.0, 0.0, 0.0), &wmr::Velocity::linear(0.3, 1.0), &fork.initial_angles())
         .unwrap();
     let mut readings = fork.readings(&sol);
     readings[0].phi_dot = readings[0].phi_dot.map(|p| p + 1.0);
     let odo = fork.forward(0.0, &readings).unwrap();
-    assert!(
-        odo.residual > 0.05,
-        "slip of 1 rad/s x 0.229 m shows: {}",
-        odo.residual
-    );
+    assert!(odo.residual > 0.05, "slip of 1 rad/s x 0.229 m shows: {}", odo.residual);
     // A robot with nothing sensed cannot be located.
-    let none: Vec<_> = readings
-        .iter()
-        .map(|r| wmr::model::WheelReading {
-            phi_dot: None,
-            ..*r
-        })
-        .collect();
+    let none: Vec<_> =
+        readings.iter().map(|r| wmr::model::WheelReading { phi_dot: None, ..*r }).collect();
     assert_eq!(
         fork.forward(0.0, &none).unwrap_err().to_string(),
         "the readings determine only 2 of the 3 velocity components at this steering configuration"

@@ -13,9 +13,8 @@ const NUMBERS: &[&str] = &[
     "~", "[]", "{}",
 ];
 const KINDS: &[&str] = &["fixed", "orientable", "castor", "swedish", "wheel", ""];
-const JUNK: &[&str] = &[
-    "[", "]", "{", "}", ":", ",", "- ", "\t", "&a ", "*a", "!!str ", "'", "\"", "#", "\n  ",
-];
+const JUNK: &[&str] =
+    &["[", "]", "{", "}", ":", ",", "- ", "\t", "&a ", "*a", "!!str ", "'", "\"", "#", "\n  "];
 
 #[derive(Clone, Debug)]
 enum Edit {
@@ -75,9 +74,8 @@ fn apply(text: &str, e: &Edit) -> String {
             return out;
         }
         Edit::Kind(i, k) => {
-            let kinds: Vec<usize> = (0..lines.len())
-                .filter(|&j| lines[j].contains("kind:"))
-                .collect();
+            let kinds: Vec<usize> =
+                (0..lines.len()).filter(|&j| lines[j].contains("kind:")).collect();
             if !kinds.is_empty() {
                 let j = kinds[i % kinds.len()];
                 let l = &lines[j];
@@ -124,7 +122,7 @@ proptest! {
                 let angles = model.initial_angles();
                 for vel in [Velocity::linear(v[0], v[1]), Velocity::new(v[0], v[1], v[2]), Velocity::new(f64::NAN, 0.0, f64::INFINITY)] {
                     if let Ok(sol) = model.inverse(&Posture::new(0.0, 0.0, v[2]), &vel, &angles) {
-                        prop_assert!(sol.wheels.iter().all(|w| w.phi_dot.is_finite()));
+                        prop_assert!(sol.wheels.iter().all(|w| w.command.is_finite()));
                         let _ = model.forward(v[2], &model.readings(&sol));
                     }
                 }

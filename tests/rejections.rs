@@ -73,20 +73,14 @@ fn unknown_keys() {
     );
     assert_eq!(
         error(&t),
-        format!(
-            "{}: wheel \"c\": unknown key `ofset`: did you mean `offset`?",
-            at(&t, 5, "ofset")
-        )
+        format!("{}: wheel \"c\": unknown key `ofset`: did you mean `offset`?", at(&t, 5, "ofset"))
     );
     let t = with_wheel(
         "  - {name: c, kind: castor, position: {x: -0.3, y: 0, z: 1}, offset: 0.1, radius: 0.05}\n",
     );
     assert_eq!(
         error(&t),
-        format!(
-            "{}: wheel \"c\": unknown key `z`: expected one of `x`, `y`",
-            at(&t, 5, "z:")
-        )
+        format!("{}: wheel \"c\": unknown key `z`: expected one of `x`, `y`", at(&t, 5, "z:"))
     );
 }
 
@@ -96,10 +90,7 @@ fn missing_keys() {
         error(&format!("wheels:\n{FIXED_A}{FIXED_B}")),
         "x.yaml:1:1: missing key `name`: the robot's identifier, e.g. `name: my_robot`"
     );
-    assert_eq!(
-        error("name: t\n"),
-        "x.yaml:1:1: missing key `wheels`: the list of 1 to 16 wheels"
-    );
+    assert_eq!(error("name: t\n"), "x.yaml:1:1: missing key `wheels`: the list of 1 to 16 wheels");
     let t =
         with_wheel("  - {kind: castor, position: {x: -0.3, y: 0}, offset: 0.1, radius: 0.05}\n");
     assert_eq!(
@@ -237,20 +228,14 @@ fn numbers() {
     );
     assert_eq!(
         error(&t),
-        format!(
-            "{}: wheel \"c\": `y` must be a finite number, found .nan",
-            at(&t, 5, ".nan")
-        )
+        format!("{}: wheel \"c\": `y` must be a finite number, found .nan", at(&t, 5, ".nan"))
     );
     let t = with_wheel(
         "  - {name: c, kind: castor, position: {x: -0.3, y: 0}, offset: .inf, radius: 0.05}\n",
     );
     assert_eq!(
         error(&t),
-        format!(
-            "{}: wheel \"c\": `offset` must be a finite number, found .inf",
-            at(&t, 5, ".inf")
-        )
+        format!("{}: wheel \"c\": `offset` must be a finite number, found .inf", at(&t, 5, ".inf"))
     );
     let t = with_wheel(
         "  - {name: c, kind: castor, position: {x: -0.3, y: 0}, offset: 0.1, radius: abc}\n",
@@ -450,8 +435,7 @@ fn missing_file() {
     let e = Model::load("robots/does_not_exist.yaml").unwrap_err();
     assert_eq!(e.0.len(), 1);
     assert!(
-        e.to_string()
-            .starts_with("robots/does_not_exist.yaml: cannot read the description: "),
+        e.to_string().starts_with("robots/does_not_exist.yaml: cannot read the description: "),
         "{e}"
     );
 }

@@ -59,11 +59,12 @@ pub fn worst_residual(model: &Model, solution: &Solution, theta: f64) -> f64 {
         .iter()
         .zip(&solution.wheels)
         .map(|(w, s)| {
+            let c = &s.command;
             let m = Motion {
-                phi_dot: s.phi_dot,
-                beta: s.beta.unwrap_or(w.beta),
-                beta_dot: s.beta_dot.unwrap_or(0.0),
-                roller_phi_dot: s.roller_phi_dot.unwrap_or(0.0),
+                phi_dot: c.phi_dot(),
+                beta: c.beta().unwrap_or(w.beta),
+                beta_dot: c.beta_dot().unwrap_or(0.0),
+                roller_phi_dot: c.roller_phi_dot().unwrap_or(0.0),
             };
             let [r1, r2] = residuals(w, eta, &m);
             r1.abs().max(r2.abs()) / residual_scale(w, eta, &m).max(1e-300)

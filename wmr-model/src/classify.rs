@@ -82,13 +82,8 @@ pub(crate) fn rank_and_null(rows: &[Row], scale: f64) -> Option<(usize, Vec<[f64
     let v_t = svd.v_t?;
     let sigma = &svd.singular_values;
     let top = sigma.iter().copied().fold(0.0, f64::max);
-    let rank = sigma
-        .iter()
-        .filter(|s| **s > RANK_TOLERANCE * top.max(1.0))
-        .count();
-    let null = (rank..3)
-        .map(|i| [v_t[(i, 0)], v_t[(i, 1)], v_t[(i, 2)]])
-        .collect();
+    let rank = sigma.iter().filter(|s| **s > RANK_TOLERANCE * top.max(1.0)).count();
+    let null = (rank..3).map(|i| [v_t[(i, 0)], v_t[(i, 1)], v_t[(i, 2)]]).collect();
     Some((rank, null))
 }
 
@@ -125,9 +120,7 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     let scale = length_scale(d);
     let robot_error = |message: String| {
         let (line, column) = d.wheels_at;
-        Errors(vec![diagnostic(
-            &d.file, &d.text, line, column, None, message,
-        )])
+        Errors(vec![diagnostic(&d.file, &d.text, line, column, None, message)])
     };
     let wheel_error = |i: usize, message: String| -> Errors {
         let w = &d.wheels[i];
@@ -145,9 +138,8 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     };
 
     // C1f, wheel by wheel, so that a rejection can name the wheel that breaks it.
-    let fixed: Vec<usize> = (0..d.wheels.len())
-        .filter(|&i| d.wheels[i].kind() == WheelKind::Fixed)
-        .collect();
+    let fixed: Vec<usize> =
+        (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Fixed).collect();
     let mut c1f: Vec<Row> = Vec::new();
     let mut raised_at = [None; 4]; // the fixed wheel that first brought rank C1f to 1, 2, 3
     for &i in &fixed {
@@ -228,26 +220,18 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     };
     // The first of the fixed wheels with the longest lever (ties: file order).
     let lever = |i: usize| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs();
-    let constraint_wheel = fixed
-        .iter()
-        .copied()
-        .min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
-    let orientables: Vec<usize> = (0..d.wheels.len())
-        .filter(|&i| d.wheels[i].kind() == WheelKind::Orientable)
-        .collect();
+    let constraint_wheel = fixed.iter().copied().min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
+    let orientables: Vec<usize> =
+        (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Orientable).collect();
     let orientable_off_origin = orientables.len() > 1
-        || orientables
-            .iter()
-            .any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
+        || orientables.iter().any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
 
     let (references, reference_condition, velocity_equations): (&[&str], &str, Vec<&str>) =
         match (robot_type, axle) {
             (RobotType::Type1, _) => (&["x", "y", "theta"], "p_ref C0", vec![]),
-            (RobotType::Type2, AxleCase::OnAxle) => (
-                &["x", "y"],
-                "chi C0 (stop and reorient the robot at chi jumps)",
-                vec!["11", "28"],
-            ),
+            (RobotType::Type2, AxleCase::OnAxle) => {
+                (&["x", "y"], "chi C0 (stop and reorient the robot at chi jumps)", vec!["11", "28"])
+            }
             (RobotType::Type2, _) => (&["x", "y"], "x_ref, y_ref C0", vec!["12"]),
             (RobotType::Type4, AxleCase::OnAxle) => (
                 &["x", "y"],
@@ -292,9 +276,7 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
                 (KindParams::Castor { .. }, _) => vec!["17", "18"],
                 (KindParams::Swedish { .. }, _) => vec!["19", "20"],
             };
-            if let KindParams::Orientable {
-                steering_range: Some(range),
-            } = w.params
+            if let KindParams::Orientable { steering_range: Some(range) } = w.params
                 && two_quadrant(range)
             {
                 eqs.push("43");
@@ -357,11 +339,7 @@ fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(
                         actuated.push(rolling(x, y, b));
                     }
                 }
-                KindParams::Castor {
-                    offset,
-                    delta,
-                    steered,
-                } => {
+                KindParams::Castor { offset, delta, steered } => {
                     // A generic sensed castor angle, different for each sample.
                     let beta = w.beta + 0.9 * (k as f64 + 1.0);
                     let cd = delta.cos();

@@ -53,13 +53,10 @@ pub fn residuals(wheel: &Wheel, eta: [f64; 3], m: &Motion) -> [f64; 2] {
             dot(sliding(x, y, wheel.beta), eta),
             dot(rolling(x, y, wheel.beta), eta) + r * m.phi_dot,
         ],
-        KindParams::Orientable { .. } => [
-            dot(sliding(x, y, m.beta), eta),
-            dot(rolling(x, y, m.beta), eta) + r * m.phi_dot,
-        ],
-        KindParams::Castor {
-            offset: d, delta, ..
-        } => {
+        KindParams::Orientable { .. } => {
+            [dot(sliding(x, y, m.beta), eta), dot(rolling(x, y, m.beta), eta) + r * m.phi_dot]
+        }
+        KindParams::Castor { offset: d, delta, .. } => {
             let b = m.beta + delta;
             let (sd, cd) = delta.sin_cos();
             let s1 = sliding(x, y, b);
@@ -73,10 +70,7 @@ pub fn residuals(wheel: &Wheel, eta: [f64; 3], m: &Motion) -> [f64; 2] {
                     + r * m.phi_dot,
             ]
         }
-        KindParams::Swedish {
-            gamma,
-            roller_radius,
-        } => {
+        KindParams::Swedish { gamma, roller_radius } => {
             let g = wheel.beta + gamma;
             let (sg, cg) = gamma.sin_cos();
             [

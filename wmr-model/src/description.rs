@@ -153,10 +153,7 @@ fn key_kinds(key: &str) -> Option<(&'static [WheelKind], &'static str)> {
         ),
         "gamma" => (&[Swedish], "only Swedish wheels have rollers"),
         "roller_radius" => (&[Swedish], "only Swedish wheels have rollers"),
-        "steering_range" => (
-            &[Orientable],
-            "only orientable wheels have a steering range",
-        ),
+        "steering_range" => (&[Orientable], "only orientable wheels have a steering range"),
         _ => return None,
     })
 }
@@ -168,16 +165,10 @@ pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
         Err(err) => {
             let (line, column) = err.location().map_or((1, 1), |l| (l.line(), l.column()));
             let message = yaml_message(&err);
-            return Err(Errors(vec![diagnostic(
-                file, text, line, column, None, message,
-            )]));
+            return Err(Errors(vec![diagnostic(file, text, line, column, None, message)]));
         }
     };
-    let mut cx = Checker {
-        file,
-        text,
-        problems: Vec::new(),
-    };
+    let mut cx = Checker { file, text, problems: Vec::new() };
     let description = cx.top(&root);
     if cx.problems.is_empty() {
         description.ok_or_else(|| Errors(Vec::new()))
@@ -202,19 +193,8 @@ pub(crate) fn diagnostic(
     subject: Option<String>,
     message: String,
 ) -> Diagnostic {
-    let source_line = text
-        .lines()
-        .nth(line.saturating_sub(1))
-        .unwrap_or("")
-        .to_string();
-    Diagnostic {
-        file: file.to_string(),
-        line,
-        column,
-        subject,
-        message,
-        source_line,
-    }
+    let source_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("").to_string();
+    Diagnostic { file: file.to_string(), line, column, subject, message, source_line }
 }
 
 struct Problem {
@@ -238,12 +218,7 @@ struct WheelCx {
 impl<'a> Checker<'a> {
     fn report(&mut self, path: Vec<Seg>, target: Target, subject: Option<&str>, message: String) {
         let subject = subject.map(str::to_string);
-        self.problems.push(Problem {
-            path,
-            target,
-            subject,
-            message,
-        });
+        self.problems.push(Problem { path, target, subject, message });
     }
 
     fn into_errors(self) -> Errors {
@@ -253,11 +228,7 @@ impl<'a> Checker<'a> {
             .map(|p| {
                 let (line, column) = locate(self.text, &p.path, p.target)
                     .or_else(|| {
-                        locate(
-                            self.text,
-                            &p.path[..p.path.len().saturating_sub(1)],
-                            Target::Value,
-                        )
+                        locate(self.text, &p.path[..p.path.len().saturating_sub(1)], Target::Value)
                     })
                     .unwrap_or((1, 1));
                 diagnostic(self.file, self.text, line, column, p.subject, p.message)
@@ -304,12 +275,7 @@ impl<'a> Checker<'a> {
 
         let name = match map.get("name") {
             None => {
-                self.missing(
-                    &[],
-                    "name",
-                    None,
-                    "the robot's identifier, e.g. `name: my_robot`",
-                );
+                self.missing(&[], "name", None, "the robot's identifier, e.g. `name: my_robot`");
                 None
             }
             Some(v) => self.identifier(v, vec![Seg::Key("name")], None, "robot name"),
@@ -347,11 +313,8 @@ impl<'a> Checker<'a> {
                         ),
                     );
                 }
-                let wheels: Vec<Option<Wheel>> = list
-                    .iter()
-                    .enumerate()
-                    .map(|(i, w)| self.wheel(i, w, degrees))
-                    .collect();
+                let wheels: Vec<Option<Wheel>> =
+                    list.iter().enumerate().map(|(i, w)| self.wheel(i, w, degrees)).collect();
                 self.duplicate_names(list);
                 wheels.into_iter().flatten().collect()
             }
@@ -383,10 +346,8 @@ impl<'a> Checker<'a> {
     /// Names are checked on the raw entries, so that a duplicate is reported even when
     /// either wheel has other problems.
     fn duplicate_names(&mut self, list: &[Value]) {
-        let names: Vec<Option<&str>> = list
-            .iter()
-            .map(|w| w.get("name").and_then(Value::as_str))
-            .collect();
+        let names: Vec<Option<&str>> =
+            list.iter().map(|w| w.get("name").and_then(Value::as_str)).collect();
         for (i, name) in names.iter().enumerate() {
             let Some(name) = name else { continue };
             if let Some(j) = names[..i].iter().position(|n| n == &Some(*name)) {
@@ -416,12 +377,7 @@ impl<'a> Checker<'a> {
                         Some(c) => format!("did you mean `{c}`?"),
                         None => format!("expected one of {}", list(allowed)),
                     };
-                    self.report(
-                        path,
-                        Target::Key,
-                        subject,
-                        format!("unknown key `{k}`: {hint}"),
-                    );
+                    self.report(path, Target::Key, subject, format!("unknown key `{k}`: {hint}"));
                 }
                 None => {
                     let found = describe(key);
@@ -440,12 +396,7 @@ impl<'a> Checker<'a> {
     }
 
     fn missing(&mut self, at: &[Seg], key: &str, subject: Option<&str>, what: &str) {
-        self.report(
-            at.to_vec(),
-            Target::Value,
-            subject,
-            format!("missing key `{key}`: {what}"),
-        );
+        self.report(at.to_vec(), Target::Value, subject, format!("missing key `{key}`: {what}"));
     }
 
     fn identifier(
@@ -611,12 +562,7 @@ impl<'a> Checker<'a> {
 
         let name = match map.get("name") {
             None => {
-                self.missing(
-                    &at,
-                    "name",
-                    subject,
-                    "a unique identifier, e.g. `name: left`",
-                );
+                self.missing(&at, "name", subject, "a unique identifier, e.g. `name: left`");
                 None
             }
             Some(n) => self.identifier(n, here("name"), subject, "wheel name"),
@@ -708,9 +654,7 @@ impl<'a> Checker<'a> {
             WheelKind::Orientable => {
                 let range = match map.get("steering_range") {
                     None => Some(None),
-                    Some(r) => self
-                        .range(r, here("steering_range"), subject, degrees)
-                        .map(Some),
+                    Some(r) => self.range(r, here("steering_range"), subject, degrees).map(Some),
                 };
                 if let (Some(Some((lo, hi))), Some(b)) = (range, beta)
                     && !(lo..=hi).contains(&b)
@@ -777,11 +721,7 @@ impl<'a> Checker<'a> {
                     None => Some(false),
                     Some(s) => self.boolean(s, here("steered"), subject, "steered"),
                 };
-                Some(KindParams::Castor {
-                    offset: offset?,
-                    delta: delta?,
-                    steered: steered?,
-                })
+                Some(KindParams::Castor { offset: offset?, delta: delta?, steered: steered? })
             }
             WheelKind::Swedish => {
                 let gamma = match map.get("gamma") {
@@ -825,10 +765,7 @@ impl<'a> Checker<'a> {
                         "the roller radius r_r",
                     ),
                 };
-                Some(KindParams::Swedish {
-                    gamma: gamma?,
-                    roller_radius: roller_radius?,
-                })
+                Some(KindParams::Swedish { gamma: gamma?, roller_radius: roller_radius? })
             }
         };
 
@@ -927,12 +864,7 @@ impl<'a> Checker<'a> {
         let (a, b) = (allowed[0], allowed[1]);
         for k in [a, b] {
             if !has(k) {
-                self.missing(
-                    &path,
-                    k,
-                    subject,
-                    &format!("a position is `{{{a}: .., {b}: ..}}`"),
-                );
+                self.missing(&path, k, subject, &format!("a position is `{{{a}: .., {b}: ..}}`"));
             }
         }
         if self.problems.len() > before {
@@ -984,11 +916,7 @@ impl<'a> Checker<'a> {
         let hi = self.angle(&items[1], item(1), subject, "steering_range", degrees);
         let (lo, hi) = (lo?, hi?);
         if lo >= hi {
-            let what = if lo == hi {
-                "is empty"
-            } else {
-                "has min > max"
-            };
+            let what = if lo == hi { "is empty" } else { "has min > max" };
             self.report(
                 path,
                 Target::Value,
@@ -1015,10 +943,7 @@ fn describe(v: &Value) -> String {
 }
 
 fn list(keys: &[&str]) -> String {
-    keys.iter()
-        .map(|k| format!("`{k}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    keys.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
 }
 
 /// The allowed key nearest to a misspelt one, if it is near enough to be a typo.
@@ -1039,11 +964,7 @@ fn edit_distance(a: &str, b: &str) -> usize {
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
             let cur = row[j + 1];
-            row[j + 1] = if ca == *cb {
-                prev
-            } else {
-                1 + prev.min(row[j]).min(cur)
-            };
+            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(row[j]).min(cur) };
             prev = cur;
         }
     }
@@ -1053,13 +974,7 @@ fn edit_distance(a: &str, b: &str) -> usize {
 fn suggest_identifier(s: &str) -> String {
     let mut out: String = s
         .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
+        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
         .collect();
     if !out.starts_with(|c: char| c.is_ascii_lowercase()) {
         out.insert(0, 'w');

@@ -21,7 +21,8 @@ pub mod solver;
 pub use classify::Classification;
 pub use description::{Description, KindParams, Wheel};
 pub use error::{Diagnostic, Errors};
-pub use solver::{FkError, IkError, Odometry, Rates, Solution, WheelReading, WheelSolution};
+pub use solver::{Solution, WheelReading, WheelSolution};
+pub use wmr_runtime::{FkError, IkError, Odometry, Rates};
 
 /// A validated, classified robot.
 #[derive(Clone, Debug, PartialEq)]

@@ -113,10 +113,7 @@ impl<'de> Visitor<'de> for Walk<'_> {
                 return Ok(());
             }
         }
-        seq.next_element_seed(Walk {
-            path: rest,
-            target: self.target,
-        })?;
+        seq.next_element_seed(Walk { path: rest, target: self.target })?;
         Ok(())
     }
 
@@ -130,10 +127,7 @@ impl<'de> Visitor<'de> for Walk<'_> {
         let at_key = rest.is_empty() && self.target == Target::Key;
         while let Some(found) = map.next_key_seed(KeySeed { want, at_key })? {
             if found {
-                return map.next_value_seed(Walk {
-                    path: rest,
-                    target: self.target,
-                });
+                return map.next_value_seed(Walk { path: rest, target: self.target });
             }
             map.next_value::<IgnoredAny>()?;
         }
@@ -143,11 +137,7 @@ impl<'de> Visitor<'de> for Walk<'_> {
 
 impl Walk<'_> {
     fn leaf<E: de::Error>(self) -> Result<(), E> {
-        if self.path.is_empty() {
-            Err(mark())
-        } else {
-            Ok(())
-        }
+        if self.path.is_empty() { Err(mark()) } else { Ok(()) }
     }
 }
 
@@ -171,11 +161,7 @@ impl<'de> Visitor<'de> for KeySeed<'_> {
         f.write_str("a key")
     }
     fn visit_str<E: de::Error>(self, k: &str) -> Result<bool, E> {
-        if k == self.want {
-            if self.at_key { Err(mark()) } else { Ok(true) }
-        } else {
-            Ok(false)
-        }
+        if k == self.want { if self.at_key { Err(mark()) } else { Ok(true) } } else { Ok(false) }
     }
     fn visit_bool<E: de::Error>(self, _: bool) -> Result<bool, E> {
         Ok(false)
@@ -213,12 +199,7 @@ mod tests {
         let p = |s: &[Seg], t| locate(DOC, s, t);
         assert_eq!(p(&[Seg::Key("name")], Target::Value), Some((1, 7)));
         assert_eq!(p(&[Seg::Key("wheels")], Target::Key), Some((2, 1)));
-        let y = [
-            Seg::Key("wheels"),
-            Seg::Index(0),
-            Seg::Key("position"),
-            Seg::Key("y"),
-        ];
+        let y = [Seg::Key("wheels"), Seg::Index(0), Seg::Key("position"), Seg::Key("y")];
         assert_eq!(p(&y, Target::Value), Some((4, 27)));
         let r = [Seg::Key("wheels"), Seg::Index(1), Seg::Key("radius")];
         assert_eq!(p(&r, Target::Key), Some((6, 5)));

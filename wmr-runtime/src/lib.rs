@@ -1,14 +1,21 @@
 //! The `no_std`, allocation-free runtime of `wmr` kinematic controllers.
 //!
-//! It holds the types every controller shares (posture, velocity, wheel kinds, the
-//! classification of a robot) and the one math module through which generated code
-//! calls `sin`, `cos`, `atan2` and `sqrt` (libm, so it builds without `std`).
+//! It holds the types every controller shares (posture, velocity, wheel kinds and
+//! commands, the classification of a robot, the [`Robot`] trait that derived
+//! controllers implement), the pieces of kinematics that generated code and the
+//! generic model share, and the one math module through which they call `sin`, `cos`,
+//! `atan2` and `sqrt` (libm, so it builds without `std`).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+pub mod kinematics;
 pub mod math;
 mod types;
 
+pub use kinematics::{
+    CastorCommand, Commands, FixedCommand, FkError, IkError, Odometry, OrientableCommand, Rates,
+    Robot, RobotInfo, Solution, SwedishCommand, WheelCommand, WheelInfo,
+};
 pub use math::Float;
 pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
 

@@ -92,25 +92,5 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(
-    f64,
-    sin,
-    cos,
-    atan2,
-    atan,
-    sqrt,
-    hypot,
-    fabs,
-    core::f64::consts::PI
-);
-impl_float!(
-    f32,
-    sinf,
-    cosf,
-    atan2f,
-    atanf,
-    sqrtf,
-    hypotf,
-    fabsf,
-    core::f32::consts::PI
-);
+impl_float!(f64, sin, cos, atan2, atan, sqrt, hypot, fabs, core::f64::consts::PI);
+impl_float!(f32, sinf, cosf, atan2f, atanf, sqrtf, hypotf, fabsf, core::f32::consts::PI);

@@ -42,21 +42,13 @@ impl<F: Float> Velocity<F> {
     /// A velocity with all three components given.
     #[inline]
     pub const fn new(vx: F, vy: F, omega: F) -> Self {
-        Self {
-            vx,
-            vy,
-            omega: Some(omega),
-        }
+        Self { vx, vy, omega: Some(omega) }
     }
 
     /// A linear velocity whose omega the robot completes (types 2 and 4, off axle).
     #[inline]
     pub const fn linear(vx: F, vy: F) -> Self {
-        Self {
-            vx,
-            vy,
-            omega: None,
-        }
+        Self { vx, vy, omega: None }
     }
 
     /// The velocity expressed in R (the paper's R-bar, eq. 4): (u, v), with theta the

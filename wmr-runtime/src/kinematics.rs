@@ -1,0 +1,681 @@
+//! What every controller returns and the pieces of kinematics that generated code and
+//! the generic model share: the wheel commands, the steering branch choice (eqs. 8, 10,
+//! 43 with a steering range), the least-squares forward kinematics, and the errors.
+
+use crate::math::Float;
+use crate::types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
+use core::fmt;
+
+/// A completed robot velocity in G (m/s, m/s, rad/s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "std", derive(serde::Serialize))]
+pub struct Rates<F = f64> {
+    /// Along G's X axis.
+    pub vx: F,
+    /// Along G's Y axis.
+    pub vy: F,
+    /// Angular velocity.
+    pub omega: F,
+}
+
+/// Command of a fixed wheel (eq. 10 with beta constant).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FixedCommand<F = f64> {
+    /// Rotation rate (rad/s).
+    pub phi_dot: F,
+}
+
+/// Command of a centred orientable wheel (eqs. 8, 10 or their particular forms).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OrientableCommand<F = f64> {
+    /// Steering angle (rad).
+    pub beta: F,
+    /// Rotation rate (rad/s).
+    pub phi_dot: F,
+    /// The angle is outside the steering range: stop and reorient this wheel.
+    pub reorient: bool,
+}
+
+/// Command of a castor wheel (eqs. 17, 18), for the sensed angle `beta`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CastorCommand<F = f64> {
+    /// The sensed steering angle the motion was computed for (rad).
+    pub beta: F,
+    /// Steering rate (rad/s).
+    pub beta_dot: F,
+    /// Rotation rate (rad/s).
+    pub phi_dot: F,
+}
+
+/// Command of a Swedish wheel (eqs. 19, 20).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SwedishCommand<F = f64> {
+    /// Rotation rate (rad/s).
+    pub phi_dot: F,
+    /// Roller rotation rate (rad/s).
+    pub roller_phi_dot: F,
+}
+
+/// Any wheel's command, for reading wheels generically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WheelCommand<F = f64> {
+    /// A fixed wheel.
+    Fixed(FixedCommand<F>),
+    /// A centred orientable wheel.
+    Orientable(OrientableCommand<F>),
+    /// A castor wheel.
+    Castor(CastorCommand<F>),
+    /// A Swedish wheel.
+    Swedish(SwedishCommand<F>),
+}
+
+impl<F: Float> WheelCommand<F> {
+    /// The wheel's kind.
+    pub fn kind(&self) -> WheelKind {
+        match self {
+            WheelCommand::Fixed(_) => WheelKind::Fixed,
+            WheelCommand::Orientable(_) => WheelKind::Orientable,
+            WheelCommand::Castor(_) => WheelKind::Castor,
+            WheelCommand::Swedish(_) => WheelKind::Swedish,
+        }
+    }
+    /// Rotation rate, every kind.
+    pub fn phi_dot(&self) -> F {
+        match self {
+            WheelCommand::Fixed(c) => c.phi_dot,
+            WheelCommand::Orientable(c) => c.phi_dot,
+            WheelCommand::Castor(c) => c.phi_dot,
+            WheelCommand::Swedish(c) => c.phi_dot,
+        }
+    }
+    /// Steering angle: commanded (orientable) or sensed (castor).
+    pub fn beta(&self) -> Option<F> {
+        match self {
+            WheelCommand::Orientable(c) => Some(c.beta),
+            WheelCommand::Castor(c) => Some(c.beta),
+            _ => None,
+        }
+    }
+    /// Steering rate of a castor.
+    pub fn beta_dot(&self) -> Option<F> {
+        match self {
+            WheelCommand::Castor(c) => Some(c.beta_dot),
+            _ => None,
+        }
+    }
+    /// Roller rotation rate of a Swedish wheel.
+    pub fn roller_phi_dot(&self) -> Option<F> {
+        match self {
+            WheelCommand::Swedish(c) => Some(c.roller_phi_dot),
+            _ => None,
+        }
+    }
+    /// Whether this wheel must stop and reorient (orientable, out of range).
+    pub fn reorient(&self) -> bool {
+        matches!(self, WheelCommand::Orientable(c) if c.reorient)
+    }
+    /// Whether every number in the command is finite.
+    pub fn is_finite(&self) -> bool {
+        self.phi_dot().is_finite()
+            && self.beta().is_none_or(Float::is_finite)
+            && self.beta_dot().is_none_or(Float::is_finite)
+            && self.roller_phi_dot().is_none_or(Float::is_finite)
+    }
+}
+
+/// What a description says of one wheel, as a constant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WheelInfo {
+    /// Its name in the file (and field name in generated code).
+    pub name: &'static str,
+    /// Its kind.
+    pub kind: WheelKind,
+    /// The paper's equations that give its motion.
+    pub equations: &'static [&'static str],
+    /// Whether `phi_dot` is actuated (and sensed, for odometry).
+    pub driven: bool,
+    /// Whether its steering is actuated.
+    pub steered: bool,
+}
+
+/// What the classification says of a robot, as a constant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RobotInfo {
+    /// The robot's name.
+    pub name: &'static str,
+    /// Campion type.
+    pub robot_type: RobotType,
+    /// Axle case.
+    pub axle: AxleCase,
+    /// The coordinates the planner gives.
+    pub references: &'static [&'static str],
+    /// Table 4's condition.
+    pub reference_condition: &'static str,
+    /// The wheels, in file order.
+    pub wheels: &'static [WheelInfo],
+}
+
+impl RobotInfo {
+    /// Index of the wheel called `name`.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.wheels.iter().position(|w| w.name == name)
+    }
+}
+
+/// Wheel commands readable by index and name without allocating.
+pub trait Commands<F: Float> {
+    /// The wheels, in file order.
+    const WHEELS: &'static [WheelInfo];
+    /// The command of wheel `index` (file order).
+    fn wheel(&self, index: usize) -> Option<WheelCommand<F>>;
+    /// The command of the wheel called `name`.
+    fn wheel_named(&self, name: &str) -> Option<WheelCommand<F>> {
+        let i = Self::WHEELS.iter().position(|w| w.name == name)?;
+        self.wheel(i)
+    }
+    /// Every wheel's name and command, in file order.
+    fn wheels(&self) -> WheelIter<'_, Self, F>
+    where
+        Self: Sized,
+    {
+        WheelIter { commands: self, next: 0, _f: core::marker::PhantomData }
+    }
+}
+
+/// Iterator over a command's wheels.
+pub struct WheelIter<'a, C, F> {
+    commands: &'a C,
+    next: usize,
+    _f: core::marker::PhantomData<F>,
+}
+
+impl<C: Commands<F>, F: Float> Iterator for WheelIter<'_, C, F> {
+    type Item = (&'static str, WheelCommand<F>);
+    fn next(&mut self) -> Option<Self::Item> {
+        let info = C::WHEELS.get(self.next)?;
+        let cmd = self.commands.wheel(self.next)?;
+        self.next += 1;
+        Some((info.name, cmd))
+    }
+}
+
+/// The inverse kinematics of a whole robot: the completed velocity and every command.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution<C, F = f64> {
+    /// The robot velocity, omega completed where the robot fixes it.
+    pub velocity: Rates<F>,
+    /// Per-wheel commands.
+    pub command: C,
+}
+
+/// The forward kinematics' answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(serde::Serialize))]
+pub struct Odometry<F = f64> {
+    /// Robot velocity in G.
+    pub velocity: Rates<F>,
+    /// Norm of the no-slip residual of the least-squares fit (m/s): a slip indicator.
+    pub residual: F,
+}
+
+/// Why an inverse kinematics request cannot be answered. `'a` borrows wheel names.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum IkError<'a> {
+    /// An input is NaN or infinite, or an output would be.
+    NonFinite(&'static str),
+    /// The number of sensed angles is not the number of wheels.
+    AngleCount {
+        /// Wheels in the robot.
+        expected: usize,
+        /// Angles given.
+        found: usize,
+    },
+    /// Omega must be given; the text says why.
+    MissingOmega(&'static str),
+    /// The given omega breaks the fixed wheels' sliding constraint (eq. 12).
+    OmegaContradicts {
+        /// The wheel whose constraint fixes omega.
+        wheel: &'a str,
+        /// Omega given.
+        given: f64,
+        /// Omega the constraint requires.
+        required: f64,
+    },
+    /// Origin on the fixed axle and a velocity along that axle (violates eq. 11).
+    LateralVelocity {
+        /// The wheel whose axle it is.
+        wheel: &'a str,
+        /// The velocity component along the axle (m/s).
+        lateral: f64,
+    },
+}
+
+impl fmt::Display for IkError<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IkError::NonFinite(what) => write!(f, "{what} is not a finite number"),
+            IkError::AngleCount { expected, found } => {
+                write!(f, "{found} sensed angles given for {expected} wheels")
+            }
+            IkError::MissingOmega(why) => f.write_str(why),
+            IkError::OmegaContradicts { wheel, given, required } => write!(
+                f,
+                "omega = {given:.6} rad/s contradicts the sliding constraint of fixed wheel \"{wheel}\" (eq. 12), which requires omega = {required:.6} rad/s for this linear velocity; omit omega to have it completed"
+            ),
+            IkError::LateralVelocity { wheel, lateral } => write!(
+                f,
+                "the origin of R is on the axle of fixed wheel \"{wheel}\", so it cannot move along that axle (eq. 11), but the velocity has {lateral:.6} m/s along it; give a velocity along the rolling direction"
+            ),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for IkError<'_> {}
+
+/// Why the forward kinematics cannot answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FkError {
+    /// A reading or the heading is NaN or infinite.
+    NonFinite(&'static str),
+    /// The number of readings is not the number of wheels.
+    ReadingCount {
+        /// Wheels in the robot.
+        expected: usize,
+        /// Readings given.
+        found: usize,
+    },
+    /// The readings do not determine the velocity (too few, or a singular steering).
+    Singular {
+        /// How many of the 3 components they determine.
+        rank: usize,
+    },
+}
+
+impl fmt::Display for FkError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FkError::NonFinite(what) => write!(f, "{what} is not a finite number"),
+            FkError::ReadingCount { expected, found } => {
+                write!(f, "{found} wheel readings given for {expected} wheels")
+            }
+            FkError::Singular { rank } => write!(
+                f,
+                "the readings determine only {rank} of the 3 velocity components at this steering configuration"
+            ),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for FkError {}
+
+/// Missing-omega messages, per robot type, shared by every solver.
+pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
+    match (axle, t) {
+        (AxleCase::OnAxle, _) => {
+            "the origin of R is on the fixed wheels' axle, so the linear velocity does not fix omega: give omega (eqs. 28, 33: omega = turning rate of the path)"
+        }
+        (_, RobotType::Type1) => {
+            "a type 1 robot has full maneuverability: give omega as well as vx, vy"
+        }
+        (_, RobotType::Type3) => {
+            "a type 3 robot has full maneuverability: give omega as well as vx, vy"
+        }
+        _ => "a type 5 robot has full maneuverability: give omega as well as vx, vy",
+    }
+}
+
+/// Checks that a posture and velocity are finite, naming the first bad component.
+pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError<'static>> {
+    let checks = [
+        (p.x, "posture x"),
+        (p.y, "posture y"),
+        (p.theta, "posture theta"),
+        (v.vx, "velocity vx"),
+        (v.vy, "velocity vy"),
+        (v.omega.unwrap_or(F::ZERO), "velocity omega"),
+    ];
+    match checks.iter().find(|(x, _)| !x.is_finite()) {
+        Some((_, what)) => Err(IkError::NonFinite(what)),
+        None => Ok(()),
+    }
+}
+
+/// Relative tolerance of the omega (eq. 12) and lateral velocity (eq. 11) checks.
+pub const CONSTRAINT_TOLERANCE: f64 = 1.0e-9;
+
+/// Checks a given omega against the one the fixed wheels require (eq. 12).
+/// `linear` is |u| + |v| divided by the robot's length scale.
+pub fn check_omega<'a, F: Float>(
+    wheel: &'a str,
+    given: Option<F>,
+    required: F,
+    linear: F,
+) -> Result<F, IkError<'a>> {
+    if let Some(g) = given {
+        let tol = F::from_f64(CONSTRAINT_TOLERANCE) * (max(required.abs(), g.abs()) + linear);
+        if (g - required).abs() > tol {
+            return Err(IkError::OmegaContradicts {
+                wheel,
+                given: g.to_f64(),
+                required: required.to_f64(),
+            });
+        }
+    }
+    Ok(required)
+}
+
+/// Checks the velocity component along the fixed axle (eq. 11), given |u| + |v|.
+pub fn check_lateral<F: Float>(wheel: &str, lateral: F, speed: F) -> Result<(), IkError<'_>> {
+    if lateral.abs() > F::from_f64(CONSTRAINT_TOLERANCE) * speed {
+        return Err(IkError::LateralVelocity { wheel, lateral: lateral.to_f64() });
+    }
+    Ok(())
+}
+
+#[inline]
+fn max<F: Float>(a: F, b: F) -> F {
+    if a > b { a } else { b }
+}
+
+/// Inverse kinematics of a centred orientable wheel whose contact point must move at
+/// (-a, b) in R (eq. 7: a = -u + w l sin(alpha), b = v + w l cos(alpha)).
+///
+/// Without a range: beta = atan2(a, b) (eq. 8), phi_dot = -sqrt(a^2 + b^2) / r (eq. 10).
+/// With one: beta + k pi, phi_dot flipped for odd k, all satisfy the no-slip rows; the
+/// reachable one nearest the previous angle is taken (eq. 43 is this for the range
+/// [-pi/2, pi/2]); if none is reachable, the one nearest the range, flagged. At
+/// standstill the angle is held and phi_dot is zero.
+pub fn steer<F: Float>(
+    a: F,
+    b: F,
+    inv_radius: F,
+    range: Option<(F, F)>,
+    previous: F,
+) -> OrientableCommand<F> {
+    let n = a.hypot(b);
+    if n <= F::from_f64(crate::STANDSTILL_SPEED) {
+        return OrientableCommand { beta: previous, phi_dot: F::ZERO, reorient: false };
+    }
+    let beta = a.atan2(b);
+    let phi_dot = -n * inv_radius;
+    let Some((lo, hi)) = range else {
+        return OrientableCommand { beta, phi_dot, reorient: false };
+    };
+    let pi = F::PI;
+    let bound = F::from_f64(1.0e6);
+    let k_of = |x: F| {
+        let x = x.to_f64();
+        let r = if x > bound.to_f64() {
+            bound.to_f64()
+        } else if x < -bound.to_f64() {
+            -bound.to_f64()
+        } else {
+            x
+        };
+        F::from_f64(r)
+    };
+    let round = |x: F| F::from_f64(libm::round(x.to_f64()));
+    let near = k_of(round((previous - beta) / pi));
+    let first_in = k_of(F::from_f64(libm::ceil(((lo - beta) / pi).to_f64())));
+    let last_in = k_of(F::from_f64(libm::floor(((hi - beta) / pi).to_f64())));
+    let candidates = [near - F::ONE, near, near + F::ONE, first_in, last_in];
+    let eps = F::from_f64(1.0e-12);
+    let angle = |k: F| beta + k * pi;
+    let odd = |k: F| libm::fmod(k.to_f64().abs(), 2.0) > 0.5;
+    let signed = |k: F| if odd(k) { -phi_dot } else { phi_dot };
+    let mut best: Option<(F, F)> = None; // (k, distance)
+    for &k in &candidates {
+        let x = angle(k);
+        if x >= lo - eps && x <= hi + eps {
+            let d = (x - previous).abs();
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((k, d));
+            }
+        }
+    }
+    if let Some((k, _)) = best {
+        return OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: false };
+    }
+    let mut nearest = (F::ZERO, F::from_f64(f64::INFINITY));
+    for &k in &candidates {
+        let x = angle(k);
+        let out = max(lo - x, x - hi);
+        if out < nearest.1 {
+            nearest = (k, out);
+        }
+    }
+    let k = nearest.0;
+    OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: true }
+}
+
+/// Least squares `rows . eta = rhs` by modified Gram-Schmidt with column pivoting on the
+/// augmented matrix (Björck): the velocity and the norm of the residual, without
+/// squaring the conditioning. Columns should be commensurate (scale omega by the
+/// robot's size). Overwrites its arguments; allocates nothing.
+pub fn least_squares<F: Float>(rows: &mut [[F; 3]], rhs: &mut [F]) -> Result<([F; 3], F), FkError> {
+    let col_norm = |rows: &[[F; 3]], j: usize| {
+        let mut s = F::ZERO;
+        for r in rows.iter() {
+            s = s + r[j] * r[j];
+        }
+        s.sqrt()
+    };
+    let mut top = F::ZERO;
+    for j in 0..3 {
+        top = max(top, col_norm(rows, j));
+    }
+    if !top.is_finite() {
+        return Err(FkError::NonFinite("a wheel reading"));
+    }
+    let tol = F::from_f64(1.0e-9) * top;
+    let mut perm = [0usize, 1, 2];
+    let mut r = [[F::ZERO; 3]; 3];
+    let mut z = [F::ZERO; 3];
+    for step in 0..3 {
+        // Pivot: the remaining column with the largest norm.
+        let mut pick = step;
+        let mut best = col_norm(rows, perm[step]);
+        for (c, &p) in perm.iter().enumerate().skip(step + 1) {
+            let n = col_norm(rows, p);
+            if n > best {
+                best = n;
+                pick = c;
+            }
+        }
+        perm.swap(step, pick);
+        // Earlier rows of R refer to columns by position: keep them with their columns.
+        for row in r.iter_mut().take(step) {
+            row.swap(step, pick);
+        }
+        if !(best > tol) {
+            return Err(FkError::Singular { rank: step });
+        }
+        let j = perm[step];
+        for row in rows.iter_mut() {
+            row[j] = row[j] / best;
+        }
+        r[step][step] = best;
+        for later in step + 1..3 {
+            let k = perm[later];
+            let mut d = F::ZERO;
+            for row in rows.iter() {
+                d = d + row[j] * row[k];
+            }
+            for row in rows.iter_mut() {
+                row[k] = row[k] - d * row[j];
+            }
+            r[step][later] = d;
+        }
+        let mut d = F::ZERO;
+        for (row, b) in rows.iter().zip(rhs.iter()) {
+            d = d + row[j] * *b;
+        }
+        for (row, b) in rows.iter().zip(rhs.iter_mut()) {
+            *b = *b - d * row[j];
+        }
+        z[step] = d;
+    }
+    // Back substitution in pivoted order.
+    let mut y = [F::ZERO; 3];
+    for i in (0..3).rev() {
+        let mut s = z[i];
+        for k in i + 1..3 {
+            s = s - r[i][k] * y[k];
+        }
+        y[i] = s / r[i][i];
+    }
+    let mut eta = [F::ZERO; 3];
+    for i in 0..3 {
+        eta[perm[i]] = y[i];
+    }
+    let mut res = F::ZERO;
+    for b in rhs.iter() {
+        res = res + *b * *b;
+    }
+    Ok((eta, res.sqrt()))
+}
+
+/// A robot whose controller `#[derive(WmrController)]` generated.
+pub trait Robot {
+    /// The scalar type (`f64` by default, `f32` with `float = "f32"`).
+    type Float: Float;
+    /// Per-wheel commands; also the readings of the forward kinematics.
+    type Command: Commands<Self::Float> + Copy + core::fmt::Debug;
+    /// Sensed castor angles and previous steering angles, one field per steerable wheel.
+    type Sensed: Default + Copy + core::fmt::Debug;
+    /// The classification and wheels.
+    const INFO: RobotInfo;
+    /// Inverse kinematics: every wheel's motion for a robot velocity at a posture,
+    /// with the same inputs and meaning as the model's generic solver and `wmr ik`.
+    fn inverse(
+        posture: &Posture<Self::Float>,
+        velocity: &Velocity<Self::Float>,
+        sensed: &Self::Sensed,
+    ) -> Result<Solution<Self::Command, Self::Float>, IkError<'static>>;
+    /// Forward kinematics (odometry) at heading `theta` from wheel readings given as a
+    /// command: the rotation rate of driven wheels, the angle of orientable and castor
+    /// wheels and the steering rate of steered castors are read; the rest is ignored.
+    fn forward(
+        theta: Self::Float,
+        readings: &Self::Command,
+    ) -> Result<Odometry<Self::Float>, FkError>;
+    /// Updates the previous steering angles from the last command (orientable wheels).
+    fn remember(sensed: &mut Self::Sensed, command: &Self::Command);
+}
+
+#[cfg(feature = "std")]
+mod ser {
+    use super::*;
+    use serde::ser::{Serialize, SerializeMap, SerializeSeq, SerializeStruct, Serializer};
+
+    /// One wheel as `wmr ik --json` prints it.
+    pub struct NamedWheel<'a, F>(pub &'a str, pub WheelCommand<F>);
+
+    impl<F: Float + Serialize> Serialize for NamedWheel<'_, F> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let c = &self.1;
+            let mut m = s.serialize_map(None)?;
+            m.serialize_entry("name", self.0)?;
+            m.serialize_entry("kind", c.kind().as_str())?;
+            m.serialize_entry("phi_dot", &c.phi_dot())?;
+            if let Some(b) = c.beta() {
+                m.serialize_entry("beta", &b)?;
+            }
+            if let Some(b) = c.beta_dot() {
+                m.serialize_entry("beta_dot", &b)?;
+            }
+            if let Some(b) = c.roller_phi_dot() {
+                m.serialize_entry("roller_phi_dot", &b)?;
+            }
+            if c.reorient() {
+                m.serialize_entry("reorient", &true)?;
+            }
+            m.end()
+        }
+    }
+
+    struct Wheels<'a, C, F>(&'a C, core::marker::PhantomData<F>);
+
+    impl<C: Commands<F>, F: Float + Serialize> Serialize for Wheels<'_, C, F> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut seq = s.serialize_seq(Some(C::WHEELS.len()))?;
+            for (name, cmd) in self.0.wheels() {
+                seq.serialize_element(&NamedWheel(name, cmd))?;
+            }
+            seq.end()
+        }
+    }
+
+    impl<C: Commands<F>, F: Float + Serialize> Serialize for Solution<C, F> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut st = s.serialize_struct("Solution", 2)?;
+            st.serialize_field("velocity", &self.velocity)?;
+            st.serialize_field("wheels", &Wheels(&self.command, core::marker::PhantomData))?;
+            st.end()
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+pub use ser::NamedWheel;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn least_squares_solves_and_measures_the_residual() {
+        // rows . (1, -2, 0.5) = rhs exactly for the first four; the fifth is off by 1.
+        let eta = [1.0, -2.0, 0.5];
+        let mut rows =
+            [[0.0, 1.0, 3.0], [2.0, 0.5, 0.0], [1.0, 1.0, 1.0], [0.0, 0.0, 1.0], [0.3, -0.7, 0.2]];
+        let mut rhs = [0.0; 5];
+        for (b, r) in rhs.iter_mut().zip(rows.iter()) {
+            *b = r[0] * eta[0] + r[1] * eta[1] + r[2] * eta[2];
+        }
+        let (x, res) = least_squares(&mut rows.clone(), &mut rhs.clone()).unwrap();
+        for i in 0..3 {
+            assert!((x[i] - eta[i]).abs() < 1e-14, "{x:?}");
+        }
+        assert!(res < 1e-14);
+        rhs[4] += 1.0;
+        let (_, res) = least_squares(&mut rows, &mut rhs).unwrap();
+        // The residual of a least-squares fit is the part of rhs outside the column
+        // space: here, with the projection of e5 onto the columns' complement.
+        assert!(res > 0.1 && res < 1.0, "{res}");
+    }
+
+    #[test]
+    fn least_squares_reports_rank() {
+        let mut rows = [[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let mut rhs = [1.0, 2.0, 3.0];
+        assert_eq!(least_squares(&mut rows, &mut rhs), Err(FkError::Singular { rank: 2 }));
+        let mut rows = [[0.0, 0.0, 0.0]];
+        assert_eq!(least_squares(&mut rows, &mut [1.0]), Err(FkError::Singular { rank: 0 }));
+        let mut rows = [[f64::NAN, 0.0, 0.0]];
+        assert!(least_squares(&mut rows, &mut [1.0]).is_err());
+    }
+
+    #[test]
+    fn steer_picks_branches() {
+        use core::f64::consts::{FRAC_PI_2, PI};
+        // No range: four quadrants, phi_dot <= 0.
+        let c = steer(1.0, -1.0, 2.0, None, 0.0);
+        assert!((c.beta - 3.0 * PI / 4.0).abs() < 1e-15 && c.phi_dot < 0.0);
+        // Range [-pi/2, pi/2]: the branch beta - pi, phi_dot flipped (eq. 43).
+        let c = steer(1.0, -1.0, 2.0, Some((-FRAC_PI_2, FRAC_PI_2)), 0.0);
+        assert!(
+            (c.beta - -PI / 4.0).abs() < 1e-15 && (c.phi_dot - 2.0 * 2f64.sqrt()).abs() < 1e-14
+        );
+        // Unreachable: flagged, with the branch nearest the range.
+        let c = steer(1.0, 0.0, 1.0, Some((-0.1, 0.1)), 0.0);
+        assert!(c.reorient && (c.beta.abs() - FRAC_PI_2).abs() < 1e-15);
+        // Standstill: hold.
+        let c = steer(0.0, 0.0, 1.0, None, 0.7);
+        assert_eq!((c.beta, c.phi_dot, c.reorient), (0.7, 0.0, false));
+    }
+}
