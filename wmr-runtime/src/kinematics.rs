@@ -491,7 +491,7 @@ pub fn least_squares<F: Float>(rows: &mut [[F; 3]], rhs: &mut [F]) -> Result<([F
         for row in r.iter_mut().take(step) {
             row.swap(step, pick);
         }
-        if !(best > tol) {
+        if best.partial_cmp(&tol) != Some(core::cmp::Ordering::Greater) {
             return Err(FkError::Singular { rank: step });
         }
         let j = perm[step];
