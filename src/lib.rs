@@ -8,6 +8,9 @@
 
 pub use wmr_runtime::*;
 
+/// Generates a robot's controller from its description; see [`Robot`].
+pub use wmr_derive::WmrController;
+
 /// The run-time description model: parse, validate, classify, solve.
 #[cfg(feature = "cli")]
 pub use wmr_model as model;

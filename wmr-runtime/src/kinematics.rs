@@ -565,6 +565,9 @@ pub trait Robot {
     ) -> Result<Odometry<Self::Float>, FkError>;
     /// Updates the previous steering angles from the last command (orientable wheels).
     fn remember(sensed: &mut Self::Sensed, command: &Self::Command);
+    /// Sets the sensed (castor) or previous (orientable) angle of wheel `index`, in file
+    /// order; `false` if that wheel has no steering angle.
+    fn set_angle(sensed: &mut Self::Sensed, index: usize, angle: Self::Float) -> bool;
 }
 
 #[cfg(feature = "std")]

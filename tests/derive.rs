@@ -1,0 +1,337 @@
+//! Every catalogue robot, derived at compile time, against the generic model: inverse
+//! and forward kinematics agree within 1e-12 on 1000 random cases, the generated
+//! inverse satisfies the no-slip equations, and generic wheel access works. The list
+//! of robots comes from `robots/` (build.rs), so a new file is tested without edits.
+
+mod common;
+
+use wmr::model::{Model, Solution, WheelSolution};
+use wmr::{Commands, Posture, Robot, Velocity};
+
+macro_rules! catalogue {
+    ($(($module:ident, $path:tt)),* $(,)?) => {
+        $(
+            mod $module {
+                /// A catalogue robot.
+                #[derive(wmr::WmrController)]
+                #[wmr(path = $path)]
+                pub struct Bot;
+            }
+        )*
+        /// Calls `visit` for every catalogue robot.
+        fn each(v: &mut impl Visit) {
+            $( v.visit::<$module::Bot>($path); )*
+        }
+    };
+}
+
+trait Visit {
+    fn visit<R: Robot<Float = f64>>(&mut self, path: &str);
+}
+
+include!(concat!(env!("OUT_DIR"), "/catalogue.rs"));
+
+/// A small deterministic generator (splitmix64), so that each robot sees the same cases.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// The derived solution as a model solution, to check it with the model's tools.
+fn as_model_solution<R: Robot<Float = f64>>(sol: &wmr::Solution<R::Command, f64>) -> Solution {
+    Solution {
+        velocity: sol.velocity,
+        wheels: sol
+            .command
+            .wheels()
+            .map(|(name, command)| WheelSolution { name: name.to_string(), command })
+            .collect(),
+    }
+}
+
+fn close(a: f64, b: f64, size: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + size)
+}
+
+struct Agreement {
+    robots: usize,
+}
+
+impl Visit for Agreement {
+    fn visit<R: Robot<Float = f64>>(&mut self, path: &str) {
+        self.robots += 1;
+        let model = Model::load(path).unwrap();
+        assert_eq!(R::INFO.name, model.description.name);
+        assert_eq!(R::INFO.robot_type, model.class.robot_type);
+        assert_eq!(R::INFO.axle, model.class.axle);
+        assert_eq!(R::INFO.wheels.len(), model.description.wheels.len());
+        for (info, (w, eqs)) in R::INFO
+            .wheels
+            .iter()
+            .zip(model.description.wheels.iter().zip(&model.class.wheel_equations))
+        {
+            assert_eq!(
+                (info.name, info.kind, info.equations),
+                (w.name.as_str(), w.kind(), eqs.as_slice())
+            );
+        }
+        let mut rng = Rng(0x5eed ^ path.len() as u64);
+        let mut compared = 0;
+        for case in 0..1000 {
+            let theta = rng.range(-7.0, 7.0);
+            let p = Posture::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0), theta);
+            let v = common::admissible(
+                &model,
+                theta,
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+                rng.range(-1.5, 1.5),
+            );
+            let mut angles = model.initial_angles();
+            let mut sensed = R::Sensed::default();
+            for (i, w) in model.description.wheels.iter().enumerate() {
+                let a = match w.params {
+                    wmr::model::KindParams::Castor { .. } => rng.range(-4.0, 4.0),
+                    wmr::model::KindParams::Orientable { steering_range: Some((lo, hi)) } => {
+                        rng.range(lo, hi)
+                    }
+                    wmr::model::KindParams::Orientable { steering_range: None } => {
+                        rng.range(-4.0, 4.0)
+                    }
+                    _ => continue,
+                };
+                angles[i] = a;
+                assert!(R::set_angle(&mut sensed, i, a));
+            }
+            let generic = model
+                .inverse(&p, &v, &angles)
+                .unwrap_or_else(|e| panic!("{path} case {case}: {e}"));
+            let derived =
+                R::inverse(&p, &v, &sensed).unwrap_or_else(|e| panic!("{path} case {case}: {e}"));
+            let size = v.vx.abs() + v.vy.abs() + generic.velocity.omega.abs() * model.class.scale;
+            assert!(
+                close(derived.velocity.omega, generic.velocity.omega, generic.velocity.omega.abs()),
+                "{path}: omega"
+            );
+            for (i, g) in generic.wheels.iter().enumerate() {
+                let d = derived.command.wheel(i).unwrap();
+                assert_eq!(d.kind(), g.command.kind());
+                assert_eq!(
+                    d.reorient(),
+                    g.command.reorient(),
+                    "{path} case {case} wheel {}",
+                    g.name
+                );
+                let pairs = [
+                    (Some(d.phi_dot()), Some(g.command.phi_dot())),
+                    (d.beta(), g.command.beta()),
+                    (d.beta_dot(), g.command.beta_dot()),
+                    (d.roller_phi_dot(), g.command.roller_phi_dot()),
+                ];
+                for (a, b) in pairs {
+                    match (a, b) {
+                        (Some(a), Some(b)) => {
+                            assert!(
+                                close(a, b, b.abs() + size),
+                                "{path} case {case} wheel {}: {a} vs {b}",
+                                g.name
+                            );
+                            compared += 1;
+                        }
+                        (None, None) => {}
+                        _ => panic!("{path}: field presence differs"),
+                    }
+                }
+                assert_eq!(derived.command.wheel_named(&g.name), Some(d));
+            }
+            let as_model = as_model_solution::<R>(&derived);
+            assert!(
+                common::worst_residual(&model, &as_model, theta) < 1e-9,
+                "{path} case {case}: no-slip"
+            );
+
+            let fk_d = R::forward(theta, &derived.command)
+                .unwrap_or_else(|e| panic!("{path} case {case}: {e}"));
+            let fk_g = model.forward(theta, &model.readings(&as_model)).unwrap();
+            let (a, b) = (fk_d.velocity, fk_g.velocity);
+            let fk_size = b.vx.abs() + b.vy.abs() + b.omega.abs() * model.class.scale;
+            assert!(
+                close(a.vx, b.vx, fk_size)
+                    && close(a.vy, b.vy, fk_size)
+                    && close(a.omega, b.omega, fk_size),
+                "{path} case {case}: forward {a:?} vs {b:?}"
+            );
+            assert!(close(fk_d.residual, fk_g.residual, fk_size));
+            // FK(IK(v)) = v for the generated pair alone, to the conditioning of the
+            // readings (near-singular steering amplifies rounding; as in kinematics.rs).
+            let w = derived.velocity;
+            let err = (a.vx - w.vx).abs()
+                + (a.vy - w.vy).abs()
+                + (a.omega - w.omega).abs() * model.class.scale;
+            assert!(err <= 1e-9 * (1e-12 + fk_size), "{path} case {case}: FK(IK) off by {err:e}");
+        }
+        assert!(compared >= 1000 * model.description.wheels.len(), "{path}");
+    }
+}
+
+#[test]
+fn derived_controllers_agree_with_the_generic_model() {
+    let mut a = Agreement { robots: 0 };
+    each(&mut a);
+    let files = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/robots")).unwrap().count();
+    assert_eq!(a.robots, files, "every file in robots/ is derived");
+}
+
+mod forklift32 {
+    /// The forklift in single precision.
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml", float = "f32")]
+    pub struct Forklift32;
+}
+
+mod forklift64 {
+    /// The forklift in double precision.
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml")]
+    pub struct Forklift;
+}
+
+#[test]
+fn f32_forklift_agrees_with_f64() {
+    use forklift32::{Forklift32, Forklift32Sensed};
+    use forklift64::{Forklift, ForkliftSensed};
+    let mut rng = Rng(32);
+    for _ in 0..1000 {
+        let (theta, vx, vy) = (rng.range(-3.0, 3.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let a = Forklift::inverse(
+            &Posture::new(0.0, 0.0, theta),
+            &Velocity::linear(vx, vy),
+            &ForkliftSensed::default(),
+        )
+        .unwrap();
+        let b = Forklift32::inverse(
+            &Posture::new(0.0, 0.0, theta as f32),
+            &Velocity::linear(vx as f32, vy as f32),
+            &Forklift32Sensed::default(),
+        )
+        .unwrap();
+        // beta = atan of a ratio: ill-conditioned where the wheel speed is near zero.
+        let speed = a.command.steer.phi_dot.abs() * 0.19;
+        if speed < 1e-2 {
+            continue;
+        }
+        let pairs = [
+            (a.velocity.omega, b.velocity.omega as f64),
+            (a.command.left.phi_dot, b.command.left.phi_dot as f64),
+            (a.command.right.phi_dot, b.command.right.phi_dot as f64),
+            (a.command.steer.phi_dot, b.command.steer.phi_dot as f64),
+            (a.command.steer.beta, b.command.steer.beta as f64),
+        ];
+        for (x, y) in pairs {
+            assert!((x - y).abs() <= 1e-5 * (1.0 + x.abs()), "{x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn the_issue_example_compiles_and_runs() -> Result<(), Box<dyn std::error::Error>> {
+    use forklift64::{Forklift, ForkliftSensed};
+    let sensed = ForkliftSensed::default();
+    let sol =
+        Forklift::inverse(&Posture::new(0.0, 0.0, 0.3), &Velocity::linear(0.2, 0.5), &sensed)?;
+    let steer_angle = sol.command.steer.beta;
+    // Eq. (41): beta3 = atan((l3 - e)(vx c + vy s) / (e (-vx s + vy c))).
+    let (s, c) = 0.3f64.sin_cos();
+    let expected = ((2.70 - 1.45) * (0.2 * c + 0.5 * s) / (1.45 * (-0.2 * s + 0.5 * c))).atan();
+    assert!((steer_angle - expected).abs() < 1e-12);
+    assert_eq!(sol.command.wheel_named("steer").and_then(|w| w.beta()), Some(steer_angle));
+    assert_eq!(Forklift::INFO.wheels[2].equations, &["15", "16", "43"]);
+    Ok(())
+}
+
+#[test]
+fn solution_serializes_like_wmr_ik() {
+    use forklift64::{Forklift, ForkliftSensed};
+    let p = Posture::new(1.0, 2.0, 0.3);
+    let v = Velocity::linear(0.2, 0.5);
+    let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap();
+    let model = Model::load("robots/forklift.yaml").unwrap();
+    let generic = model.inverse(&p, &v, &model.initial_angles()).unwrap();
+    let a = serde_json::to_value(derived).unwrap();
+    let b = serde_json::to_value(&generic).unwrap();
+    assert_eq!(a["wheels"][0]["name"], "left");
+    assert_eq!(
+        a.as_object().map(|o| o.keys().cloned().collect::<Vec<_>>()),
+        b.as_object().map(|o| o.keys().cloned().collect())
+    );
+    for i in 0..3 {
+        let (x, y) = (&a["wheels"][i], &b["wheels"][i]);
+        assert_eq!(
+            x.as_object().unwrap().keys().collect::<Vec<_>>(),
+            y.as_object().unwrap().keys().collect::<Vec<_>>()
+        );
+        assert!((x["phi_dot"].as_f64().unwrap() - y["phi_dot"].as_f64().unwrap()).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn non_finite_inputs_are_errors() {
+    use forklift64::{Forklift, ForkliftSensed};
+    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+    for x in bad {
+        assert!(
+            Forklift::inverse(
+                &Posture::new(x, 0.0, 0.0),
+                &Velocity::linear(1.0, 0.0),
+                &ForkliftSensed::default()
+            )
+            .is_err()
+        );
+        assert!(
+            Forklift::inverse(
+                &Posture::new(0.0, 0.0, 0.0),
+                &Velocity::linear(1.0, x),
+                &ForkliftSensed::default()
+            )
+            .is_err()
+        );
+        assert!(
+            Forklift::inverse(
+                &Posture::new(0.0, 0.0, 0.0),
+                &Velocity::linear(1.0, 0.0),
+                &ForkliftSensed { steer: x }
+            )
+            .is_err()
+        );
+        let mut c = Forklift::inverse(
+            &Posture::new(0.0, 0.0, 0.0),
+            &Velocity::linear(1.0, 0.5),
+            &ForkliftSensed::default(),
+        )
+        .unwrap()
+        .command;
+        c.left.phi_dot = x;
+        assert_eq!(
+            Forklift::forward(0.0, &c).unwrap_err(),
+            wmr::FkError::NonFinite("a wheel reading")
+        );
+        assert_eq!(Forklift::forward(x, &c).unwrap_err(), wmr::FkError::NonFinite("heading theta"));
+    }
+    let huge = Forklift::inverse(
+        &Posture::new(0.0, 0.0, 0.0),
+        &Velocity::linear(1e308, 1e308),
+        &ForkliftSensed::default(),
+    );
+    assert!(huge.is_err());
+}

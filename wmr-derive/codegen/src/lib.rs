@@ -1,0 +1,65 @@
+//! The generator behind `#[derive(WmrController)]`.
+//!
+//! A plain library (the proc-macro crate is a thin shell around [`derive`]) so that
+//! the expansion can be tested and snapshotted without the compiler. It reads the
+//! description with the model (parse, validate, classify, select equations: nothing is
+//! re-implemented here) and writes each wheel's selected equation out straight: every
+//! geometric constant folded to a literal, zero and +/-1 terms dropped, sin/cos of theta
+//! computed once, no loops, no heap, no panicking operations.
+#![deny(missing_docs)]
+
+mod attr;
+mod emit;
+
+use proc_macro2::TokenStream;
+use std::path::Path;
+use syn::DeriveInput;
+
+pub use attr::{Attr, FloatType};
+pub use emit::{expand_model, skeleton};
+
+/// Expands the derive for `input`, resolving the description against `manifest_dir`
+/// (the using crate's `CARGO_MANIFEST_DIR`). Errors become `compile_error!`s with a
+/// skeleton of the generated items, so one bad file causes no cascade of errors.
+pub fn derive(input: TokenStream, manifest_dir: &Path) -> TokenStream {
+    let input: DeriveInput = match syn::parse2(input) {
+        Ok(i) => i,
+        Err(e) => return e.into_compile_error(),
+    };
+    let attr = match attr::parse(&input) {
+        Ok(a) => a,
+        Err(e) => {
+            let mut out = e.into_compile_error();
+            // A skeleton only where the item can carry one (a plain struct).
+            if input.generics.params.is_empty() && matches!(input.data, syn::Data::Struct(_)) {
+                out.extend(skeleton(&input.ident, &input.vis, FloatType::F64));
+            }
+            return out;
+        }
+    };
+    let file = manifest_dir.join(&attr.path);
+    let text = match std::fs::read_to_string(&file) {
+        Ok(t) => t,
+        Err(e) => {
+            let msg = format!(
+                "cannot read robot description `{}` (resolved against the crate's CARGO_MANIFEST_DIR, {}): {e}",
+                attr.path,
+                manifest_dir.display()
+            );
+            let mut out = syn::Error::new(attr.span, msg).into_compile_error();
+            out.extend(skeleton(&input.ident, &input.vis, attr.float));
+            return out;
+        }
+    };
+    match wmr_model::Model::parse(&attr.path, &text) {
+        Ok(model) => expand_model(&input.ident, &input.vis, &model, attr.float, &attr.path),
+        Err(errors) => {
+            let mut out = TokenStream::new();
+            for d in &errors.0 {
+                out.extend(syn::Error::new(attr.span, d.with_source()).into_compile_error());
+            }
+            out.extend(skeleton(&input.ident, &input.vis, attr.float));
+            out
+        }
+    }
+}
