@@ -42,9 +42,8 @@ pub fn derive(input: TokenStream, manifest_dir: &Path) -> TokenStream {
         Ok(t) => t,
         Err(e) => {
             let msg = format!(
-                "cannot read robot description `{}` (resolved against the crate's CARGO_MANIFEST_DIR, {}): {e}",
-                attr.path,
-                manifest_dir.display()
+                "cannot read robot description `{}` (paths are relative to the crate's CARGO_MANIFEST_DIR): {e}",
+                attr.path
             );
             let mut out = syn::Error::new(attr.span, msg).into_compile_error();
             out.extend(skeleton(&input.ident, &input.vis, attr.float));

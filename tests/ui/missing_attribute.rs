@@ -1,0 +1,6 @@
+use wmr::WmrController;
+
+#[derive(WmrController)]
+pub struct Bad;
+
+fn main() {}

@@ -1,0 +1,9 @@
+use wmr::WmrController;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/castor_offset.yaml")]
+pub enum Bad {
+    A,
+}
+
+fn main() {}

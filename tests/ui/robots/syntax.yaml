@@ -1,0 +1,4 @@
+name: syntax
+wheels:
+  - name: a
+    kind: [fixed
