@@ -276,6 +276,9 @@ pub fn expand_model(
             #(#sensed_fields,)*
         }
 
+        // Folded constants (pi/2, 1/sqrt 2, ...) and straight-line code trip style lints
+        // that are no concern of the user's crate.
+        #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
             // Editing the description rebuilds the crate.
             const _: &str = ::core::include_str!(#include);
@@ -660,14 +663,20 @@ fn robot_doc(model: &Model) -> String {
             " | `{}` | {} | {} | {} | {} | {} | {} |\n",
             w.name,
             w.kind().as_str(),
-            w.x,
-            w.y,
+            short(w.x),
+            short(w.y),
             w.driven,
             w.steering_actuated(),
             equations_text(eqs)
         ));
     }
     s
+}
+
+/// A length for docs: rounded to the nanometre (cos(pi/2) terms print as 0).
+fn short(x: f64) -> String {
+    let r = (x * 1e9).round() / 1e9;
+    format!("{}", if r == 0.0 { 0.0 } else { r })
 }
 
 /// What a rejected description still generates, so that its errors do not cascade.
@@ -682,6 +691,7 @@ pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStrea
         #vis struct #cmd {}
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #sensed {}
+        #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
             impl ::wmr::Commands<#f> for #cmd {
                 const WHEELS: &'static [::wmr::WheelInfo] = &[];

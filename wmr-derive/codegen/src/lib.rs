@@ -1,6 +1,6 @@
 //! The generator behind `#[derive(WmrController)]`.
 //!
-//! A plain library (the proc-macro crate is a thin shell around [`derive`]) so that
+//! A plain library (the proc-macro crate is a thin shell around [`derive()`]) so that
 //! the expansion can be tested and snapshotted without the compiler. It reads the
 //! description with the model (parse, validate, classify, select equations: nothing is
 //! re-implemented here) and writes each wheel's selected equation out straight: every

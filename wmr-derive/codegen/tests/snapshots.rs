@@ -6,7 +6,8 @@ use std::path::Path;
 fn expand(file: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let path = format!("robots/{file}");
-    let input: proc_macro2::TokenStream = format!("#[wmr(path = \"{path}\")] pub struct Robot;").parse().unwrap();
+    let input: proc_macro2::TokenStream =
+        format!("#[wmr(path = \"{path}\")] pub struct Robot;").parse().unwrap();
     let tokens = wmr_codegen::derive(input, &root);
     let file: syn::File = syn::parse2(tokens).expect("the expansion is valid Rust");
     prettyplease::unparse(&file)

@@ -1,0 +1,89 @@
+//! Derived controllers in a `#![no_std]` crate with no allocator.
+#![no_std]
+
+use wmr::{Posture, Robot, Velocity, WmrController};
+
+/// The paper's forklift.
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml")]
+pub struct Forklift;
+
+/// The forklift on a single-precision FPU.
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml", float = "f32")]
+pub struct Forklift32;
+
+/// Mecanum platform.
+#[derive(WmrController)]
+#[wmr(path = "robots/mecanum.yaml")]
+pub struct Mecanum;
+
+/// Swerve drive.
+#[derive(WmrController)]
+#[wmr(path = "robots/swerve.yaml")]
+pub struct Swerve;
+
+/// Powered castors.
+#[derive(WmrController)]
+#[wmr(path = "robots/powered_castor.yaml")]
+pub struct PoweredCastor;
+
+/// Car.
+#[derive(WmrController)]
+#[wmr(path = "robots/car.yaml")]
+pub struct Car;
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
+
+/// The forklift's steering angle for a velocity (NaN if rejected).
+#[unsafe(no_mangle)]
+pub extern "C" fn forklift_steer(theta: f64, vx: f64, vy: f64) -> f64 {
+    match Forklift::inverse(
+        &Posture::new(0.0, 0.0, theta),
+        &Velocity::linear(vx, vy),
+        &ForkliftSensed::default(),
+    ) {
+        Ok(s) => s.command.steer.beta,
+        Err(_) => f64::NAN,
+    }
+}
+
+/// The same in f32.
+#[unsafe(no_mangle)]
+pub extern "C" fn forklift32_steer(theta: f32, vx: f32, vy: f32) -> f32 {
+    match Forklift32::inverse(
+        &Posture::new(0.0, 0.0, theta),
+        &Velocity::linear(vx, vy),
+        &Forklift32Sensed::default(),
+    ) {
+        Ok(s) => s.command.steer.beta,
+        Err(_) => f32::NAN,
+    }
+}
+
+/// Odometry round trip of every robot here: the omega recovered from its own commands.
+#[unsafe(no_mangle)]
+pub extern "C" fn round_trip(theta: f64, vx: f64, vy: f64, omega: f64) -> f64 {
+    fn one<R: Robot<Float = f64>>(theta: f64, v: Velocity) -> f64 {
+        match R::inverse(&Posture::new(0.0, 0.0, theta), &v, &R::Sensed::default()) {
+            Ok(s) => R::forward(theta, &s.command).map_or(f64::NAN, |o| o.velocity.omega),
+            Err(_) => f64::NAN,
+        }
+    }
+    let full = Velocity::new(vx, vy, omega);
+    one::<Forklift>(theta, Velocity::linear(vx, vy))
+        + one::<Mecanum>(theta, full)
+        + one::<Swerve>(theta, full)
+        + one::<PoweredCastor>(theta, full)
+        + one::<Car>(
+            theta,
+            Velocity::new(
+                vx * <f64 as wmr::Float>::cos(theta),
+                vx * <f64 as wmr::Float>::sin(theta),
+                omega,
+            ),
+        )
+}
