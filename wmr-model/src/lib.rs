@@ -41,6 +41,17 @@ impl Model {
         Ok(Model { description, class })
     }
 
+    /// With the origin on the fixed axle: the angle in R of the only direction the origin
+    /// can move along, the fixed wheels' rolling direction (eq. 11).
+    pub fn rolling_direction(&self) -> Option<f64> {
+        match (self.class.axle, self.class.constraint_wheel) {
+            (wmr_runtime::AxleCase::OnAxle, Some(i)) => {
+                Some(self.description.wheels[i].beta + std::f64::consts::FRAC_PI_2)
+            }
+            _ => None,
+        }
+    }
+
     /// Reads a file and parses it; the path as given names it in diagnostics.
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, Errors> {
         let path = path.as_ref();

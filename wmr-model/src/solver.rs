@@ -132,11 +132,7 @@ impl Model {
             .wheels
             .iter()
             .zip(&solution.wheels)
-            .map(|(w, s)| WheelReading {
-                phi_dot: w.driven.then_some(s.command.phi_dot()),
-                beta: s.command.beta().unwrap_or(w.beta),
-                beta_dot: s.command.beta_dot().filter(|_| w.steering_actuated()),
-            })
+            .map(|(w, s)| reading(w, &s.command))
             .collect()
     }
 
@@ -171,6 +167,16 @@ impl Model {
         let velocity =
             Rates { vx: eta[0] * c - eta[1] * s, vy: eta[0] * s + eta[1] * c, omega: eta[2] };
         Ok(Odometry { velocity, residual })
+    }
+}
+
+/// What a wheel's sensors read of its motion: the rotation rate if driven, the angle,
+/// the steering rate of a steered castor.
+fn reading(w: &Wheel, c: &WheelCommand) -> WheelReading {
+    WheelReading {
+        phi_dot: w.driven.then_some(c.phi_dot()),
+        beta: c.beta().unwrap_or(w.beta),
+        beta_dot: c.beta_dot().filter(|_| w.steering_actuated()),
     }
 }
 
@@ -243,5 +249,65 @@ fn known_rows(w: &Wheel, r: &WheelReading, rows: &mut Vec<Row>, rhs: &mut Vec<f6
                 push(sliding(x, y, w.beta + gamma), -rad * gamma.sin() * p);
             }
         }
+    }
+}
+
+/// The generic model behind the runtime's common interface, so that the control loop
+/// and the simulator run on any description at run time.
+impl wmr_runtime::Kinematics for &Model {
+    type Float = f64;
+
+    fn robot_type(&self) -> wmr_runtime::RobotType {
+        self.class.robot_type
+    }
+    fn axle(&self) -> AxleCase {
+        self.class.axle
+    }
+    fn rolling_direction(&self) -> Option<f64> {
+        Model::rolling_direction(self)
+    }
+    fn scale(&self) -> f64 {
+        self.class.scale
+    }
+    fn wheel_count(&self) -> usize {
+        self.description.wheels.len()
+    }
+    fn wheel(&self, i: usize) -> wmr_runtime::WheelSpec<f64> {
+        let w = &self.description.wheels[i.min(self.description.wheels.len().saturating_sub(1))];
+        wmr_runtime::WheelSpec {
+            kind: w.kind(),
+            driven: w.driven,
+            steered: w.steering_actuated(),
+            steering_range: match w.params {
+                KindParams::Orientable { steering_range } => steering_range,
+                _ => None,
+            },
+            initial_angle: w.beta,
+        }
+    }
+    fn wheel_name(&self, i: usize) -> &str {
+        self.description.wheels.get(i).map_or("", |w| w.name.as_str())
+    }
+    fn inverse_into(
+        &self,
+        posture: &Posture,
+        velocity: &Velocity,
+        angles: &[f64],
+        out: &mut [WheelCommand],
+    ) -> Result<Rates, IkError<'_>> {
+        let n = self.description.wheels.len();
+        if angles.len() < n || out.len() < n {
+            return Err(IkError::AngleCount { expected: n, found: angles.len().min(out.len()) });
+        }
+        let sol = self.inverse(posture, velocity, &angles[..n])?;
+        for (slot, w) in out.iter_mut().zip(&sol.wheels) {
+            *slot = w.command;
+        }
+        Ok(sol.velocity)
+    }
+    fn forward_from(&self, theta: f64, wheels: &[WheelCommand]) -> Result<Odometry, FkError> {
+        let readings: Vec<WheelReading> =
+            self.description.wheels.iter().zip(wheels).map(|(w, c)| reading(w, c)).collect();
+        self.forward(theta, &readings)
     }
 }

@@ -124,7 +124,7 @@ impl<F: Float> WheelCommand<F> {
 }
 
 /// What a description says of one wheel, as a constant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelInfo {
     /// Its name in the file (and field name in generated code).
     pub name: &'static str,
@@ -136,10 +136,14 @@ pub struct WheelInfo {
     pub driven: bool,
     /// Whether its steering is actuated.
     pub steered: bool,
+    /// Reachable steering angles of an orientable wheel (rad); `None`: unlimited.
+    pub steering_range: Option<(f64, f64)>,
+    /// The description's `beta`: the axle angle (fixed, Swedish) or initial angle (rad).
+    pub initial_angle: f64,
 }
 
 /// What the classification says of a robot, as a constant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RobotInfo {
     /// The robot's name.
     pub name: &'static str,
@@ -153,6 +157,11 @@ pub struct RobotInfo {
     pub reference_condition: &'static str,
     /// The wheels, in file order.
     pub wheels: &'static [WheelInfo],
+    /// With the origin on the fixed axle: the angle in R of the only direction the
+    /// origin can move along (the fixed wheels' rolling direction, eq. 11).
+    pub rolling_direction: Option<f64>,
+    /// Length scale of the geometry (m), for tolerances.
+    pub scale: f64,
 }
 
 impl RobotInfo {
@@ -168,6 +177,8 @@ pub trait Commands<F: Float> {
     const WHEELS: &'static [WheelInfo];
     /// The command of wheel `index` (file order).
     fn wheel(&self, index: usize) -> Option<WheelCommand<F>>;
+    /// Sets wheel `index` (file order); `false` if the index or the kind is wrong.
+    fn set_wheel(&mut self, index: usize, command: WheelCommand<F>) -> bool;
     /// The command of the wheel called `name`.
     fn wheel_named(&self, name: &str) -> Option<WheelCommand<F>> {
         let i = Self::WHEELS.iter().position(|w| w.name == name)?;
@@ -544,7 +555,7 @@ pub trait Robot {
     /// The scalar type (`f64` by default, `f32` with `float = "f32"`).
     type Float: Float;
     /// Per-wheel commands; also the readings of the forward kinematics.
-    type Command: Commands<Self::Float> + Copy + core::fmt::Debug;
+    type Command: Commands<Self::Float> + Copy + Default + core::fmt::Debug;
     /// Sensed castor angles and previous steering angles, one field per steerable wheel.
     type Sensed: Default + Copy + core::fmt::Debug;
     /// The classification and wheels.

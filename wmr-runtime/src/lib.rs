@@ -8,9 +8,18 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+pub mod control;
+pub mod dynamic;
 pub mod kinematics;
 pub mod math;
+pub mod reference;
+#[cfg(feature = "std")]
+pub mod sim;
 mod types;
+
+pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
+pub use dynamic::{Kinematics, MAX_WHEELS, WheelSpec};
+pub use reference::{Circle, Lemniscate, Line, Polyline, Reference, Sample, WithHeading};
 
 pub use kinematics::{
     CastorCommand, Commands, FixedCommand, FkError, IkError, Odometry, OrientableCommand, Rates,

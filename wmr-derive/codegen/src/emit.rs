@@ -178,11 +178,31 @@ pub fn expand_model(
         let name = &w.name;
         let (kind, _) = kind_tokens(w.kind());
         let (driven, steered) = (w.driven, w.steering_actuated());
-        quote!(::wmr::WheelInfo { name: #name, kind: #kind, equations: &[#(#eqs),*], driven: #driven, steered: #steered })
+        let range = match w.params {
+            KindParams::Orientable { steering_range: Some((lo, hi)) } => {
+                let (lo, hi) = (Literal::f64_suffixed(lo), Literal::f64_suffixed(hi));
+                quote!(::core::option::Option::Some((#lo, #hi)))
+            }
+            _ => quote!(::core::option::Option::None),
+        };
+        let initial = Literal::f64_suffixed(w.beta);
+        quote!(::wmr::WheelInfo {
+            name: #name,
+            kind: #kind,
+            equations: &[#(#eqs),*],
+            driven: #driven,
+            steered: #steered,
+            steering_range: #range,
+            initial_angle: #initial,
+        })
     });
     let arms = names.iter().zip(&d.wheels).enumerate().map(|(i, (n, w))| {
         let (_, variant) = kind_tokens(w.kind());
         quote!(#i => ::core::option::Option::Some(::wmr::WheelCommand::#variant(self.#n)))
+    });
+    let set_wheel_arms = names.iter().zip(&d.wheels).enumerate().map(|(i, (n, w))| {
+        let (_, variant) = kind_tokens(w.kind());
+        quote!((#i, ::wmr::WheelCommand::#variant(c)) => { self.#n = c; true })
     });
 
     // ---- The sensed type: one angle per orientable or castor wheel.
@@ -253,6 +273,14 @@ pub fn expand_model(
     let refs = c.references;
     let condition = c.reference_condition;
     let doc = robot_doc(model);
+    let rolling = match model.rolling_direction() {
+        Some(a) => {
+            let a = Literal::f64_suffixed(a);
+            quote!(::core::option::Option::Some(#a))
+        }
+        None => quote!(::core::option::Option::None),
+    };
+    let scale = Literal::f64_suffixed(c.scale);
     let cmd_doc = format!(
         " Wheel commands of `{}`, one field per wheel of `{path}`, named as in the file.",
         ident
@@ -300,6 +328,13 @@ pub fn expand_model(
                         _ => ::core::option::Option::None,
                     }
                 }
+                #[inline]
+                fn set_wheel(&mut self, index: usize, command: ::wmr::WheelCommand<#f>) -> bool {
+                    match (index, command) {
+                        #(#set_wheel_arms)*
+                        _ => false,
+                    }
+                }
             }
 
             #[doc = #doc]
@@ -315,6 +350,8 @@ pub fn expand_model(
                     references: &[#(#refs),*],
                     reference_condition: #condition,
                     wheels: <#cmd as ::wmr::Commands<#f>>::WHEELS,
+                    rolling_direction: #rolling,
+                    scale: #scale,
                 };
 
                 #[inline]
@@ -698,6 +735,9 @@ pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStrea
                 fn wheel(&self, _: usize) -> ::core::option::Option<::wmr::WheelCommand<#f>> {
                     ::core::option::Option::None
                 }
+                fn set_wheel(&mut self, _: usize, _: ::wmr::WheelCommand<#f>) -> bool {
+                    false
+                }
             }
             impl ::wmr::Robot for #ident {
                 type Float = #f;
@@ -710,6 +750,8 @@ pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStrea
                     references: &[],
                     reference_condition: "",
                     wheels: &[],
+                    rolling_direction: ::core::option::Option::None,
+                    scale: 1.0,
                 };
                 fn inverse(
                     _: &::wmr::Posture<#f>,

@@ -1,0 +1,413 @@
+//! A plant simulator (the dynamic loop of Fig. 3): actuators with low-level dynamics and
+//! limits, the true posture integrated from the *actual* wheel motions through the
+//! forward kinematics (never from the command), seeded sensor noise, and a closed-loop
+//! runner that records a trace. Behind the `std` feature.
+
+// Wheels are indexed across parallel fixed arrays (specs, actual, commands, states).
+#![allow(clippy::needless_range_loop)]
+
+use crate::control::{ControlError, Controller, arc_step, body_velocity};
+use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
+use crate::kinematics::{FkError, WheelCommand};
+use crate::reference::{Reference, Sample, wrap};
+use crate::types::{Posture, Velocity, WheelKind};
+use std::vec::Vec;
+
+/// Steering actuator dynamics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SteerDynamics {
+    /// The angle follows the command at once.
+    Ideal,
+    /// First order with the given 2 % settling time (s): tau = settling / 4.
+    FirstOrder {
+        /// Settling time (s).
+        settling: f64,
+    },
+}
+
+/// Traction actuator dynamics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DriveDynamics {
+    /// The rotation rate follows the command at once.
+    Ideal,
+    /// Second order with the given 2 % settling time (s) and overshoot (fraction):
+    /// zeta = -ln(os) / sqrt(pi^2 + ln(os)^2), omega_n = 4 / (zeta settling).
+    SecondOrder {
+        /// Settling time (s).
+        settling: f64,
+        /// Overshoot, e.g. 0.15.
+        overshoot: f64,
+    },
+}
+
+/// Gaussian sensor noise (standard deviations), from a seeded generator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Noise {
+    /// Seed: the same seed gives the same run, bit for bit.
+    pub seed: u64,
+    /// On x and y of the estimated posture (m).
+    pub position: f64,
+    /// On theta of the estimated posture and on sensed angles (rad).
+    pub angle: f64,
+}
+
+/// The actuators of every wheel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuators {
+    /// Steering loops (orientable wheels, steered castors).
+    pub steer: SteerDynamics,
+    /// Traction loops (driven wheels).
+    pub drive: DriveDynamics,
+    /// Largest steering rate (rad/s), if any.
+    pub steer_rate_limit: Option<f64>,
+    /// Sensor noise, if any.
+    pub noise: Option<Noise>,
+}
+
+impl Actuators {
+    /// Ideal low-level loops, no noise.
+    pub const IDEAL: Actuators = Actuators {
+        steer: SteerDynamics::Ideal,
+        drive: DriveDynamics::Ideal,
+        steer_rate_limit: None,
+        noise: None,
+    };
+}
+
+/// The paper's practical stability criterion (section V.C): the kinematic loop's settling
+/// time (about 5 / a) at least twice the slowest low-level settling time, so
+/// a <= 5 / (2 * slowest). For the forklift, 5 / (2 * 3.5) = 0.71 1/s.
+pub fn practical_pole_limit(settling_times: &[f64]) -> f64 {
+    let slowest = settling_times.iter().copied().fold(0.0, f64::max);
+    5.0 / (2.0 * slowest)
+}
+
+/// A small deterministic generator (splitmix64) with Gaussian draws.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// Seeded.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Standard normal (Box-Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = self.uniform().max(1e-300);
+        let u2 = self.uniform();
+        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
+    }
+}
+
+/// The simulated robot: true posture and the actual motion of every wheel.
+#[derive(Clone, Debug)]
+pub struct Plant<K: Kinematics<Float = f64>> {
+    kin: K,
+    actuators: Actuators,
+    /// The true posture.
+    pub posture: Posture,
+    actual: [WheelCommand; MAX_WHEELS],
+    rate: [f64; MAX_WHEELS], // d(phi_dot)/dt of second-order traction
+    n: usize,
+    rng: Rng,
+}
+
+impl<K: Kinematics<Float = f64>> Plant<K> {
+    /// A robot at rest at `posture`, wheels at their initial angles.
+    pub fn new(kin: K, actuators: Actuators, posture: Posture) -> Self {
+        let n = kin.wheel_count().min(MAX_WHEELS);
+        let mut actual = [rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
+        for (i, a) in actual.iter_mut().enumerate().take(n) {
+            let w = kin.wheel(i);
+            *a = rest(w.kind, w.initial_angle);
+        }
+        let seed = actuators.noise.map_or(0, |n| n.seed);
+        Plant { kin, actuators, posture, actual, rate: [0.0; MAX_WHEELS], n, rng: Rng::new(seed) }
+    }
+
+    /// The actual wheel motions (what encoders would read).
+    pub fn wheels(&self) -> &[WheelCommand] {
+        &self.actual[..self.n]
+    }
+
+    /// The posture a sensor reports: the true one plus noise.
+    pub fn measured_posture(&mut self) -> Posture {
+        match self.actuators.noise {
+            Some(n) => Posture::new(
+                self.posture.x + n.position * self.rng.normal(),
+                self.posture.y + n.position * self.rng.normal(),
+                self.posture.theta + n.angle * self.rng.normal(),
+            ),
+            None => self.posture,
+        }
+    }
+
+    /// The castor angles a sensor reports, per wheel (other entries: 0).
+    pub fn measured_angles(&mut self, out: &mut [f64]) {
+        let noise = self.actuators.noise.map_or(0.0, |n| n.angle);
+        for i in 0..self.n.min(out.len()) {
+            out[i] = match self.actual[i] {
+                WheelCommand::Castor(c) => {
+                    c.beta + if noise > 0.0 { noise * self.rng.normal() } else { 0.0 }
+                }
+                _ => 0.0,
+            };
+        }
+    }
+
+    /// Advances `dt` under the commands: actuator dynamics, then the motion the actual
+    /// wheel motions produce (forward kinematics, exact arc step).
+    pub fn step(&mut self, commands: &[WheelCommand], dt: f64) -> Result<(), FkError> {
+        let a = self.actuators;
+        for i in 0..self.n.min(commands.len()) {
+            let spec = self.kin.wheel(i);
+            let actual = &mut self.actual[i];
+            let cmd = commands[i];
+            let phi = drive(a.drive, actual.phi_dot(), &mut self.rate[i], cmd.phi_dot(), dt);
+            *actual = match (*actual, cmd) {
+                (WheelCommand::Fixed(mut c), _) => {
+                    c.phi_dot = if spec.driven { phi } else { c.phi_dot };
+                    WheelCommand::Fixed(c)
+                }
+                (WheelCommand::Swedish(mut c), _) => {
+                    c.phi_dot = if spec.driven { phi } else { c.phi_dot };
+                    WheelCommand::Swedish(c)
+                }
+                (WheelCommand::Orientable(mut c), WheelCommand::Orientable(k)) => {
+                    let target = match spec.steering_range {
+                        Some((lo, hi)) => k.beta.clamp(lo, hi),
+                        None => k.beta,
+                    };
+                    c.beta = steer(a, c.beta, target, dt);
+                    c.phi_dot = if spec.driven { phi } else { c.phi_dot };
+                    WheelCommand::Orientable(c)
+                }
+                (WheelCommand::Castor(mut c), WheelCommand::Castor(k)) => {
+                    if spec.steered {
+                        c.beta_dot = k.beta_dot;
+                    }
+                    c.phi_dot = if spec.driven { phi } else { c.phi_dot };
+                    WheelCommand::Castor(c)
+                }
+                (same, _) => same,
+            };
+        }
+        // Passive wheels (non-driven rotations, free castors) follow the motion: fill
+        // them from the inverse kinematics of the velocity the driven ones produce.
+        let odo = self.kin.forward_from(self.posture.theta, &self.actual[..self.n])?;
+        let v = Velocity::new(odo.velocity.vx, odo.velocity.vy, odo.velocity.omega);
+        let mut angles = [0.0; MAX_WHEELS];
+        for (i, g) in angles.iter_mut().enumerate().take(self.n) {
+            *g = self.actual[i].beta().unwrap_or(0.0);
+        }
+        let mut passive = self.actual;
+        if self
+            .kin
+            .inverse_into(&self.posture, &v, &angles[..self.n], &mut passive[..self.n])
+            .is_ok()
+        {
+            for i in 0..self.n {
+                let spec = self.kin.wheel(i);
+                self.actual[i] = match (self.actual[i], passive[i]) {
+                    (WheelCommand::Castor(mut c), WheelCommand::Castor(p)) => {
+                        if !spec.steered {
+                            c.beta_dot = p.beta_dot;
+                        }
+                        if !spec.driven {
+                            c.phi_dot = p.phi_dot;
+                        }
+                        c.beta += c.beta_dot * dt;
+                        WheelCommand::Castor(c)
+                    }
+                    (w, p) if !spec.driven => with_phi(w, p.phi_dot()),
+                    (w, _) => w,
+                };
+            }
+        }
+        self.posture =
+            arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
+        Ok(())
+    }
+}
+
+fn with_phi(w: WheelCommand, phi: f64) -> WheelCommand {
+    match w {
+        WheelCommand::Fixed(mut c) => {
+            c.phi_dot = phi;
+            WheelCommand::Fixed(c)
+        }
+        WheelCommand::Orientable(mut c) => {
+            c.phi_dot = phi;
+            WheelCommand::Orientable(c)
+        }
+        WheelCommand::Castor(mut c) => {
+            c.phi_dot = phi;
+            WheelCommand::Castor(c)
+        }
+        WheelCommand::Swedish(mut c) => {
+            c.phi_dot = phi;
+            WheelCommand::Swedish(c)
+        }
+    }
+}
+
+/// One step of a traction loop: ideal, or second order integrated exactly enough
+/// (semi-implicit Euler, stable for omega_n dt < 2).
+fn drive(d: DriveDynamics, x: f64, rate: &mut f64, u: f64, dt: f64) -> f64 {
+    match d {
+        DriveDynamics::Ideal => u,
+        DriveDynamics::SecondOrder { settling, overshoot } => {
+            let (zeta, wn) = second_order(settling, overshoot);
+            *rate += (wn * wn * (u - x) - 2.0 * zeta * wn * *rate) * dt;
+            x + *rate * dt
+        }
+    }
+}
+
+/// (zeta, omega_n) of a second-order loop with this settling time and overshoot.
+pub fn second_order(settling: f64, overshoot: f64) -> (f64, f64) {
+    let os = overshoot.clamp(1e-6, 0.99);
+    let l = libm::log(os);
+    let zeta = -l / libm::sqrt(core::f64::consts::PI * core::f64::consts::PI + l * l);
+    (zeta, 4.0 / (zeta * settling))
+}
+
+/// One step of a steering loop, with the rate limit.
+fn steer(a: Actuators, beta: f64, target: f64, dt: f64) -> f64 {
+    let mut step = match a.steer {
+        SteerDynamics::Ideal => target - beta,
+        SteerDynamics::FirstOrder { settling } => {
+            (target - beta) * (1.0 - libm::exp(-4.0 * dt / settling))
+        }
+    };
+    if let Some(limit) = a.steer_rate_limit {
+        step = step.clamp(-limit * dt, limit * dt);
+    }
+    beta + step
+}
+
+/// One recorded instant of a closed-loop run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    /// Time (s).
+    pub t: f64,
+    /// The reference.
+    pub reference: Sample,
+    /// The true posture.
+    pub posture: Posture,
+    /// Tracking errors (x, y, theta) = p_ref - p (theta wrapped).
+    pub errors: [f64; 3],
+    /// The commands.
+    pub commands: Vec<WheelCommand>,
+    /// The actual wheel motions.
+    pub actual: Vec<WheelCommand>,
+}
+
+/// A closed-loop run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    /// The instants, every `record_every` steps.
+    pub records: Vec<Record>,
+    /// Steps whose inverse kinematics failed (the wheels kept their last command).
+    pub failed_steps: usize,
+}
+
+impl Trace {
+    /// Largest |error| of a coordinate from time `from` on.
+    pub fn peak(&self, coord: usize, from: f64) -> f64 {
+        self.records
+            .iter()
+            .filter(|r| r.t >= from)
+            .map(|r| r.errors[coord].abs())
+            .fold(0.0, f64::max)
+    }
+    /// Root mean square of a coordinate's error.
+    pub fn rms(&self, coord: usize) -> f64 {
+        let n = self.records.len().max(1) as f64;
+        libm::sqrt(self.records.iter().map(|r| r.errors[coord] * r.errors[coord]).sum::<f64>() / n)
+    }
+    /// The last error of a coordinate.
+    pub fn last(&self, coord: usize) -> f64 {
+        self.records.last().map_or(0.0, |r| r.errors[coord])
+    }
+    /// The decay rate (1/s) of a coordinate's error: minus the least-squares slope of
+    /// ln|e| over [from, to], using the samples where |e| is above `floor`.
+    pub fn decay_rate(&self, coord: usize, from: f64, to: f64, floor: f64) -> Option<f64> {
+        let pts: Vec<(f64, f64)> = self
+            .records
+            .iter()
+            .filter(|r| r.t >= from && r.t <= to && r.errors[coord].abs() > floor)
+            .map(|r| (r.t, libm::log(r.errors[coord].abs())))
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let n = pts.len() as f64;
+        let (mt, my) =
+            (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mt) * (p.0 - mt)).sum();
+        (sxx > 0.0).then(|| -sxy / sxx)
+    }
+}
+
+/// Runs the closed loop for `duration` with the controller's sample time: each step
+/// measures the plant (posture, castor angles), steps the controller on the reference
+/// sample, and advances the plant under the commands.
+pub fn run<K, P, R>(
+    controller: &mut Controller<K>,
+    plant: &mut Plant<P>,
+    reference: &R,
+    duration: f64,
+    record_every: usize,
+    mut progress: impl FnMut(f64),
+) -> Result<Trace, ControlError<'static>>
+where
+    K: Kinematics<Float = f64>,
+    P: Kinematics<Float = f64>,
+    R: Reference<f64> + ?Sized,
+{
+    let dt = controller.sample_time();
+    let steps = libm::ceil(duration / dt) as usize;
+    let n = plant.n;
+    let mut trace = Trace::default();
+    let mut sensed = [0.0; MAX_WHEELS];
+    let mut last: [WheelCommand; MAX_WHEELS] = plant.actual;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let r = reference.sample(t);
+        let p = plant.measured_posture();
+        plant.measured_angles(&mut sensed[..n]);
+        match controller.step(&r, &p, &sensed[..n]) {
+            Ok(out) => last[..n].copy_from_slice(out.wheels),
+            Err(ControlError::Kinematics(_)) => trace.failed_steps += 1,
+            Err(ControlError::NonFinite(w)) => return Err(ControlError::NonFinite(w)),
+            Err(_) => trace.failed_steps += 1,
+        }
+        if k % record_every.max(1) == 0 {
+            let pt = plant.posture;
+            trace.records.push(Record {
+                t,
+                reference: r,
+                posture: pt,
+                errors: [r.x - pt.x, r.y - pt.y, wrap(r.theta - pt.theta)],
+                commands: last[..n].to_vec(),
+                actual: plant.wheels().to_vec(),
+            });
+            progress(t);
+        }
+        if k < steps && plant.step(&last[..n], dt).is_err() {
+            trace.failed_steps += 1;
+        }
+    }
+    Ok(trace)
+}
