@@ -8,6 +8,8 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "std")]
+pub mod analysis;
 pub mod control;
 pub mod dynamic;
 pub mod kinematics;

@@ -339,6 +339,26 @@ impl Trace {
     pub fn last(&self, coord: usize) -> f64 {
         self.records.last().map_or(0.0, |r| r.errors[coord])
     }
+    /// Largest error over the referenced coordinates (x, y, and theta if `full`) in
+    /// [from, to).
+    pub fn envelope(&self, from: f64, to: f64, full: bool) -> f64 {
+        let k = if full { 3 } else { 2 };
+        self.records
+            .iter()
+            .filter(|r| r.t >= from && r.t < to)
+            .flat_map(|r| r.errors[..k].iter().map(|e| e.abs()))
+            .fold(0.0, f64::max)
+    }
+
+    /// Whether the errors still decay at the end of the run: the peak over the last
+    /// `window` seconds is below the peak over the window before it.
+    pub fn converges(&self, window: f64, full: bool) -> bool {
+        let end = self.records.last().map_or(0.0, |r| r.t);
+        let late = self.envelope(end - window, end + 1.0, full);
+        let before = self.envelope(end - 2.0 * window, end - window, full);
+        late.is_finite() && late < before
+    }
+
     /// The decay rate (1/s) of a coordinate's error: minus the least-squares slope of
     /// ln|e| over [from, to], using the samples where |e| is above `floor`.
     pub fn decay_rate(&self, coord: usize, from: f64, to: f64, floor: f64) -> Option<f64> {
@@ -410,4 +430,39 @@ where
         }
     }
     Ok(trace)
+}
+
+/// One pole of a stability sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// The pole (1/s).
+    pub pole: f64,
+    /// Whether the errors still decayed at the end of the run.
+    pub converges: bool,
+    /// Peak error over the last window (m).
+    pub late_peak: f64,
+}
+
+/// The stability study: runs `simulate` for each pole and reports whether its errors
+/// converge (see [`Trace::converges`], over the last `window` seconds). The threshold
+/// is the first pole of the sweep that does not converge.
+pub fn sweep(
+    poles: &[f64],
+    window: f64,
+    full: bool,
+    mut simulate: impl FnMut(f64) -> Option<Trace>,
+) -> (Vec<SweepPoint>, Option<f64>) {
+    let mut points = Vec::new();
+    for &pole in poles {
+        let (converges, late_peak) = match simulate(pole) {
+            Some(t) => {
+                let end = t.records.last().map_or(0.0, |r| r.t);
+                (t.converges(window, full), t.envelope(end - window, end + 1.0, full))
+            }
+            None => (false, f64::INFINITY),
+        };
+        points.push(SweepPoint { pole, converges, late_peak });
+    }
+    let threshold = points.iter().find(|p| !p.converges).map(|p| p.pole);
+    (points, threshold)
 }

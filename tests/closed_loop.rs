@@ -1,0 +1,207 @@
+//! The three nested loops running: error decay at the poles (eq. 6), the on-axle
+//! heading loop, Table 4 as an analysis, planned stops, the forklift stability study
+//! (paper section V.C) and repeatable noisy runs.
+
+mod common;
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use wmr::analysis::{Break, Manoeuvre, Planned, analyse};
+use wmr::model::Model;
+use wmr::sim::{
+    Actuators, DriveDynamics, Noise, Plant, SteerDynamics, Trace, practical_pole_limit, run, sweep,
+};
+use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
+
+/// A heading from which a restricted robot moves forward along the reference: its
+/// fixed wheels' rolling direction, pointing away from them toward the origin.
+fn forward_heading(m: &Model, chi: f64) -> f64 {
+    let c = &m.description.wheels[m.class.constraint_wheel.unwrap()];
+    let d = c.beta + FRAC_PI_2;
+    let toward = d.cos() * c.x + d.sin() * c.y;
+    chi - if toward > 0.0 { d + PI } else { d }
+}
+
+fn simulate(
+    m: &Model,
+    r: &dyn Reference<f64>,
+    poles: &[f64],
+    start: Posture,
+    act: Actuators,
+    duration: f64,
+) -> Trace {
+    let mut ctrl = Controller::new(m, poles, 1e-3).unwrap();
+    let mut plant = Plant::new(m, act, start);
+    run(&mut ctrl, &mut plant, r, duration, 10, |_| {}).unwrap()
+}
+
+/// With ideal low level, every referenced error decays at its pole (log-slope within
+/// 1 %) for every catalogue robot with the origin off the fixed axle, from a small
+/// offset on a circle; robots with the origin on the axle converge.
+#[test]
+fn errors_decay_at_the_poles() {
+    let r = Circle { cx: 0.0, cy: 0.0, radius: 6.0, speed: 0.5, phase: 0.0 };
+    let s0 = r.sample(0.0);
+    let mut types = std::collections::BTreeSet::new();
+    for (path, m) in common::catalogue() {
+        let full = m.class.robot_type.full_maneuverability();
+        let theta0 = if full { s0.theta + 0.05 } else { forward_heading(&m, s0.chi) + 0.05 };
+        let start = Posture::new(s0.x + 0.1, s0.y - 0.05, theta0);
+        if m.class.axle == wmr::AxleCase::OnAxle {
+            // The heading loop (not eq. 5) drives these: it must converge. A car's
+            // steering range bounds its curvature, so its poles are gentler.
+            let a = if m.class.robot_type == wmr::RobotType::Type4 { 0.5 } else { 2.0 };
+            let t = simulate(&m, &r, &[a], start, Actuators::IDEAL, 30.0);
+            assert_eq!(t.failed_steps, 0);
+            assert!(
+                t.envelope(25.0, 31.0, false) < 1e-5,
+                "{}: {}",
+                path.display(),
+                t.envelope(25.0, 31.0, false)
+            );
+            continue;
+        }
+        types.insert(m.class.robot_type.number());
+        let poles: &[f64] = if full { &[2.0, 1.5, 1.0] } else { &[2.0, 1.5] };
+        let t = simulate(&m, &r, poles, start, Actuators::IDEAL, 3.0);
+        assert_eq!(t.failed_steps, 0, "{}", path.display());
+        for (k, a) in poles.iter().enumerate() {
+            let rate = t.decay_rate(k, 0.2, 2.5, 1e-9).unwrap();
+            assert!(
+                (rate / a - 1.0).abs() < 0.01,
+                "{} coordinate {k}: rate {rate} for pole {a}",
+                path.display()
+            );
+        }
+    }
+    assert_eq!(
+        types.into_iter().collect::<Vec<_>>(),
+        vec![1, 2, 3, 4, 5],
+        "one off-axle robot of every type"
+    );
+}
+
+/// The derived forklift runs the same loop through the common interface.
+#[test]
+fn derived_forklift_closes_the_loop() {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml")]
+    struct Forklift;
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 10.0 };
+    let mut ctrl = Controller::new(Forklift, &[1.0], 1e-3).unwrap();
+    let mut plant = Plant::new(Forklift, Actuators::IDEAL, Posture::new(0.2, 0.0, 0.0));
+    let t = run(&mut ctrl, &mut plant, &r, 4.0, 10, |_| {}).unwrap();
+    let rate = t.decay_rate(0, 0.2, 3.5, 1e-9).unwrap();
+    assert!((rate - 1.0).abs() < 0.01, "{rate}");
+}
+
+#[test]
+fn poles_must_respect_the_sample_time() {
+    let (_, m) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
+    let e = Controller::new(&m, &[101.0], 1e-3).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "pole 101 1/s is too fast for the sample time: 1/a >= 10 T requires a <= 100 1/s (paper section III.C)"
+    );
+    assert!(Controller::new(&m, &[100.0], 1e-3).is_ok());
+    assert!(Controller::new(&m, &[1.0, 2.0, 3.0], 1e-3).is_err(), "a type 4 robot takes 2 poles");
+    assert!(Controller::new(&m, &[-1.0], 1e-3).is_err());
+}
+
+fn fig7() -> Polyline<Vec<[f64; 2]>> {
+    Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 }
+}
+
+/// Table 4: the forklift (type 4 off axle) breaks chi C0 at the polyline's corner and
+/// nothing on a circle; a type 1 robot tracks the polyline with no event.
+#[test]
+fn table_4_finds_the_corner() {
+    let models = common::catalogue();
+    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
+    let fork = get("forklift");
+    let events = analyse(&&fork, &fig7(), 16.0, 0.0);
+    assert_eq!(events.len(), 1, "{events:?}");
+    assert!((events[0].t - 8.0).abs() < 2e-3, "{events:?}");
+    assert_eq!(events[0].what, Break::TangentAngle);
+    assert!((events[0].jump - FRAC_PI_2).abs() < 1e-9);
+    assert_eq!(events[0].manoeuvre, Manoeuvre::ReorientWheels);
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.5, phase: 0.0 };
+    assert!(analyse(&&fork, &circle, 40.0, 0.0).is_empty());
+    assert!(analyse(&&get("mecanum"), &fig7(), 16.0, 0.0).is_empty());
+    // A differential drive on its axle must turn on the spot at the corner.
+    let diff = analyse(&&get("differential_drive"), &fig7(), 16.0, 0.0);
+    assert_eq!(diff.iter().map(|e| e.manoeuvre).collect::<Vec<_>>(), [Manoeuvre::ReorientRobot]);
+    // A swerve drive (p_ref C1) breaks where the derivative jumps: at the corner, by
+    // |(0, 0.5) - (0.5, 0)| = 0.5 sqrt 2 m/s, and at the end's sudden stop, by 0.5 m/s.
+    let swerve = analyse(&&get("swerve"), &fig7(), 16.0, 0.0);
+    let got: Vec<(f64, Break, f64)> = swerve.iter().map(|e| (e.t, e.what, e.jump)).collect();
+    assert_eq!(got.len(), 2, "{got:?}");
+    assert!(
+        (got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - 0.5 * 2f64.sqrt()).abs() < 1e-9,
+        "{got:?}"
+    );
+    assert!((got[1].0 - 16.0).abs() < 2e-3 && (got[1].2 - 0.5).abs() < 1e-9, "{got:?}");
+    assert!(got.iter().all(|g| g.1 == Break::Derivative));
+}
+
+/// With slow steering, the plain polyline leaves an error at the corner; with the
+/// planned stop (hold, reorient the wheel, continue) the forklift passes it without.
+#[test]
+fn planned_stops_remove_the_corner_error() {
+    let (_, fork) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
+    let act = Actuators { steer_rate_limit: Some(1.0), ..Actuators::IDEAL };
+    let start = Posture::new(0.0, -1.0, -FRAC_PI_2);
+    let plain = simulate(&fork, &fig7(), &[1.0], start, act, 16.0);
+    let events = analyse(&&fork, &fig7(), 16.0, start.theta);
+    let planned = Planned::new(fig7(), &events, 1.5);
+    let stopped = simulate(&fork, &planned, &[1.0], start, act, 16.0 + 1.5);
+    let (p, s) = (plain.envelope(7.0, 12.0, false), stopped.envelope(7.0, 13.5, false));
+    eprintln!("corner error: plain {p} m, planned {s} m");
+    assert!(p > 0.02, "the plain corner costs {p} m");
+    assert!(s < 1e-3 && s < 0.005 * p, "with the stop {s} m, without {p} m");
+}
+
+fn stability_run(m: &Model, a: f64) -> Trace {
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
+    let act = Actuators {
+        steer: SteerDynamics::FirstOrder { settling: 1.5 },
+        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
+        steer_rate_limit: None,
+        noise: None,
+    };
+    simulate(m, &r, &[a], Posture::new(0.3, 0.0, 0.0), act, 60.0)
+}
+
+/// Paper section V.C: with first-order steering (1.5 s) and second-order traction
+/// (3.5 s, 15 %) on a straight line at 0.5 m/s, the errors stop converging for
+/// a >= 2.2 1/s; the practical criterion is a <= 5 / (2 * 3.5) = 0.71 1/s.
+#[test]
+fn forklift_stability_threshold() {
+    let (_, fork) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
+    let limit = practical_pole_limit(&[1.5, 3.5]);
+    assert!((limit - 5.0 / 7.0).abs() < 1e-15);
+    assert!(stability_run(&fork, 0.71).converges(10.0, false));
+    let poles: Vec<f64> = (0..9).map(|k| 1.8 + 0.1 * k as f64).collect();
+    let (_, threshold) = sweep(&poles, 10.0, false, |a| Some(stability_run(&fork, a)));
+    let threshold = threshold.expect("some pole is unstable");
+    assert!((1.9..=2.6).contains(&threshold), "threshold {threshold}");
+}
+
+/// A seeded noisy run is bit-for-bit repeatable; another seed differs.
+#[test]
+fn seeded_noise_repeats() {
+    let (_, m) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "swerve").unwrap();
+    let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
+    let noisy = |seed| Actuators {
+        noise: Some(Noise { seed, position: 0.01, angle: 0.01 }),
+        ..Actuators::IDEAL
+    };
+    let a = simulate(&m, &r, &[1.0], Posture::new(2.0, 0.0, FRAC_PI_2), noisy(7), 5.0);
+    let b = simulate(&m, &r, &[1.0], Posture::new(2.0, 0.0, FRAC_PI_2), noisy(7), 5.0);
+    let c = simulate(&m, &r, &[1.0], Posture::new(2.0, 0.0, FRAC_PI_2), noisy(8), 5.0);
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}
