@@ -1,29 +1,33 @@
-//! The paper's forklift (section V): its classification, and the kinematic loop of
-//! Fig. 3 on the Fig. 7 reference (a polyline with a corner), with the position control
-//! (5), a = 2 1/s, an ideal low level and a null initial posture, solved by the generic
-//! model. Prints the tracking errors, which decay as exp(-a t) until the corner, and
-//! the steering angle's step at the corner that Table 4 predicts.
+//! The paper's forklift (section V.B, Fig. 7): a polyline with a corner, null initial
+//! posture, poles a = 2 1/s, ideal low level.
+//!
+//! Shows: the errors decay at rate 2; the start is a backward manoeuvre (the control
+//! does not tell forward from backward); the steering angle has the pi step of the
+//! two-quadrant form (43) forced by the +/-90 degree range, and the pi/2 step at the
+//! corner that Table 4 flags (chi jumps); with a finite steering rate the corner costs
+//! a tracking error, and the planned stop (hold, reorient, continue) removes it.
 
-use wmr::model::Model;
-use wmr::{Posture, Velocity};
+use std::f64::consts::FRAC_PI_2;
+use wmr::analysis::{Planned, analyse};
+use wmr::report::{Demo, demo};
+use wmr::sim::Actuators;
+use wmr::{Polyline, Posture, Reference, WheelCommand};
 
-/// The reference: along +X at 0.5 m/s from (0, 1) for 6 s, then along +Y.
-fn reference(t: f64) -> ([f64; 2], [f64; 2]) {
-    let speed = 0.5;
-    let corner = 6.0;
-    if t < corner {
-        ([speed * t, 1.0], [speed, 0.0])
-    } else {
-        ([speed * corner, 1.0 + speed * (t - corner)], [0.0, speed])
-    }
-}
-
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/forklift.yaml");
-    let model = Model::load(path)?;
+fn main() -> Result<(), String> {
+    let path = Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 };
+    let fig7 = Demo {
+        robot: "robots/forklift.yaml",
+        reference: &path,
+        poles: &[2.0],
+        start: Posture::new(0.0, 0.0, 0.0),
+        actuators: Actuators::IDEAL,
+        duration: 16.0,
+        name: "forklift_fig7",
+    };
+    let (model, trace) = demo(&fig7)?;
     let c = &model.class;
     println!(
-        "{}: type {} (m = {}, s = {}), references {:?}, condition: {}",
+        "{}: type {} (m = {}, s = {}), references {:?}; Table 4: {}",
         model.description.name,
         c.robot_type.number(),
         c.robot_type.mobility(),
@@ -31,35 +35,73 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         c.references,
         c.reference_condition
     );
+    println!("\nFig. 7, a = 2 1/s, ideal low level, from the null posture:");
+    let rate = trace.fitted_decay(1, 1e-3).unwrap_or(f64::NAN);
+    println!(
+        "  e_y decays at {rate:.4} 1/s (pole 2); final errors {:.1e} m, {:.1e} m",
+        trace.last(0),
+        trace.last(1)
+    );
 
-    let (a, dt) = (2.0, 0.001);
-    let mut p = Posture::new(0.0, 0.0, 0.0);
-    let mut angles = model.initial_angles();
-    let mut last_beta = angles[2];
-    println!("\n   t [s]   e_x [m]   e_y [m]   beta3 [rad]   phi3 [rad/s]");
-    for k in 0..=12_000 {
-        let t = k as f64 * dt;
-        let (pr, vr) = reference(t);
-        let (ex, ey) = (pr[0] - p.x, pr[1] - p.y);
-        // Position control, eq. (5): pdot_control = pdot_ref + A_c (p_ref - p).
-        let v = Velocity::linear(vr[0] + a * ex, vr[1] + a * ey);
-        let sol = model.inverse(&p, &v, &angles).map_err(|e| e.to_string())?;
-        let steer = &sol.wheels[2];
-        let beta = steer.command.beta().unwrap_or(last_beta);
-        if (beta - last_beta).abs() > 0.5 {
-            println!("  {t:6.3}  steering angle steps by {:+.3} rad", beta - last_beta);
-        }
-        if k % 1000 == 0 {
-            println!(
-                "  {t:6.3}  {ex:8.5}  {ey:8.5}  {beta:12.5}  {:13.5}",
-                steer.command.phi_dot()
-            );
-        }
-        last_beta = beta;
-        angles[2] = beta;
-        // Ideal low level: the robot moves exactly at the commanded velocity.
-        let w = sol.velocity;
-        p = Posture::new(p.x + w.vx * dt, p.y + w.vy * dt, p.theta + w.omega * dt);
+    // The steering wheel's motion: backward start, then the steps of beta.
+    let steer: Vec<(f64, f64, f64)> = trace
+        .records
+        .iter()
+        .filter_map(|r| match r.commands.get(2) {
+            Some(WheelCommand::Orientable(s)) => Some((r.t, s.beta, s.phi_dot)),
+            _ => None,
+        })
+        .collect();
+    // The forklift moves forward along +Y of R, where a driving wheel turns with
+    // phi_dot < 0 (robot-description.md): phi_dot > 0 on the first samples is backward.
+    let left: Vec<(f64, f64)> = trace
+        .records
+        .iter()
+        .filter_map(|r| r.commands.first().map(|c| (r.t, c.phi_dot())))
+        .collect();
+    if let Some(end) = left.iter().find(|(_, p)| *p < 0.0).map(|(t, _)| *t)
+        && left.first().is_some_and(|(_, p)| *p > 0.0)
+    {
+        println!("  backward manoeuvre: the drive wheels turn backward until t = {end:.2} s");
     }
+    for w in steer.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let step = b.1 - a.1;
+        if step.abs() > 0.5 && b.0 < path.duration() - 1e-9 {
+            let why = if (step.abs() - std::f64::consts::PI).abs() < 0.2 {
+                "pi step: the two-quadrant form (43) switches branch at the +/-90 degree limit (a four-quadrant angle would not jump; with this range the wheel must stop and reorient)"
+            } else {
+                "chi jumps at the corner (Table 4): an infinite steering rate"
+            };
+            println!("  t = {:.2} s: beta3 steps by {step:+.3} rad: {why}", b.0);
+        }
+    }
+
+    // With a steering rate of 1 rad/s the corner costs an error; the planned stop
+    // (Table 4's manoeuvre) removes it. Start on the path, aligned with it.
+    let slow = Actuators { steer_rate_limit: Some(1.0), ..Actuators::IDEAL };
+    let aligned = Posture::new(0.0, -1.0, -FRAC_PI_2);
+    let plain =
+        Demo { actuators: slow, start: aligned, name: "forklift_fig7_rate_limited", ..fig7 };
+    let (_, plain_trace) = demo(&plain)?;
+    let events = analyse(&&model, &path, 16.0, aligned.theta);
+    for e in &events {
+        println!(
+            "  Table 4 at t = {:.3} s: {:?}, jump {:.4}: {}",
+            e.t,
+            e.what,
+            e.jump,
+            e.manoeuvre.as_str()
+        );
+    }
+    let planned_ref = Planned::new(path.clone(), &events, 1.6);
+    let planned =
+        Demo { reference: &planned_ref, duration: 17.6, name: "forklift_fig7_planned", ..plain };
+    let (_, planned_trace) = demo(&planned)?;
+    println!(
+        "\nsteering rate 1 rad/s: peak error around the corner {:.4} m plain, {:.5} m with the planned stop",
+        plain_trace.envelope(7.0, 14.0, false),
+        planned_trace.envelope(7.0, 15.6, false)
+    );
     Ok(())
 }

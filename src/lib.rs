@@ -14,3 +14,6 @@ pub use wmr_derive::WmrController;
 /// The run-time description model: parse, validate, classify, solve.
 #[cfg(feature = "cli")]
 pub use wmr_model as model;
+
+#[cfg(feature = "cli")]
+pub mod report;

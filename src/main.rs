@@ -3,8 +3,13 @@
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 use std::process::ExitCode;
+use wmr::analysis::{Break, Planned, analyse};
 use wmr::model::{Model, Solution};
-use wmr::{AxleCase, Posture, Velocity, WheelKind};
+use wmr::report;
+use wmr::sim::{
+    Actuators, DriveDynamics, Noise, Plant, SteerDynamics, Trace, practical_pole_limit, run, sweep,
+};
+use wmr::{AxleCase, Controller, Posture, Reference, Velocity, WheelKind};
 
 #[derive(Parser)]
 #[command(name = "wmr", version, about = "Inspect and solve wheeled mobile robot descriptions")]
@@ -41,6 +46,202 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Closed-loop simulation: position control (5), inverse kinematics, and a plant
+    /// with optional low-level dynamics.
+    Simulate {
+        /// The robot description (YAML).
+        file: String,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Poles A[,A[,A]] (1/s): one per referenced coordinate, or one for all.
+        #[arg(long, default_value = "1", value_parser = parse_poles)]
+        poles: Poles,
+        /// Insert the stops Table 4 asks for (hold, reorient, continue).
+        #[arg(long)]
+        plan_stops: bool,
+        /// Write the time series here (CSV).
+        #[arg(long)]
+        csv: Option<String>,
+        /// Write plots here (SVG).
+        #[arg(long)]
+        svg: Option<String>,
+    },
+    /// The stability study: for each pole, whether the errors converge.
+    Sweep {
+        /// The robot description (YAML).
+        file: String,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Poles FROM:TO:STEP (1/s).
+        #[arg(long, value_parser = parse_range)]
+        poles: PoleRange,
+        /// Convergence is judged on the peak error of the last WINDOW seconds against
+        /// the WINDOW before.
+        #[arg(long, default_value_t = 10.0)]
+        window: f64,
+    },
+    /// Table 4: where a reference breaks the robot type's tracking condition.
+    References {
+        /// The robot description (YAML).
+        file: String,
+        /// The reference (see `simulate --help`).
+        #[arg(long)]
+        reference: String,
+        /// Length of the analysis (s); default: the reference's own.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Initial heading of a restricted robot (rad).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        theta0: f64,
+    },
+}
+
+/// What a closed-loop run needs besides the poles.
+#[derive(clap::Args, Clone)]
+struct RunArgs {
+    /// The reference: line:SPEED[,HEADING[,X0,Y0]], circle:RADIUS,SPEED[,CX,CY],
+    /// lemniscate:SIZE,SPEED[,CX,CY], polyline:SPEED;X,Y;X,Y[;...], csv:FILE[,SPEED].
+    #[arg(long)]
+    reference: String,
+    /// Simulated time (s); default: the reference's own (60 s for a line).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Controller sample time (s).
+    #[arg(long, default_value_t = 0.001)]
+    dt: f64,
+    /// Initial posture X,Y,THETA (default 0,0,0, as in the paper).
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_posture)]
+    start: Option<Posture>,
+    /// First-order steering with this 2 % settling time (s); default ideal.
+    #[arg(long)]
+    steer_settling: Option<f64>,
+    /// Steering rate limit (rad/s).
+    #[arg(long)]
+    steer_rate: Option<f64>,
+    /// Second-order traction with this 2 % settling time (s); default ideal.
+    #[arg(long)]
+    drive_settling: Option<f64>,
+    /// Overshoot of the second-order traction (fraction, e.g. 0.15).
+    #[arg(long, default_value_t = 0.15)]
+    drive_overshoot: f64,
+    /// Seeded Gaussian noise on the measured posture (1 cm, 0.01 rad) and castor angles.
+    #[arg(long)]
+    noise: Option<u64>,
+}
+
+#[derive(Clone, Copy)]
+struct Poles([f64; 3], usize);
+
+fn parse_poles(s: &str) -> Result<Poles, String> {
+    let v = parse_numbers::<1, 3>(s)?;
+    let mut p = [v[0]; 3];
+    p[..v.len()].copy_from_slice(&v);
+    Ok(Poles(p, v.len()))
+}
+
+#[derive(Clone)]
+struct PoleRange(Vec<f64>);
+
+fn parse_range(s: &str) -> Result<PoleRange, String> {
+    let v: Vec<f64> = s
+        .split(':')
+        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("`{p}` is not a number")))
+        .collect::<Result<_, _>>()?;
+    let [from, to, step] = v[..] else {
+        return Err("expected FROM:TO:STEP, e.g. 0.5:3:0.1".into());
+    };
+    if !(from.is_finite()
+        && to.is_finite()
+        && step.is_finite()
+        && step > 0.0
+        && from > 0.0
+        && to >= from)
+    {
+        return Err("expected 0 < FROM <= TO and STEP > 0".into());
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize;
+    if n > 10_000 {
+        return Err(format!("{} poles: at most 10000", n + 1));
+    }
+    Ok(PoleRange((0..=n).map(|k| from + step * k as f64).collect()))
+}
+
+/// The actuators a run asks for.
+fn actuators(r: &RunArgs) -> Result<Actuators, String> {
+    let positive = |x: f64, what: &str| {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(format!("error: {what} must be positive, found {x}"))
+        }
+    };
+    let steer = match r.steer_settling {
+        Some(s) => SteerDynamics::FirstOrder { settling: positive(s, "--steer-settling")? },
+        None => SteerDynamics::Ideal,
+    };
+    let drive = match r.drive_settling {
+        Some(s) => {
+            let os = r.drive_overshoot;
+            if !(os.is_finite() && os > 0.0 && os < 1.0) {
+                return Err(format!(
+                    "error: --drive-overshoot must be between 0 and 1, found {os}"
+                ));
+            }
+            DriveDynamics::SecondOrder { settling: positive(s, "--drive-settling")?, overshoot: os }
+        }
+        None => DriveDynamics::Ideal,
+    };
+    let steer_rate_limit = r.steer_rate.map(|x| positive(x, "--steer-rate")).transpose()?;
+    let noise = r.noise.map(|seed| Noise { seed, position: 0.01, angle: 0.01 });
+    Ok(Actuators { steer, drive, steer_rate_limit, noise })
+}
+
+/// Runs one closed loop on the model.
+fn closed_loop(
+    model: &Model,
+    r: &RunArgs,
+    reference: &dyn Reference<f64>,
+    poles: &[f64],
+    duration: f64,
+    show_progress: bool,
+) -> Result<Trace, String> {
+    let act = actuators(r)?;
+    if !(r.dt.is_finite() && r.dt > 0.0 && r.dt <= 1.0) {
+        return Err(format!("error: --dt must be in (0, 1] s, found {}", r.dt));
+    }
+    let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
+    let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
+    let mut plant = Plant::new(model, act, start);
+    let steps = (duration / r.dt) as u64;
+    let bar = if show_progress && steps > 200_000 {
+        let b = indicatif::ProgressBar::new(steps);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent}% simulated, {eta} left")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let every = ((0.01 / r.dt).round() as usize).max(1);
+    let trace = run(&mut ctrl, &mut plant, reference, duration, every, |t| {
+        if let Some(b) = &bar {
+            b.set_position((t / r.dt) as u64);
+        }
+    })
+    .map_err(|e| format!("error: {e}"))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(trace)
+}
+
+fn duration_of(r: &RunArgs, reference: &dyn Reference<f64>) -> Result<f64, String> {
+    let d = r.duration.unwrap_or_else(|| reference.duration());
+    if !(d.is_finite() && d > 0.0 && d <= 1.0e5) {
+        return Err(format!("error: duration must be in (0, 1e5] s, found {d}"));
+    }
+    Ok(d)
 }
 
 fn parse_numbers<const MIN: usize, const MAX: usize>(s: &str) -> Result<Vec<f64>, String> {
@@ -85,7 +286,7 @@ const INVALID: u8 = 2;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli.command) {
+    match execute(cli.command) {
         Ok(out) => {
             print!("{out}");
             ExitCode::SUCCESS
@@ -114,7 +315,7 @@ fn load(file: &str) -> Result<Model, String> {
     })
 }
 
-fn run(command: Command) -> Result<String, String> {
+fn execute(command: Command) -> Result<String, String> {
     match command {
         Command::Inspect { file, json } => {
             let model = load(&file)?;
@@ -148,7 +349,126 @@ fn run(command: Command) -> Result<String, String> {
                 ik_report(&model, &solution, velocity.omega.is_none())
             })
         }
+        Command::Simulate { file, run, poles, plan_stops, csv, svg } => {
+            let model = load(&file)?;
+            let plain = report::parse_reference(&run.reference, run.duration.unwrap_or(60.0))
+                .map_err(|e| format!("error: {e}"))?;
+            let mut duration = duration_of(&run, plain.as_ref())?;
+            let theta0 = run.start.map_or(0.0, |p| p.theta);
+            let (reference, stops): (Box<dyn Reference<f64>>, Vec<f64>) = if plan_stops {
+                let events = analyse(&&model, plain.as_ref(), duration, theta0);
+                let hold = hold_time(&run);
+                let planned = Planned::new(plain, &events, hold);
+                duration += hold * planned.stops.len() as f64;
+                let stops = planned.stops.clone();
+                (Box::new(planned), stops)
+            } else {
+                (plain, Vec::new())
+            };
+            let trace =
+                closed_loop(&model, &run, reference.as_ref(), &poles.0[..poles.1], duration, true)?;
+            if let Some(path) = &csv {
+                std::fs::write(path, report::csv(&model, &trace))
+                    .map_err(|e| format!("error: cannot write {path}: {e}"))?;
+            }
+            if let Some(path) = &svg {
+                let title = format!("{}: {}", model.description.name, run.reference);
+                report::svg(&model, &trace, &title, path).map_err(|e| format!("error: {e}"))?;
+            }
+            Ok(report::summary(&model, &trace, poles.0, &stops))
+        }
+        Command::Sweep { file, run, poles, window } => {
+            let model = load(&file)?;
+            let reference = report::parse_reference(&run.reference, run.duration.unwrap_or(60.0))
+                .map_err(|e| format!("error: {e}"))?;
+            let duration = duration_of(&run, reference.as_ref())?;
+            if !(window.is_finite() && window > 0.0 && 2.0 * window < duration) {
+                return Err(format!(
+                    "error: --window must be positive and less than half the duration ({duration} s)"
+                ));
+            }
+            actuators(&run)?;
+            let full = model.class.robot_type.full_maneuverability();
+            let mut failure = None;
+            let (points, threshold) = sweep(&poles.0, window, full, |a| {
+                match closed_loop(&model, &run, reference.as_ref(), &[a], duration, false) {
+                    Ok(t) => Some(t),
+                    Err(e) => {
+                        failure.get_or_insert(e);
+                        None
+                    }
+                }
+            });
+            if let Some(e) = failure {
+                return Err(e);
+            }
+            use std::fmt::Write as _;
+            let mut out = format!(
+                "{}: {} over {duration} s\n{:>8} {:>10} {:>16}\n",
+                model.description.name, run.reference, "pole", "converges", "late peak [m]"
+            );
+            for p in &points {
+                let yes = if p.converges { "yes" } else { "no" };
+                let _ = writeln!(out, "{:>8.3} {:>10} {:>16.3e}", p.pole, yes, p.late_peak);
+            }
+            let _ = match threshold {
+                Some(t) => writeln!(out, "threshold: the errors stop converging at a = {t:.3} 1/s"),
+                None => writeln!(out, "threshold: every pole converged"),
+            };
+            let settlings: Vec<f64> =
+                [run.steer_settling, run.drive_settling].into_iter().flatten().collect();
+            if !settlings.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "practical criterion (paper V.C): a <= 5 / (2 x {:.3} s) = {:.3} 1/s",
+                    settlings.iter().copied().fold(0.0, f64::max),
+                    practical_pole_limit(&settlings)
+                );
+            }
+            Ok(out)
+        }
+        Command::References { file, reference, duration, theta0 } => {
+            let model = load(&file)?;
+            let r = report::parse_reference(&reference, duration.unwrap_or(60.0))
+                .map_err(|e| format!("error: {e}"))?;
+            let d = duration.unwrap_or_else(|| r.duration());
+            if !(d.is_finite() && d > 0.0 && d <= 1.0e5) {
+                return Err(format!("error: duration must be in (0, 1e5] s, found {d}"));
+            }
+            let events = analyse(&&model, r.as_ref(), d, theta0);
+            use std::fmt::Write as _;
+            let mut out = format!(
+                "{} (type {}): Table 4 condition: {}\n",
+                model.description.name,
+                model.class.robot_type.number(),
+                model.class.reference_condition
+            );
+            if events.is_empty() {
+                let _ = writeln!(out, "{reference}: no break over {d} s: tracked with no error");
+            }
+            for e in &events {
+                let what = match e.what {
+                    Break::Posture => "the posture reference jumps".to_string(),
+                    Break::TangentAngle => format!("chi jumps by {:.4} rad", e.jump),
+                    Break::Curvature => format!("kappa jumps by {:.4} 1/m", e.jump),
+                    Break::Derivative => format!("the derivative jumps by {:.4}", e.jump),
+                    Break::SteeringRange { wheel } => format!(
+                        "wheel \"{}\" needs an angle outside its steering range",
+                        model.description.wheels[wheel].name
+                    ),
+                };
+                let _ = writeln!(out, "t = {:.3} s: {what}: {}", e.t, e.manoeuvre.as_str());
+            }
+            Ok(out)
+        }
     }
+}
+
+/// How long a planned stop holds: long enough for the steering to settle.
+fn hold_time(r: &RunArgs) -> f64 {
+    let settle = r.steer_settling.map_or(0.0, |s| 1.5 * s);
+    let rate = r.steer_rate.map_or(0.0, |w| std::f64::consts::PI / w);
+    settle.max(rate).max(0.5)
 }
 
 fn to_json<T: Serialize>(value: &T) -> String {

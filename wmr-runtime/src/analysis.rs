@@ -172,6 +172,9 @@ where
     let mut prev = reference.sample(0.0);
     let mut theta = theta0;
     let mut out_of_range = [false; MAX_WHEELS];
+    // Whether each orientable wheel runs on the flipped branch (beta +/- pi, phi_dot >= 0)
+    // that its range forces: switching branch while moving is a half-turn of the wheel.
+    let mut flipped: [Option<bool>; MAX_WHEELS] = [None; MAX_WHEELS];
     for k in 0..=steps {
         let t = k as f64 * ANALYSIS_STEP;
         let s = reference.sample(t);
@@ -187,8 +190,14 @@ where
                 push(Break::TangentAngle, dchi, manoeuvre);
             }
             let dk = (s.kappa - prev.kappa).abs();
-            if kappa_c0 && moving && (dk > CURVATURE_JUMP || dchi > ANGLE_JUMP) {
-                push(Break::Curvature, dk.max(dchi), manoeuvre);
+            if kappa_c0 && moving {
+                // A jump of chi is an infinite curvature: the paper's double
+                // reorientation of the orientable wheel.
+                if dchi > ANGLE_JUMP {
+                    push(Break::TangentAngle, dchi, manoeuvre);
+                } else if dk > CURVATURE_JUMP {
+                    push(Break::Curvature, dk, manoeuvre);
+                }
             }
             let dv = (s.vx - prev.vx).hypot(s.vy - prev.vy).max((s.omega - prev.omega).abs());
             if c1 && dv > VELOCITY_JUMP {
@@ -222,6 +231,18 @@ where
                         });
                     }
                     out_of_range[i] = c.reorient;
+                    if c.phi_dot != 0.0 {
+                        let now = c.phi_dot > 0.0;
+                        if flipped[i].is_some_and(|was| was != now) && !c.reorient {
+                            events.push(Event {
+                                t,
+                                what: Break::SteeringRange { wheel: i },
+                                jump: core::f64::consts::PI,
+                                manoeuvre: Manoeuvre::ReorientWheels,
+                            });
+                        }
+                        flipped[i] = Some(now);
+                    }
                     angles[i] = c.beta;
                 }
             }

@@ -51,6 +51,16 @@ impl<F: Float, R: Reference<F> + ?Sized> Reference<F> for &R {
     }
 }
 
+#[cfg(feature = "std")]
+impl<F: Float, R: Reference<F> + ?Sized> Reference<F> for std::boxed::Box<R> {
+    fn sample(&self, t: F) -> Sample<F> {
+        (**self).sample(t)
+    }
+    fn duration(&self) -> F {
+        (**self).duration()
+    }
+}
+
 /// The sample of a path point moving at velocity (vx, vy) with turning rate w_t.
 fn path_sample<F: Float>(x: F, y: F, vx: F, vy: F, w_t: F, chi: F) -> Sample<F> {
     let v_t = vx.hypot(vy);

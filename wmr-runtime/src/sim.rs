@@ -359,6 +359,28 @@ impl Trace {
         late.is_finite() && late < before
     }
 
+    /// The decay rate (1/s) of a coordinate's error, fitted on its clean exponential
+    /// part: from 0.1 s after its peak until it first falls below 1 % of the peak
+    /// (below, the sampled-data tracking floor of a curved reference shows).
+    /// `None` if the error never exceeded `significant`.
+    pub fn fitted_decay(&self, coord: usize, significant: f64) -> Option<f64> {
+        let (t_peak, peak) = self
+            .records
+            .iter()
+            .map(|r| (r.t, r.errors[coord].abs()))
+            .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        if peak < significant {
+            return None;
+        }
+        let from = t_peak + 0.1;
+        let to = self
+            .records
+            .iter()
+            .find(|r| r.t > from && r.errors[coord].abs() < 1e-2 * peak)
+            .map_or(f64::INFINITY, |r| r.t);
+        self.decay_rate(coord, from, to, 0.0)
+    }
+
     /// The decay rate (1/s) of a coordinate's error: minus the least-squares slope of
     /// ln|e| over [from, to], using the samples where |e| is above `floor`.
     pub fn decay_rate(&self, coord: usize, from: f64, to: f64, floor: f64) -> Option<f64> {
