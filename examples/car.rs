@@ -1,6 +1,6 @@
 //! A car-like robot with the origin at its rear axle (type 4 on axle): the heading loop, with gentle poles since the steering range bounds the curvature; it converges to a circle of 8 m.
 
-#[path = "types.rs"]
+#[path = "common/types.rs"]
 mod types;
 
 fn main() -> Result<(), String> {

@@ -1,6 +1,6 @@
 //! One steered drive wheel plus castors (type 3, eqs. 8, 10 and 17, 18): the errors decay at the poles on a circle.
 
-#[path = "types.rs"]
+#[path = "common/types.rs"]
 mod types;
 
 fn main() -> Result<(), String> {

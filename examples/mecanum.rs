@@ -1,6 +1,6 @@
 //! A four-wheel mecanum platform (type 1): x, y and theta decay at their own poles on a lemniscate, theta along the tangent.
 
-#[path = "types.rs"]
+#[path = "common/types.rs"]
 mod types;
 
 fn main() -> Result<(), String> {

@@ -1,6 +1,6 @@
 //! An omnidirectional robot on powered castors (type 1, eqs. 17, 18 at the sensed castor angles): the errors decay at the poles on a circle.
 
-#[path = "types.rs"]
+#[path = "common/types.rs"]
 mod types;
 
 fn main() -> Result<(), String> {

@@ -1,6 +1,6 @@
 //! A four-module swerve drive (type 5, eqs. 8, 10): x, y, theta decay at their poles on a lemniscate.
 
-#[path = "types.rs"]
+#[path = "common/types.rs"]
 mod types;
 
 fn main() -> Result<(), String> {
