@@ -188,3 +188,161 @@ fn bad_descriptions_and_arguments_exit_2() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn simulate_writes_a_csv_whose_errors_decay_at_the_pole() {
+    let dir = std::env::temp_dir().join(format!("wmr-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let svg = dir.join("run.svg");
+    let out = wmr(&[
+        "simulate",
+        "robots/forklift.yaml",
+        "--reference",
+        "circle:6,0.5",
+        "--poles",
+        "2,1.5",
+        "--duration",
+        "3",
+        "--start",
+        "6.1,-0.05,0.05",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = String::from_utf8(out.stdout).unwrap();
+    assert!(summary.contains("forklift: type 4"), "{summary}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header,
+        [
+            "t",
+            "x_ref",
+            "y_ref",
+            "theta_ref",
+            "x",
+            "y",
+            "theta",
+            "e_x",
+            "e_y",
+            "e_theta",
+            "left_phi_dot_cmd",
+            "left_phi_dot",
+            "right_phi_dot_cmd",
+            "right_phi_dot",
+            "steer_phi_dot_cmd",
+            "steer_phi_dot",
+            "steer_beta_cmd",
+            "steer_beta"
+        ]
+    );
+    // Fit the decay of e_x and e_y from the CSV alone: log-slope over [0.2, 2.5] s.
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    for (col, pole) in [(7, 2.0), (8, 1.5)] {
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r[0] >= 0.2 && r[0] <= 2.5)
+            .map(|r| (r[0], r[col].abs().ln()))
+            .collect();
+        let n = pts.len() as f64;
+        let (mt, my) =
+            (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+        let slope = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>()
+            / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+        assert!(
+            (-slope / pole - 1.0).abs() < 0.01,
+            "column {col}: rate {} for pole {pole}",
+            -slope
+        );
+    }
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn references_and_sweep_report_the_paper_results() {
+    let out =
+        wmr(&["references", "robots/forklift.yaml", "--reference", "polyline:0.5;0,-1;4,-1;4,3"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains(
+            "t = 8.000 s: chi jumps by 1.5708 rad: stop and reorient the orientable wheels"
+        ),
+        "{text}"
+    );
+    let out =
+        wmr(&["references", "robots/mecanum.yaml", "--reference", "polyline:0.5;0,-1;4,-1;4,3"]);
+    assert!(String::from_utf8(out.stdout).unwrap().contains("no break"));
+    let out = wmr(&[
+        "sweep",
+        "robots/forklift.yaml",
+        "--reference",
+        "line:0.5,1.5707963267948966",
+        "--poles",
+        "2.0:2.5:0.1",
+        "--steer-settling",
+        "1.5",
+        "--drive-settling",
+        "3.5",
+        "--drive-overshoot",
+        "0.15",
+        "--start",
+        "0.3,0,0",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let threshold: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("threshold: the errors stop converging at a = "))
+        .and_then(|l| l.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!((1.9..=2.6).contains(&threshold), "{text}");
+    assert!(
+        text.contains("practical criterion (paper V.C): a <= 5 / (2 x 3.500 s) = 0.714 1/s"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_simulation_arguments_exit_2() {
+    let cases: &[&[&str]] = &[
+        &["simulate", "robots/forklift.yaml", "--reference", "spiral:1"],
+        &["simulate", "robots/forklift.yaml", "--reference", "circle:-1,0.5"],
+        &["simulate", "robots/forklift.yaml", "--reference", "circle:1,0.5", "--poles", "500"],
+        &["simulate", "robots/forklift.yaml", "--reference", "polyline:0.5;1,1"],
+        &[
+            "simulate",
+            "robots/forklift.yaml",
+            "--reference",
+            "circle:1,0.5",
+            "--drive-settling",
+            "1",
+            "--drive-overshoot",
+            "2",
+        ],
+        &["sweep", "robots/forklift.yaml", "--reference", "line:0.5", "--poles", "3:1:0.1"],
+        &["references", "robots/forklift.yaml", "--reference", "csv:/no/such/file.csv"],
+    ];
+    for args in cases {
+        let out = wmr(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(String::from_utf8_lossy(&out.stderr).contains("error"), "{args:?}");
+    }
+    let out =
+        wmr(&["simulate", "robots/forklift.yaml", "--reference", "circle:1,0.5", "--poles", "500"]);
+    assert_eq!(
+        String::from_utf8(out.stderr).unwrap(),
+        "error: pole 500 1/s is too fast for the sample time: 1/a >= 10 T requires a <= 100 1/s (paper section III.C)\n"
+    );
+}
