@@ -2,8 +2,6 @@
 //! dead-reckoning odometry from the wheel encoders, closed here around the simulated
 //! plant. Everything inside the loop is allocation-free; a counting allocator proves it.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use wmr::sim::{Actuators, DriveDynamics, Plant, SteerDynamics};
 use wmr::{Circle, Controller, DeadReckoning, Posture, Reference, Robot, WmrController};
 
@@ -12,24 +10,11 @@ use wmr::{Circle, Controller, DeadReckoning, Posture, Reference, Robot, WmrContr
 #[wmr(path = "robots/forklift.yaml")]
 pub struct Forklift;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator, only counting.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: the caller upholds `alloc`'s contract.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: the caller upholds `dealloc`'s contract.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+#[path = "../tests/common/counting.rs"]
+mod counting;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting::Counting = counting::Counting;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dt = 1e-3;
@@ -47,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mut plant = Plant::new(Forklift, actuators, start);
 
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = counting::allocations();
     let steps = 60_000;
     let mut worst = 0.0f64;
     for k in 0..steps {
@@ -63,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // 3. Read the encoders over that period and integrate the odometry (exact arc).
         odometry.update(&Forklift, plant.wheels(), dt)?;
     }
-    let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let allocations = counting::allocations() - before;
     println!(
         "{} ({:?}): {} control steps at {} Hz",
         Forklift::INFO.name,

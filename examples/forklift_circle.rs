@@ -4,18 +4,13 @@
 //! acceptable and the steering angle is constantly being corrected.
 
 use wmr::report::{Demo, demo};
-use wmr::sim::{Actuators, DriveDynamics, SteerDynamics};
+use wmr::sim::Actuators;
 use wmr::{Circle, Posture};
 
 fn main() -> Result<(), String> {
     let circle =
         Circle { cx: 0.0, cy: 0.0, radius: 5.0, speed: 0.5, phase: -std::f64::consts::FRAC_PI_2 };
-    let act = Actuators {
-        steer: SteerDynamics::FirstOrder { settling: 1.5 },
-        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
-        steer_rate_limit: None,
-        noise: None,
-    };
+    let act = Actuators::PAPER_FORKLIFT;
     // Start 0.2 m off the circle, the truck facing along it (+X in G is +Y of R at -pi/2).
     let start = Posture::new(0.2, -5.2, -std::f64::consts::FRAC_PI_2);
     let d = Demo {

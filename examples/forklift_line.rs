@@ -3,7 +3,7 @@
 //! more oscillating at 1, slower and less oscillating at 0.5.
 
 use wmr::report::{Demo, demo};
-use wmr::sim::{Actuators, DriveDynamics, SteerDynamics, Trace};
+use wmr::sim::{Actuators, Trace};
 use wmr::{Line, Posture};
 
 /// Sign changes of the lateral error after it first crosses zero: the oscillation.
@@ -21,12 +21,7 @@ fn settling(t: &Trace) -> f64 {
 fn main() -> Result<(), String> {
     let line =
         Line { x0: 0.0, y0: 0.0, heading: std::f64::consts::FRAC_PI_2, speed: 0.5, duration: 40.0 };
-    let act = Actuators {
-        steer: SteerDynamics::FirstOrder { settling: 1.5 },
-        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
-        steer_rate_limit: None,
-        noise: None,
-    };
+    let act = Actuators::PAPER_FORKLIFT;
     println!("Fig. 9: line at 0.5 m/s from 0.5 m beside it, steering 1.5 s, traction 3.5 s / 15 %");
     for (a, name) in [(1.0, "forklift_line_a1"), (0.5, "forklift_line_a05")] {
         let d = Demo {

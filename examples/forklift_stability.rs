@@ -5,7 +5,7 @@
 //! criterion a <= 5 / (2 * 3.5) = 0.71 1/s.
 
 use wmr::model::Model;
-use wmr::sim::{Actuators, DriveDynamics, Plant, SteerDynamics, practical_pole_limit, run, sweep};
+use wmr::sim::{Actuators, Plant, practical_pole_limit, run, sweep};
 use wmr::{Controller, Line, Posture};
 
 fn main() -> Result<(), String> {
@@ -13,12 +13,7 @@ fn main() -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let line =
         Line { x0: 0.0, y0: 0.0, heading: std::f64::consts::FRAC_PI_2, speed: 0.5, duration: 60.0 };
-    let act = Actuators {
-        steer: SteerDynamics::FirstOrder { settling: 1.5 },
-        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
-        steer_rate_limit: None,
-        noise: None,
-    };
+    let act = Actuators::PAPER_FORKLIFT;
     let poles: Vec<f64> = (0..50).map(|k| 0.1 + 0.06 * k as f64).collect();
     let started = std::time::Instant::now();
     let (points, threshold) = sweep(&poles, 10.0, false, |a| {

@@ -7,9 +7,7 @@ mod common;
 use std::f64::consts::{FRAC_PI_2, PI};
 use wmr::analysis::{Break, Manoeuvre, Planned, analyse};
 use wmr::model::Model;
-use wmr::sim::{
-    Actuators, DriveDynamics, Noise, Plant, SteerDynamics, Trace, practical_pole_limit, run, sweep,
-};
+use wmr::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
 
 /// A heading from which a restricted robot moves forward along the reference: its
@@ -164,12 +162,7 @@ fn planned_stops_remove_the_corner_error() {
 
 fn stability_run(m: &Model, a: f64) -> Trace {
     let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
-    let act = Actuators {
-        steer: SteerDynamics::FirstOrder { settling: 1.5 },
-        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
-        steer_rate_limit: None,
-        noise: None,
-    };
+    let act = Actuators::PAPER_FORKLIFT;
     simulate(m, &r, &[a], Posture::new(0.3, 0.0, 0.0), act, 60.0)
 }
 

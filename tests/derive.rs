@@ -8,43 +8,17 @@ mod common;
 use wmr::model::{Model, Solution, WheelSolution};
 use wmr::{Commands, Posture, Robot, Velocity};
 
-macro_rules! catalogue {
-    ($(($module:ident, $path:tt)),* $(,)?) => {
-        $(
-            mod $module {
-                /// A catalogue robot.
-                #[derive(wmr::WmrController)]
-                #[wmr(path = $path)]
-                pub struct Bot;
-            }
-        )*
-        /// Calls `visit` for every catalogue robot.
-        fn each(v: &mut impl Visit) {
-            $( v.visit::<$module::Bot>($path); )*
-        }
-    };
+include!("common/catalogue.rs");
+
+use wmr::sim::Rng;
+
+trait Range {
+    fn range(&mut self, lo: f64, hi: f64) -> f64;
 }
 
-trait Visit {
-    fn visit<R: Robot<Float = f64>>(&mut self, path: &str);
-}
-
-include!(concat!(env!("OUT_DIR"), "/catalogue.rs"));
-
-/// A small deterministic generator (splitmix64), so that each robot sees the same cases.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
+impl Range for Rng {
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
+        lo + (hi - lo) * self.uniform()
     }
 }
 
@@ -86,7 +60,7 @@ impl Visit for Agreement {
                 (w.name.as_str(), w.kind(), eqs.as_slice())
             );
         }
-        let mut rng = Rng(0x5eed ^ path.len() as u64);
+        let mut rng = Rng::new(0x5eed ^ path.len() as u64);
         let mut compared = 0;
         for case in 0..1000 {
             let theta = rng.range(-7.0, 7.0);
@@ -211,7 +185,7 @@ mod forklift64 {
 fn f32_forklift_agrees_with_f64() {
     use forklift32::{Forklift32, Forklift32Sensed};
     use forklift64::{Forklift, ForkliftSensed};
-    let mut rng = Rng(32);
+    let mut rng = Rng::new(32);
     for _ in 0..1000 {
         let (theta, vx, vy) = (rng.range(-3.0, 3.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
         let a = Forklift::inverse(

@@ -72,6 +72,16 @@ impl Actuators {
         steer_rate_limit: None,
         noise: None,
     };
+
+    /// The low-level loops measured on the paper's forklift (section V.C): first-order
+    /// steering settling in 1.5 s, second-order traction settling in 3.5 s with 15 %
+    /// overshoot.
+    pub const PAPER_FORKLIFT: Actuators = Actuators {
+        steer: SteerDynamics::FirstOrder { settling: 1.5 },
+        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
+        steer_rate_limit: None,
+        noise: None,
+    };
 }
 
 /// The paper's practical stability criterion (section V.C): the kinematic loop's settling
