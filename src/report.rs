@@ -432,3 +432,24 @@ pub fn demo(d: &Demo) -> Result<(Model, Trace), String> {
     println!("plots: {}", svg_path.display());
     Ok((model, trace))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn waypoints_from_csv() {
+        let text = "x,y\n0,0\n# a comment\n4, 0\n\n4,3 # corner\n";
+        assert_eq!(
+            parse_waypoints(text, "w.csv").unwrap(),
+            vec![[0.0, 0.0], [4.0, 0.0], [4.0, 3.0]]
+        );
+        assert_eq!(
+            parse_waypoints("0,0\n1,x\n", "w.csv").unwrap_err(),
+            "w.csv:2: expected `x,y` (metres), found `1,x`"
+        );
+        let r = parse_reference("polyline:0.5;0,0;4,0;4,3", 1.0).unwrap();
+        assert_eq!(r.duration(), 14.0);
+        assert!(parse_reference("circle:1", 1.0).is_err());
+    }
+}

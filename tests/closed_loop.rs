@@ -198,3 +198,81 @@ fn seeded_noise_repeats() {
     assert_eq!(a, b);
     assert_ne!(a, c);
 }
+
+/// A reference whose feed-forward is missing: eq. (5) alone then lags a moving
+/// reference by v / a; integral action removes that steady error, and its anti-windup
+/// bound holds the integrated error.
+struct NoFeedForward(Line);
+
+impl Reference<f64> for NoFeedForward {
+    fn sample(&self, t: f64) -> wmr::Sample {
+        let mut s = self.0.sample(t);
+        s.vx = 0.0;
+        s.vy = 0.0;
+        s
+    }
+    fn duration(&self) -> f64 {
+        self.0.duration
+    }
+}
+
+#[test]
+fn integral_action_removes_the_steady_error() {
+    let (_, m) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "mecanum").unwrap();
+    let r = NoFeedForward(Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: 0.2, duration: 30.0 });
+    let start = Posture::new(0.0, 0.0, 0.0);
+    let plain = simulate(&m, &r, &[1.0], start, Actuators::IDEAL, 30.0);
+    // Proportional only: e_x -> v / a = 0.2 m.
+    assert!((plain.last(0) - 0.2).abs() < 1e-3, "{}", plain.last(0));
+    let integral = wmr::Integral { gains: [0.5, 0.5, 0.5], limit: 1.0 };
+    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(integral);
+    let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+    let t = run(&mut ctrl, &mut plant, &r, 30.0, 10, |_| {}).unwrap();
+    assert!(t.last(0).abs() < 1e-3, "{}", t.last(0));
+    // A bound below the needed 0.4 m s leaves part of the error: the clamp holds.
+    let clamped = wmr::Integral { gains: [0.5, 0.5, 0.5], limit: 0.2 };
+    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(clamped);
+    let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+    let t = run(&mut ctrl, &mut plant, &r, 30.0, 10, |_| {}).unwrap();
+    // v = a e + k I with I <= 0.2: e = (0.2 - 0.5 * 0.2) / 1 = 0.1 m.
+    assert!((t.last(0) - 0.1).abs() < 1e-3, "{}", t.last(0));
+}
+
+/// Odometry from the plant's wheel motions follows the true posture with no first-step
+/// jump: exactly where every angle is commanded (swerve), and within O(dt) where castor
+/// angles evolve during the step (the plant moves on the angle at the step's start, the
+/// encoders report it at the end).
+#[test]
+fn dead_reckoning_follows_the_plant() {
+    for (name, tolerance) in [("swerve", 1e-9), ("powered_castor", 1e-3)] {
+        let (_, m) =
+            common::catalogue().into_iter().find(|(_, m)| m.description.name == name).unwrap();
+        let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
+        let s0 = r.sample(0.0);
+        let start = Posture::new(s0.x, s0.y, s0.theta);
+        let n = m.description.wheels.len();
+        let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap();
+        let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+        let mut odo = wmr::DeadReckoning::new(start);
+        let mut angles = [0.0; 16];
+        for k in 0..5000 {
+            plant.measured_angles(&mut angles[..n]);
+            let out = ctrl.step(&r.sample(k as f64 * 1e-3), &odo.posture, &angles[..n]).unwrap();
+            let cmd = out.wheels.to_vec();
+            plant.step(&cmd, 1e-3).unwrap();
+            odo.update(&&m, plant.wheels(), 1e-3).unwrap();
+            if k == 0 {
+                let jump = (odo.posture.x - start.x).hypot(odo.posture.y - start.y);
+                assert!(
+                    jump < 0.5 * 1e-3 * 1.01,
+                    "{name}: the first step moves at most v dt: {jump}"
+                );
+            }
+        }
+        let p = plant.posture;
+        let distance = 0.5 * 5.0;
+        let e = (odo.posture.x - p.x).hypot(odo.posture.y - p.y);
+        assert!(e < tolerance * distance, "{name}: drift {e} m over {distance} m");
+    }
+}
