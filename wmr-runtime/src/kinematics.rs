@@ -340,7 +340,24 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
 }
 
 /// Checks that a posture and velocity are finite, naming the first bad component.
+#[inline]
 pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError<'static>> {
+    let omega = v.omega.unwrap_or(F::ZERO);
+    if p.x.is_finite()
+        && p.y.is_finite()
+        && p.theta.is_finite()
+        && v.vx.is_finite()
+        && v.vy.is_finite()
+        && omega.is_finite()
+    {
+        return Ok(());
+    }
+    Err(name_non_finite(p, v))
+}
+
+/// The slow path of [`check_inputs`]: which input is not finite.
+#[cold]
+fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> IkError<'static> {
     let checks = [
         (p.x, "posture x"),
         (p.y, "posture y"),
@@ -349,16 +366,14 @@ pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkE
         (v.vy, "velocity vy"),
         (v.omega.unwrap_or(F::ZERO), "velocity omega"),
     ];
-    match checks.iter().find(|(x, _)| !x.is_finite()) {
-        Some((_, what)) => Err(IkError::NonFinite(what)),
-        None => Ok(()),
-    }
+    IkError::NonFinite(checks.iter().find(|(x, _)| !x.is_finite()).map_or("an input", |(_, w)| w))
 }
 
 /// Relative tolerance of the omega (eq. 12) and lateral velocity (eq. 11) checks.
 pub const CONSTRAINT_TOLERANCE: f64 = 1.0e-9;
 
 /// Checks a given omega against the one the fixed wheels require (eq. 12).
+#[inline]
 /// `linear` is |u| + |v| divided by the robot's length scale.
 pub fn check_omega<'a, F: Float>(
     wheel: &'a str,
@@ -380,6 +395,7 @@ pub fn check_omega<'a, F: Float>(
 }
 
 /// Checks the velocity component along the fixed axle (eq. 11), given |u| + |v|.
+#[inline]
 pub fn check_lateral<F: Float>(wheel: &str, lateral: F, speed: F) -> Result<(), IkError<'_>> {
     if lateral.abs() > F::from_f64(CONSTRAINT_TOLERANCE) * speed {
         return Err(IkError::LateralVelocity { wheel, lateral: lateral.to_f64() });
@@ -407,7 +423,9 @@ pub fn steer<F: Float>(
     range: Option<(F, F)>,
     previous: F,
 ) -> OrientableCommand<F> {
-    let n = a.hypot(b);
+    // sqrt(a^2 + b^2) rather than hypot: a, b come from finite bounded inputs, and an
+    // overflow shows as a non-finite command, which every caller rejects.
+    let n = (a * a + b * b).sqrt();
     if n <= F::from_f64(crate::STANDSTILL_SPEED) {
         return OrientableCommand { beta: previous, phi_dot: F::ZERO, reorient: false };
     }
@@ -417,28 +435,17 @@ pub fn steer<F: Float>(
         return OrientableCommand { beta, phi_dot, reorient: false };
     };
     let pi = F::PI;
-    let bound = F::from_f64(1.0e6);
-    let k_of = |x: F| {
-        let x = x.to_f64();
-        let r = if x > bound.to_f64() {
-            bound.to_f64()
-        } else if x < -bound.to_f64() {
-            -bound.to_f64()
-        } else {
-            x
-        };
-        F::from_f64(r)
-    };
-    let round = |x: F| F::from_f64(libm::round(x.to_f64()));
-    let near = k_of(round((previous - beta) / pi));
-    let first_in = k_of(F::from_f64(libm::ceil(((lo - beta) / pi).to_f64())));
-    let last_in = k_of(F::from_f64(libm::floor(((hi - beta) / pi).to_f64())));
-    let candidates = [near - F::ONE, near, near + F::ONE, first_in, last_in];
+    // Branch indices as integers (no libm rounding): the one nearest the previous
+    // angle and its neighbours, and the first and last inside the range.
+    let idx = |x: F| floor_index(x.to_f64());
+    let near = idx((previous - beta) / pi + F::from_f64(0.5));
+    let first_in = -idx((beta - lo) / pi); // ceil((lo - beta) / pi)
+    let last_in = idx((hi - beta) / pi);
+    let candidates = [near - 1, near, near + 1, first_in, last_in];
     let eps = F::from_f64(1.0e-12);
-    let angle = |k: F| beta + k * pi;
-    let odd = |k: F| libm::fmod(k.to_f64().abs(), 2.0) > 0.5;
-    let signed = |k: F| if odd(k) { -phi_dot } else { phi_dot };
-    let mut best: Option<(F, F)> = None; // (k, distance)
+    let angle = |k: i64| beta + F::from_f64(k as f64) * pi;
+    let signed = |k: i64| if k & 1 == 1 { -phi_dot } else { phi_dot };
+    let mut best: Option<(i64, F)> = None; // (k, distance)
     for &k in &candidates {
         let x = angle(k);
         if x >= lo - eps && x <= hi + eps {
@@ -451,7 +458,7 @@ pub fn steer<F: Float>(
     if let Some((k, _)) = best {
         return OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: false };
     }
-    let mut nearest = (F::ZERO, F::from_f64(f64::INFINITY));
+    let mut nearest = (0i64, F::from_f64(f64::INFINITY));
     for &k in &candidates {
         let x = angle(k);
         let out = max(lo - x, x - hi);
@@ -461,6 +468,20 @@ pub fn steer<F: Float>(
     }
     let k = nearest.0;
     OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: true }
+}
+
+/// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).
+#[inline]
+fn floor_index(x: f64) -> i64 {
+    let x = if x > 1.0e6 {
+        1.0e6
+    } else if x < -1.0e6 {
+        -1.0e6
+    } else {
+        x
+    };
+    let t = x as i64; // truncates toward zero; NaN gives 0
+    if (t as f64) > x { t - 1 } else { t }
 }
 
 /// Least squares `rows . eta = rhs` by modified Gram-Schmidt with column pivoting on the

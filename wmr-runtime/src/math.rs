@@ -28,6 +28,8 @@ pub trait Float:
     fn sin(self) -> Self;
     /// Cosine.
     fn cos(self) -> Self;
+    /// Sine and cosine together (one range reduction).
+    fn sin_cos(self) -> (Self, Self);
     /// Four-quadrant arctangent of `self / x`.
     fn atan2(self, x: Self) -> Self;
     /// Two-quadrant arctangent.
@@ -43,7 +45,7 @@ pub trait Float:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $sin:ident, $cos:ident, $atan2:ident, $atan:ident, $sqrt:ident, $hypot:ident, $fabs:ident, $pi:expr) => {
+    ($t:ty, $sin:ident, $cos:ident, $sincos:ident, $atan2:ident, $atan:ident, $sqrt:ident, $hypot:ident, $fabs:ident, $pi:expr) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -63,6 +65,10 @@ macro_rules! impl_float {
             #[inline]
             fn cos(self) -> Self {
                 libm::$cos(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                libm::$sincos(self)
             }
             #[inline]
             fn atan2(self, x: Self) -> Self {
@@ -92,5 +98,5 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(f64, sin, cos, atan2, atan, sqrt, hypot, fabs, core::f64::consts::PI);
-impl_float!(f32, sinf, cosf, atan2f, atanf, sqrtf, hypotf, fabsf, core::f32::consts::PI);
+impl_float!(f64, sin, cos, sincos, atan2, atan, sqrt, hypot, fabs, core::f64::consts::PI);
+impl_float!(f32, sinf, cosf, sincosf, atan2f, atanf, sqrtf, hypotf, fabsf, core::f32::consts::PI);

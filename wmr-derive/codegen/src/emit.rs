@@ -259,8 +259,7 @@ pub fn expand_model(
         });
         quote!(#(#checks)*)
     });
-    let sin_t = g.call("sin", quote!(posture.theta));
-    let cos_t = g.call("cos", quote!(posture.theta));
+    let sin_cos_t = g.call("sin_cos", quote!(posture.theta));
 
     // ---- Forward kinematics.
     let forward = forward_code(&g, model, &names);
@@ -364,8 +363,7 @@ pub fn expand_model(
                     if !(true #(#sensed_checks)*) {
                         return ::core::result::Result::Err(::wmr::IkError::NonFinite("a sensed steering angle"));
                     }
-                    let s = #sin_t;
-                    let c = #cos_t;
+                    let (s, c) = #sin_cos_t;
                     // Velocity in R (eq. 4).
                     let u = velocity.vx * c + velocity.vy * s;
                     let v = velocity.vy * c - velocity.vx * s;
@@ -480,7 +478,8 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
             let inv_r = g.lit(1.0 / r);
             let standstill = g.lit(wmr_runtime::STANDSTILL_SPEED);
             let zero = g.lit(0.0);
-            let n_expr = g.call("hypot", quote!(a, b));
+            // a, b are bounded by the finite inputs; an overflow shows in the output check.
+            let n_expr = g.call("sqrt", quote!(a * a + b * b));
             let hold = quote!(::wmr::OrientableCommand { beta: sensed.#n, phi_dot: #zero, reorient: false });
             let choose = match steering_range {
                 None => {
@@ -527,8 +526,7 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
         KindParams::Castor { offset: d, delta, .. } => {
             // Eqs. (17), (18) at the sensed angle.
             let (sd, cd) = delta.sin_cos();
-            let sin_b = g.call("sin", quote!(beta));
-            let cos_b = g.call("cos", quote!(beta));
+            let sin_cos_b = g.call("sin_cos", quote!(beta));
             let shifted = if delta == 0.0 {
                 quote!(let sbd = sb; let cbd = cb;)
             } else {
@@ -543,8 +541,7 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
             let inv_rc = g.lit(-1.0 / (r * cd));
             quote!({
                 let beta = sensed.#n;
-                let sb = #sin_b;
-                let cb = #cos_b;
+                let (sb, cb) = #sin_cos_b;
                 #shifted
                 ::wmr::CastorCommand {
                     beta,
@@ -586,8 +583,8 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                 let (sb, cb) = (format_ident!("s_{}", n), format_ident!("c_{}", n));
                 let beta = quote!(readings.#n.beta);
                 checks.push(g.call("is_finite", beta.clone()));
-                let (sin_b, cos_b) = (g.call("sin", beta.clone()), g.call("cos", beta));
-                prelude.extend(quote!(let #sb = #sin_b; let #cb = #cos_b;));
+                let sin_cos_b = g.call("sin_cos", beta);
+                prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 let lever = g.sum(&[(x / l, Some(quote!(#sb))), (-y / l, Some(quote!(#cb)))]);
                 push([quote!(#cb), quote!(#sb), lever], g.lit(0.0));
                 if w.driven {
@@ -602,8 +599,8 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                 let beta = quote!(readings.#n.beta);
                 let beta_dot = quote!(readings.#n.beta_dot);
                 checks.push(g.call("is_finite", beta.clone()));
-                let (sin_b, cos_b) = (g.call("sin", beta.clone()), g.call("cos", beta));
-                prelude.extend(quote!(let #sb = #sin_b; let #cb = #cos_b;));
+                let sin_cos_b = g.call("sin_cos", beta);
+                prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 if steered {
                     checks.push(g.call("is_finite", beta_dot.clone()));
                     let s_shift = g.sum(&[(cd, Some(quote!(#sb))), (sd, Some(quote!(#cb)))]);
@@ -645,8 +642,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let k = rows.len();
     let f = &g.f;
     let inv_l = g.lit(1.0 / l);
-    let sin_t = g.call("sin", quote!(theta));
-    let cos_t = g.call("cos", quote!(theta));
+    let sin_cos_t = g.call("sin_cos", quote!(theta));
     let theta_ok = g.call("is_finite", quote!(theta));
     quote! {
         if !#theta_ok {
@@ -660,8 +656,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
         let mut rhs: [#f; #k] = [#(#rhs),*];
         let ([eu, ev, ew], residual) = ::wmr::kinematics::least_squares(&mut rows, &mut rhs)?;
         let w = ew * #inv_l;
-        let s = #sin_t;
-        let c = #cos_t;
+        let (s, c) = #sin_cos_t;
         ::core::result::Result::Ok(::wmr::Odometry {
             velocity: ::wmr::Rates { vx: eu * c - ev * s, vy: eu * s + ev * c, omega: w },
             residual,

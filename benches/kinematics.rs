@@ -1,0 +1,211 @@
+//! Inverse and forward kinematics: the derived controllers against the generic model
+//! solver (what a user without code generation would run) and, for the forklift, a
+//! hand-written implementation of the paper's closed forms (39)-(43) as the floor.
+//! Run: `cargo bench --bench kinematics`. divan's allocation profiler counts heap
+//! allocations per call.
+
+use divan::{Bencher, black_box};
+use wmr::model::Model;
+use wmr::{Posture, Robot, Velocity, WmrController};
+
+#[global_allocator]
+static ALLOC: divan::AllocProfiler = divan::AllocProfiler::system();
+
+fn main() {
+    divan::main();
+}
+
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml")]
+struct Forklift;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/car.yaml")]
+struct Car;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/mecanum.yaml")]
+struct Mecanum;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/swerve.yaml")]
+struct Swerve;
+
+fn model(name: &str) -> Model {
+    Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
+        .expect("catalogue robot")
+}
+
+/// Admissible inputs for robot `R` that vary from call to call, so that nothing is
+/// folded away: full velocities for full maneuverability, (vx, vy) where omega is
+/// completed, and a velocity along the rolling direction where the origin is on the axle.
+fn inputs<R: Robot<Float = f64>>(n: usize) -> Vec<(Posture, Velocity)> {
+    let info = R::INFO;
+    (0..n)
+        .map(|i| {
+            let t = i as f64 * 0.37;
+            let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
+            let (vx, vy, w) = (0.5 * t.cos(), 0.5 + 0.2 * t.sin(), 0.1 * t.sin());
+            let v = match (info.rolling_direction, info.robot_type.full_maneuverability()) {
+                (_, true) => Velocity::new(vx, vy, w),
+                (Some(d), false) => {
+                    let h = p.theta + d;
+                    Velocity::new(vy * h.cos(), vy * h.sin(), w)
+                }
+                (None, false) => Velocity::linear(vx, vy),
+            };
+            (p, v)
+        })
+        .collect()
+}
+
+/// The paper's forklift closed forms (39)-(43), written by hand with e = 1.45 m,
+/// l12 = 0.46 m, l3 = 2.70 m, r = 0.229 m, r3 = 0.19 m: the floor.
+#[inline(never)]
+fn forklift_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 5]> {
+    use wmr::Float;
+    let (s, c) = Float::sin_cos(p.theta);
+    let fwd = v.vx * c + v.vy * s;
+    let lat = -v.vx * s + v.vy * c;
+    let omega = -fwd / 1.45; // (39)
+    let phi1 = -(lat - 0.46 / 1.45 * fwd) / 0.229; // (40)
+    let phi2 = -(lat + 0.46 / 1.45 * fwd) / 0.229;
+    let a = (2.70 - 1.45) / 1.45 * fwd;
+    let beta3 = Float::atan(a / lat); // (41)
+    let phi3 = -Float::sqrt(a * a + lat * lat) / 0.19; // (42)
+    let phi3b = if lat < 0.0 { -phi3 } else { phi3 }; // (43)
+    let out = [omega, phi1, phi2, beta3, phi3b];
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
+mod inverse {
+    use super::*;
+
+    const N: usize = 1024;
+
+    #[divan::bench]
+    fn forklift_hand_written(b: Bencher) {
+        let xs = inputs::<Forklift>(N);
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                black_box(forklift_by_hand(black_box(p), v));
+            }
+        });
+    }
+
+    fn derived<R: Robot<Float = f64>>(b: Bencher) {
+        let xs = inputs::<R>(N);
+        let sensed = R::Sensed::default();
+        assert!(xs.iter().all(|(p, v)| R::inverse(p, v, &sensed).is_ok()), "admissible inputs");
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                let _ = black_box(R::inverse(black_box(p), v, &sensed));
+            }
+        });
+    }
+
+    fn generic<R: Robot<Float = f64>>(b: Bencher) {
+        let m = model(R::INFO.name);
+        let angles = m.initial_angles();
+        let xs = inputs::<R>(N);
+        assert!(xs.iter().all(|(p, v)| m.inverse(p, v, &angles).is_ok()), "admissible inputs");
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                let _ = black_box(m.inverse(black_box(p), v, &angles).is_ok());
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn forklift_derived(b: Bencher) {
+        derived::<Forklift>(b);
+    }
+    #[divan::bench]
+    fn forklift_generic(b: Bencher) {
+        generic::<Forklift>(b);
+    }
+    #[divan::bench]
+    fn car_derived(b: Bencher) {
+        derived::<Car>(b);
+    }
+    #[divan::bench]
+    fn car_generic(b: Bencher) {
+        generic::<Car>(b);
+    }
+    #[divan::bench]
+    fn mecanum_derived(b: Bencher) {
+        derived::<Mecanum>(b);
+    }
+    #[divan::bench]
+    fn mecanum_generic(b: Bencher) {
+        generic::<Mecanum>(b);
+    }
+    #[divan::bench]
+    fn swerve_derived(b: Bencher) {
+        derived::<Swerve>(b);
+    }
+    #[divan::bench]
+    fn swerve_generic(b: Bencher) {
+        generic::<Swerve>(b);
+    }
+}
+
+mod forward {
+    use super::*;
+
+    const N: usize = 1024;
+
+    fn derived<R: Robot<Float = f64>>(b: Bencher) {
+        let sensed = R::Sensed::default();
+        let cmds: Vec<(f64, R::Command)> = inputs::<R>(N)
+            .iter()
+            .filter_map(|(p, v)| R::inverse(p, v, &sensed).ok().map(|s| (p.theta, s.command)))
+            .collect();
+        assert_eq!(cmds.len(), N);
+        b.counter(divan::counter::ItemsCount::new(cmds.len())).bench_local(|| {
+            for (theta, c) in &cmds {
+                let _ = black_box(R::forward(black_box(*theta), c));
+            }
+        });
+    }
+
+    fn generic<R: Robot<Float = f64>>(b: Bencher) {
+        let m = model(R::INFO.name);
+        let angles = m.initial_angles();
+        let reads: Vec<(f64, Vec<wmr::model::WheelReading>)> = inputs::<R>(N)
+            .iter()
+            .filter_map(|(p, v)| m.inverse(p, v, &angles).ok().map(|s| (p.theta, m.readings(&s))))
+            .collect();
+        assert_eq!(reads.len(), N);
+        b.counter(divan::counter::ItemsCount::new(reads.len())).bench_local(|| {
+            for (theta, r) in &reads {
+                let _ = black_box(m.forward(black_box(*theta), r).is_ok());
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn forklift_derived(b: Bencher) {
+        derived::<Forklift>(b);
+    }
+    #[divan::bench]
+    fn forklift_generic(b: Bencher) {
+        generic::<Forklift>(b);
+    }
+    #[divan::bench]
+    fn mecanum_derived(b: Bencher) {
+        derived::<Mecanum>(b);
+    }
+    #[divan::bench]
+    fn mecanum_generic(b: Bencher) {
+        generic::<Mecanum>(b);
+    }
+    #[divan::bench]
+    fn swerve_derived(b: Bencher) {
+        derived::<Swerve>(b);
+    }
+    #[divan::bench]
+    fn swerve_generic(b: Bencher) {
+        generic::<Swerve>(b);
+    }
+}
