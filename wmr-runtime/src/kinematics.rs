@@ -473,13 +473,7 @@ pub fn steer<F: Float>(
 /// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).
 #[inline]
 fn floor_index(x: f64) -> i64 {
-    let x = if x > 1.0e6 {
-        1.0e6
-    } else if x < -1.0e6 {
-        -1.0e6
-    } else {
-        x
-    };
+    let x = x.clamp(-1.0e6, 1.0e6);
     let t = x as i64; // truncates toward zero; NaN gives 0
     if (t as f64) > x { t - 1 } else { t }
 }
