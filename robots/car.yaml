@@ -29,3 +29,12 @@ wheels:
     radius: 0.31
     steering_range: [55, 125]
     driven: false
+limits:
+  wheel_speed: 30.0          # rad/s, about 33 km/h on 0.31 m tyres
+  wheel_acceleration: 12.0   # rad/s^2
+  steering_rate: 0.8         # rad/s at the front wheels
+  linear_speed: 8.0          # m/s
+  angular_speed: 0.8         # rad/s
+  linear_acceleration: 3.0   # m/s^2
+  angular_acceleration: 1.5  # rad/s^2
+  timeout: 0.2               # s without a fresh reference: brake to a stop

@@ -309,3 +309,14 @@ fn non_finite_inputs_are_errors() {
     );
     assert!(huge.is_err());
 }
+
+#[test]
+fn limits_reach_the_derived_controller() {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/car.yaml")]
+    struct Car;
+    let model = Model::load("robots/car.yaml").unwrap();
+    assert_eq!(Car::INFO.limits, model.description.limits);
+    assert_eq!(Car::INFO.limits.wheel_speed, Some(30.0));
+    assert_eq!(wmr::Kinematics::limits(&Car).timeout, Some(0.2));
+}

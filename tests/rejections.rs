@@ -50,7 +50,7 @@ fn yaml_syntax() {
 fn not_a_mapping() {
     assert_eq!(
         error("- 1\n- 2\n"),
-        "x.yaml:1:1: a description is a mapping with keys `name` and `wheels` (and optional `description`, `angles`), found a list"
+        "x.yaml:1:1: a description is a mapping with keys `name` and `wheels` (and optional `description`, `angles`, `limits`), found a list"
     );
 }
 
@@ -66,7 +66,7 @@ fn unknown_keys() {
     let t = format!("name: t\ncolour: red\nwheels:\n{FIXED_A}{FIXED_B}");
     assert_eq!(
         error(&t),
-        "x.yaml:2:1: unknown key `colour`: expected one of `name`, `description`, `angles`, `wheels`"
+        "x.yaml:2:1: unknown key `colour`: expected one of `name`, `description`, `angles`, `wheels`, `limits`"
     );
     let t = with_wheel(
         "  - {name: c, kind: castor, position: {x: -0.3, y: 0}, ofset: 0.1, offset: 0.1, radius: 0.05}\n",
@@ -438,4 +438,26 @@ fn missing_file() {
         e.to_string().starts_with("robots/does_not_exist.yaml: cannot read the description: "),
         "{e}"
     );
+}
+
+#[test]
+fn limits() {
+    let t = format!(
+        "name: t\nwheels:\n{FIXED_A}{FIXED_B}limits:\n  wheel_speed: 10\n  top_speed: 2\n  timeout: -1\n"
+    );
+    assert_eq!(
+        errors(&t),
+        vec![
+            "x.yaml:7:3: unknown key `top_speed`: expected one of `wheel_speed`, `wheel_acceleration`, `steering_rate`, `linear_speed`, `angular_speed`, `linear_acceleration`, `angular_acceleration`, `timeout`".to_string(),
+            format!("{}: limit `timeout` must be positive, found -1; omit it for no limit", at(&t, 8, "-1")),
+        ]
+    );
+    let t =
+        format!("name: t\nwheels:\n{FIXED_A}{FIXED_B}limits:\n  wheel_speed: 10\n  timeout: 0.5\n");
+    let m = Model::parse("x.yaml", &t).unwrap();
+    assert_eq!(
+        (m.description.limits.wheel_speed, m.description.limits.timeout),
+        (Some(10.0), Some(0.5))
+    );
+    assert_eq!(m.description.limits.linear_speed, None);
 }

@@ -36,6 +36,8 @@ pub struct Description {
     pub wheels: Vec<Wheel>,
     /// Where the `wheels` key stands, for problems of the robot as a whole.
     pub wheels_at: (usize, usize),
+    /// Optional limits (`limits:`), SI units.
+    pub limits: wmr_runtime::Limits<f64>,
     /// The source text, to quote lines in diagnostics.
     pub text: String,
 }
@@ -115,7 +117,19 @@ impl Wheel {
     }
 }
 
-const TOP_KEYS: &[&str] = &["name", "description", "angles", "wheels"];
+const TOP_KEYS: &[&str] = &["name", "description", "angles", "wheels", "limits"];
+
+/// The keys of `limits`, each a positive number in SI units.
+const LIMIT_KEYS: &[&str] = &[
+    "wheel_speed",
+    "wheel_acceleration",
+    "steering_rate",
+    "linear_speed",
+    "angular_speed",
+    "linear_acceleration",
+    "angular_acceleration",
+    "timeout",
+];
 const WHEEL_KEYS: &[&str] = &[
     "name",
     "kind",
@@ -250,7 +264,7 @@ impl<'a> Checker<'a> {
                 Target::Value,
                 None,
                 format!(
-                    "a description is a mapping with keys `name` and `wheels` (and optional `description`, `angles`), found {found}"
+                    "a description is a mapping with keys `name` and `wheels` (and optional `description`, `angles`, `limits`), found {found}"
                 ),
             );
             return None;
@@ -296,6 +310,11 @@ impl<'a> Checker<'a> {
             }
         };
 
+        let limits = match map.get("limits") {
+            None => wmr_runtime::Limits::NONE,
+            Some(v) => self.limits(v),
+        };
+
         let wheels = match map.get("wheels") {
             None => {
                 self.missing(&[], "wheels", None, "the list of 1 to 16 wheels");
@@ -339,8 +358,54 @@ impl<'a> Checker<'a> {
             description,
             wheels,
             wheels_at: self.position_of(&[Seg::Key("wheels")], Target::Key),
+            limits,
             text: self.text.to_string(),
         })
+    }
+
+    /// `limits:`: a mapping of positive numbers (rad/s, rad/s^2, m/s, m/s^2, s).
+    fn limits(&mut self, v: &Value) -> wmr_runtime::Limits<f64> {
+        let mut out = wmr_runtime::Limits::NONE;
+        let Some(map) = v.as_mapping() else {
+            let found = describe(v);
+            self.report(
+                vec![Seg::Key("limits")],
+                Target::Value,
+                None,
+                format!("`limits` must be a mapping of {}, found {found}", list(LIMIT_KEYS)),
+            );
+            return out;
+        };
+        let at = [Seg::Key("limits")];
+        self.unknown_keys(map, &at, LIMIT_KEYS, None);
+        for (k, value) in map {
+            let Some(key) = k.as_str().and_then(|k| LIMIT_KEYS.iter().find(|l| **l == k)) else {
+                continue;
+            };
+            let path = vec![Seg::Key("limits"), Seg::Key(key)];
+            let Some(x) = self.number(value, path.clone(), None, key) else { continue };
+            if x <= 0.0 {
+                self.report(
+                    path,
+                    Target::Value,
+                    None,
+                    format!("limit `{key}` must be positive, found {x}; omit it for no limit"),
+                );
+                continue;
+            }
+            let slot = match *key {
+                "wheel_speed" => &mut out.wheel_speed,
+                "wheel_acceleration" => &mut out.wheel_acceleration,
+                "steering_rate" => &mut out.steering_rate,
+                "linear_speed" => &mut out.linear_speed,
+                "angular_speed" => &mut out.angular_speed,
+                "linear_acceleration" => &mut out.linear_acceleration,
+                "angular_acceleration" => &mut out.angular_acceleration,
+                _ => &mut out.timeout,
+            };
+            *slot = Some(x);
+        }
+        out
     }
 
     /// Names are checked on the raw entries, so that a duplicate is reported even when

@@ -269,6 +269,9 @@ impl wmr_runtime::Kinematics for &Model {
     fn scale(&self) -> f64 {
         self.class.scale
     }
+    fn limits(&self) -> wmr_runtime::Limits<f64> {
+        self.description.limits
+    }
     fn wheel_count(&self) -> usize {
         self.description.wheels.len()
     }

@@ -37,6 +37,8 @@ pub trait Kinematics {
     fn rolling_direction(&self) -> Option<Self::Float>;
     /// Length scale (m).
     fn scale(&self) -> Self::Float;
+    /// The description's limits.
+    fn limits(&self) -> crate::kinematics::Limits<Self::Float>;
     /// Number of wheels.
     fn wheel_count(&self) -> usize;
     /// Wheel `i` (file order); `i` must be below `wheel_count`.
@@ -75,6 +77,9 @@ impl<R: Robot> Kinematics for R {
     }
     fn scale(&self) -> R::Float {
         R::Float::from_f64(R::INFO.scale)
+    }
+    fn limits(&self) -> crate::kinematics::Limits<R::Float> {
+        R::INFO.limits.cast()
     }
     fn wheel_count(&self) -> usize {
         R::INFO.wheels.len()

@@ -142,6 +142,57 @@ pub struct WheelInfo {
     pub initial_angle: f64,
 }
 
+/// Optional limits of a robot (the description's `limits`), SI units: rad/s, rad/s^2,
+/// m/s, m/s^2, s. `None`: unlimited.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Limits<F = f64> {
+    /// Largest |phi_dot| of any driven wheel (rad/s).
+    pub wheel_speed: Option<F>,
+    /// Largest change of any driven wheel's phi_dot per second (rad/s^2).
+    pub wheel_acceleration: Option<F>,
+    /// Largest steering rate of an orientable wheel (rad/s).
+    pub steering_rate: Option<F>,
+    /// Largest speed of the origin of R (m/s).
+    pub linear_speed: Option<F>,
+    /// Largest |omega| (rad/s).
+    pub angular_speed: Option<F>,
+    /// Largest change of the origin's velocity per second (m/s^2).
+    pub linear_acceleration: Option<F>,
+    /// Largest change of omega per second (rad/s^2).
+    pub angular_acceleration: Option<F>,
+    /// A reference older than this (s) brings the robot to a stop.
+    pub timeout: Option<F>,
+}
+
+impl<F: Float> Limits<F> {
+    /// No limit at all.
+    pub const NONE: Limits<F> = Limits {
+        wheel_speed: None,
+        wheel_acceleration: None,
+        steering_rate: None,
+        linear_speed: None,
+        angular_speed: None,
+        linear_acceleration: None,
+        angular_acceleration: None,
+        timeout: None,
+    };
+
+    /// The same limits in another float type.
+    pub fn cast<G: Float>(&self) -> Limits<G> {
+        let c = |x: Option<F>| x.map(|v| G::from_f64(v.to_f64()));
+        Limits {
+            wheel_speed: c(self.wheel_speed),
+            wheel_acceleration: c(self.wheel_acceleration),
+            steering_rate: c(self.steering_rate),
+            linear_speed: c(self.linear_speed),
+            angular_speed: c(self.angular_speed),
+            linear_acceleration: c(self.linear_acceleration),
+            angular_acceleration: c(self.angular_acceleration),
+            timeout: c(self.timeout),
+        }
+    }
+}
+
 /// What the classification says of a robot, as a constant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RobotInfo {
@@ -162,6 +213,8 @@ pub struct RobotInfo {
     pub rolling_direction: Option<f64>,
     /// Length scale of the geometry (m), for tolerances.
     pub scale: f64,
+    /// The description's limits.
+    pub limits: Limits<f64>,
 }
 
 impl RobotInfo {

@@ -15,6 +15,7 @@ pub mod dynamic;
 pub mod kinematics;
 pub mod math;
 pub mod reference;
+pub mod safety;
 #[cfg(feature = "std")]
 pub mod sim;
 mod types;
@@ -22,10 +23,11 @@ mod types;
 pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
 pub use dynamic::{Kinematics, MAX_WHEELS, WheelSpec};
 pub use reference::{Circle, Lemniscate, Line, Polyline, Reference, Sample, WithHeading};
+pub use safety::{Safe, SafeOutput, Status};
 
 pub use kinematics::{
-    CastorCommand, Commands, FixedCommand, FkError, IkError, Odometry, OrientableCommand, Rates,
-    Robot, RobotInfo, Solution, SwedishCommand, WheelCommand, WheelInfo,
+    CastorCommand, Commands, FixedCommand, FkError, IkError, Limits, Odometry, OrientableCommand,
+    Rates, Robot, RobotInfo, Solution, SwedishCommand, WheelCommand, WheelInfo,
 };
 pub use math::Float;
 pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind};

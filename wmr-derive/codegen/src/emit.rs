@@ -280,6 +280,36 @@ pub fn expand_model(
         None => quote!(::core::option::Option::None),
     };
     let scale = Literal::f64_suffixed(c.scale);
+    let limits = {
+        let l = &d.limits;
+        let o = |x: Option<f64>| match x {
+            Some(v) => {
+                let v = Literal::f64_suffixed(v);
+                quote!(::core::option::Option::Some(#v))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        let (a, b, c2, d2, e, f2, g2, h) = (
+            o(l.wheel_speed),
+            o(l.wheel_acceleration),
+            o(l.steering_rate),
+            o(l.linear_speed),
+            o(l.angular_speed),
+            o(l.linear_acceleration),
+            o(l.angular_acceleration),
+            o(l.timeout),
+        );
+        quote!(::wmr::Limits {
+            wheel_speed: #a,
+            wheel_acceleration: #b,
+            steering_rate: #c2,
+            linear_speed: #d2,
+            angular_speed: #e,
+            linear_acceleration: #f2,
+            angular_acceleration: #g2,
+            timeout: #h,
+        })
+    };
     let cmd_doc = format!(
         " Wheel commands of `{}`, one field per wheel of `{path}`, named as in the file.",
         ident
@@ -351,6 +381,7 @@ pub fn expand_model(
                     wheels: <#cmd as ::wmr::Commands<#f>>::WHEELS,
                     rolling_direction: #rolling,
                     scale: #scale,
+                    limits: #limits,
                 };
 
                 #[inline]
@@ -747,6 +778,7 @@ pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStrea
                     wheels: &[],
                     rolling_direction: ::core::option::Option::None,
                     scale: 1.0,
+                    limits: ::wmr::Limits::NONE,
                 };
                 fn inverse(
                     _: &::wmr::Posture<#f>,

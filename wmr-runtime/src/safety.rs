@@ -1,0 +1,361 @@
+//! Commands safe to send to a real robot, for every robot type at once: limits that keep
+//! the path, timeouts, halts, and faults that never reach a wheel. `no_std`, no heap.
+//!
+//! Every wheel motion is linear in the robot's body velocity at a given steering (eqs.
+//! 10, 17-20), so scaling the whole velocity by s in [0, 1] scales every wheel command
+//! by s and keeps the steering angles, the direction of motion and the curvature
+//! omega / v: the path. [`Safe`] picks the largest such s that keeps every limit, instead
+//! of clipping wheels one by one (which would change the path).
+
+use crate::control::{ControlError, Controller, body_velocity};
+use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
+use crate::kinematics::{Limits, Rates, WheelCommand};
+use crate::math::Float;
+use crate::reference::{Sample, wrap};
+use crate::types::{Posture, WheelKind};
+
+/// What a safe step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status<F> {
+    /// The controller's command, within every limit.
+    Tracking,
+    /// The command scaled by this factor (< 1) to keep the limits.
+    Scaled(F),
+    /// The reference is older than the timeout, or the limits could not be met along
+    /// the command: decelerating along the last motion within the acceleration limits.
+    Decelerating,
+    /// Every driven wheel at zero, steering held.
+    Halted,
+    /// The inputs were refused (the reason); the wheels are halted.
+    Fault(&'static str),
+}
+
+/// A safe step's commands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SafeOutput<'a, F> {
+    /// Every wheel, in file order.
+    pub wheels: &'a [WheelCommand<F>],
+    /// The robot velocity they realize.
+    pub velocity: Rates<F>,
+    /// What happened.
+    pub status: Status<F>,
+}
+
+/// A controller behind limits, timeouts and fault handling.
+#[derive(Clone, Debug)]
+pub struct Safe<K: Kinematics> {
+    controller: Controller<K>,
+    limits: Limits<K::Float>,
+    wheels: [WheelCommand<K::Float>; MAX_WHEELS],
+    /// Body velocity (u, v, w) of the last command.
+    body: [K::Float; 3],
+    halted: bool,
+    n: usize,
+}
+
+impl<K: Kinematics> Safe<K> {
+    /// Wraps a controller with the robot's limits (from its description), or others.
+    pub fn new(controller: Controller<K>, limits: Option<Limits<K::Float>>) -> Self {
+        let kin = controller.kinematics();
+        let n = kin.wheel_count().min(MAX_WHEELS);
+        let limits = limits.unwrap_or_else(|| kin.limits());
+        let mut wheels = [rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
+        for (i, w) in wheels.iter_mut().enumerate().take(n) {
+            let spec = kin.wheel(i);
+            *w = rest(spec.kind, spec.initial_angle);
+        }
+        Safe { controller, limits, wheels, body: [K::Float::ZERO; 3], halted: false, n }
+    }
+
+    /// The wrapped controller.
+    pub fn controller(&self) -> &Controller<K> {
+        &self.controller
+    }
+
+    /// The limits in force.
+    pub fn limits(&self) -> &Limits<K::Float> {
+        &self.limits
+    }
+
+    /// Stops at once: every driven wheel to zero, steering held. The next `step` with a
+    /// good, fresh reference resumes.
+    pub fn halt(&mut self) -> SafeOutput<'_, K::Float> {
+        self.halt_wheels();
+        self.halted = true;
+        self.output(Status::Halted)
+    }
+
+    fn halt_wheels(&mut self) {
+        for w in &mut self.wheels[..self.n] {
+            *w = match *w {
+                WheelCommand::Orientable(mut c) => {
+                    c.phi_dot = K::Float::ZERO;
+                    WheelCommand::Orientable(c)
+                }
+                WheelCommand::Castor(c) => rest(WheelKind::Castor, c.beta),
+                other => rest(other.kind(), K::Float::ZERO),
+            };
+        }
+        self.body = [K::Float::ZERO; 3];
+    }
+
+    fn output(&self, status: Status<K::Float>) -> SafeOutput<'_, K::Float> {
+        SafeOutput { wheels: &self.wheels[..self.n], velocity: self.g_velocity_of(None), status }
+    }
+
+    fn g_velocity_of(&self, theta: Option<K::Float>) -> Rates<K::Float> {
+        let [u, v, w] = self.body;
+        let (s, c) = theta.unwrap_or(K::Float::ZERO).sin_cos();
+        Rates { vx: u * c - v * s, vy: u * s + v * c, omega: w }
+    }
+
+    /// One safe step. `age` is how old the reference sample is (s); a sample older than
+    /// the timeout, or none, decelerates the robot to a stop within its acceleration
+    /// limits. Non-finite inputs halt the wheels and report a fault; the next good step
+    /// resumes tracking.
+    pub fn step(
+        &mut self,
+        reference: Option<&Sample<K::Float>>,
+        age: K::Float,
+        estimate: &Posture<K::Float>,
+        sensed: &[K::Float],
+    ) -> SafeOutput<'_, K::Float> {
+        let dt = self.controller.sample_time();
+        if !(estimate.x.is_finite() && estimate.y.is_finite() && estimate.theta.is_finite()) {
+            self.halt_wheels();
+            return self.output(Status::Fault("the estimated posture is not finite"));
+        }
+        if sensed.iter().any(|a| !a.is_finite()) {
+            self.halt_wheels();
+            return self.output(Status::Fault("a sensed angle is not finite"));
+        }
+        let stale = !age.is_finite() || self.limits.timeout.is_some_and(|t| age > t);
+        let reference = match reference {
+            Some(r) if !stale => r,
+            _ => return self.decelerate(estimate, sensed, dt),
+        };
+        let prev_wheels = self.wheels;
+        let prev_body = self.body;
+        let out = match self.controller.step(reference, estimate, sensed) {
+            Ok(o) => (o.velocity, {
+                let mut w = [rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
+                w[..o.wheels.len()].copy_from_slice(o.wheels);
+                w
+            }),
+            Err(ControlError::NonFinite(what)) => {
+                self.halt_wheels();
+                return self.output(Status::Fault(what));
+            }
+            Err(_) => {
+                // The inverse kinematics refused the command (e.g. a steering angle that
+                // must be reached by reorienting): stop rather than guess.
+                return self.decelerate(estimate, sensed, dt);
+            }
+        };
+        let (velocity, mut wheels) = out;
+        let body = body_velocity(&velocity, estimate.theta);
+        let Some(s) = self.scale(&body, &wheels, &prev_wheels, &prev_body, dt) else {
+            return self.decelerate(estimate, sensed, dt);
+        };
+        if !(s >= K::Float::ZERO && s <= K::Float::ONE) {
+            return self.decelerate(estimate, sensed, dt);
+        }
+        // Steering that cannot turn this far in one step: turn at the limit and slow the
+        // robot until it catches up (stopped when 0.35 rad or more behind).
+        let mut s = s;
+        if let Some(rate) = self.limits.steering_rate {
+            let step = rate * dt;
+            for i in 0..self.n {
+                if let (WheelCommand::Orientable(c), WheelCommand::Orientable(p)) =
+                    (&mut wheels[i], prev_wheels[i])
+                {
+                    let want = wrap(c.beta - p.beta);
+                    if want.abs() > step {
+                        let excess = want.abs() - step;
+                        c.beta = p.beta + if want > K::Float::ZERO { step } else { -step };
+                        let slow = K::Float::ONE - excess / K::Float::from_f64(0.35);
+                        s = if slow < s { slow } else { s };
+                    }
+                }
+            }
+            if s < K::Float::ZERO {
+                s = K::Float::ZERO;
+            }
+        }
+        for w in &mut wheels[..self.n] {
+            *w = scaled(*w, s);
+        }
+        if wheels[..self.n].iter().any(|w| !w.is_finite()) {
+            self.halt_wheels();
+            return self.output(Status::Fault("a command would not be finite"));
+        }
+        self.wheels = wheels;
+        self.body = [body[0] * s, body[1] * s, body[2] * s];
+        self.halted = false;
+        let status = if s < K::Float::ONE { Status::Scaled(s) } else { Status::Tracking };
+        SafeOutput {
+            wheels: &self.wheels[..self.n],
+            velocity: self.g_velocity_of(Some(estimate.theta)),
+            status,
+        }
+    }
+
+    /// The largest s in [0, 1] within every limit, or `None` if none is.
+    fn scale(
+        &self,
+        body: &[K::Float; 3],
+        wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
+        prev: &[WheelCommand<K::Float>; MAX_WHEELS],
+        prev_body: &[K::Float; 3],
+        dt: K::Float,
+    ) -> Option<K::Float> {
+        let z = K::Float::ZERO;
+        let l = &self.limits;
+        let mut lo = z;
+        let mut hi = K::Float::ONE;
+        let speed = body[0].hypot(body[1]);
+        if let Some(v) = l.linear_speed
+            && speed > v
+        {
+            hi = min(hi, v / speed);
+        }
+        if let Some(w) = l.angular_speed
+            && body[2].abs() > w
+        {
+            hi = min(hi, w / body[2].abs());
+        }
+        for i in 0..self.n {
+            if !self.controller.kinematics().wheel(i).driven {
+                continue;
+            }
+            let (phi, was) = (wheels[i].phi_dot(), prev[i].phi_dot());
+            if let Some(m) = l.wheel_speed
+                && phi.abs() > m
+            {
+                hi = min(hi, m / phi.abs());
+            }
+            if let Some(a) = l.wheel_acceleration {
+                // |s phi - was| <= a dt
+                let (x, y) = interval(phi, was, a * dt)?;
+                lo = max(lo, x);
+                hi = min(hi, y);
+            }
+        }
+        if let Some(a) = l.linear_acceleration {
+            let (x, y) = interval2([body[0], body[1]], [prev_body[0], prev_body[1]], a * dt)?;
+            lo = max(lo, x);
+            hi = min(hi, y);
+        }
+        if let Some(a) = l.angular_acceleration {
+            let (x, y) = interval(body[2], prev_body[2], a * dt)?;
+            lo = max(lo, x);
+            hi = min(hi, y);
+        }
+        (lo <= hi + K::Float::from_f64(1e-12)).then_some(hi)
+    }
+
+    /// Slows the last motion as fast as the acceleration limits allow (at once where
+    /// there are none), keeping its body velocity's direction: its path. Slowing by s
+    /// changes a quantity x by (1 - s)|x|, so each limit asks s >= 1 - a dt / |x|.
+    fn decelerate(
+        &mut self,
+        estimate: &Posture<K::Float>,
+        sensed: &[K::Float],
+        dt: K::Float,
+    ) -> SafeOutput<'_, K::Float> {
+        let _ = sensed;
+        let [u, v, w] = self.body;
+        let z = K::Float::ZERO;
+        let mut s = z;
+        let mut keep = |limit: Option<K::Float>, x: K::Float| {
+            if let Some(a) = limit
+                && x.abs() > z
+            {
+                s = max(s, K::Float::ONE - a * dt / x.abs());
+            }
+        };
+        keep(self.limits.linear_acceleration, u.hypot(v));
+        keep(self.limits.angular_acceleration, w);
+        for i in 0..self.n {
+            if self.controller.kinematics().wheel(i).driven {
+                keep(self.limits.wheel_acceleration, self.wheels[i].phi_dot());
+            }
+        }
+        if s <= z || (u.hypot(v) + w.abs()) <= K::Float::from_f64(1e-9) {
+            self.halt_wheels();
+            self.halted = true;
+            return self.output(Status::Decelerating);
+        }
+        for wh in &mut self.wheels[..self.n] {
+            *wh = scaled(*wh, s);
+        }
+        self.body = [u * s, v * s, w * s];
+        SafeOutput {
+            wheels: &self.wheels[..self.n],
+            velocity: self.g_velocity_of(Some(estimate.theta)),
+            status: Status::Decelerating,
+        }
+    }
+
+    /// Whether the last step left every driven wheel at rest.
+    pub fn is_halted(&self) -> bool {
+        self.halted
+    }
+}
+
+/// A wheel command for the velocity scaled by s: every rate times s, angles kept.
+fn scaled<F: Float>(w: WheelCommand<F>, s: F) -> WheelCommand<F> {
+    match w {
+        WheelCommand::Fixed(mut c) => {
+            c.phi_dot = c.phi_dot * s;
+            WheelCommand::Fixed(c)
+        }
+        WheelCommand::Orientable(mut c) => {
+            c.phi_dot = c.phi_dot * s;
+            WheelCommand::Orientable(c)
+        }
+        WheelCommand::Castor(mut c) => {
+            c.phi_dot = c.phi_dot * s;
+            c.beta_dot = c.beta_dot * s;
+            WheelCommand::Castor(c)
+        }
+        WheelCommand::Swedish(mut c) => {
+            c.phi_dot = c.phi_dot * s;
+            c.roller_phi_dot = c.roller_phi_dot * s;
+            WheelCommand::Swedish(c)
+        }
+    }
+}
+
+/// The s with |s x - was| <= r, as an interval; `None` if empty.
+fn interval<F: Float>(x: F, was: F, r: F) -> Option<(F, F)> {
+    if x == F::ZERO {
+        return (was.abs() <= r).then_some((F::from_f64(-1e300), F::from_f64(1e300)));
+    }
+    let (a, b) = ((was - r) / x, (was + r) / x);
+    Some(if a < b { (a, b) } else { (b, a) })
+}
+
+/// The s with |s c - p| <= r for 2-vectors, as an interval; `None` if empty.
+fn interval2<F: Float>(c: [F; 2], p: [F; 2], r: F) -> Option<(F, F)> {
+    let cc = c[0] * c[0] + c[1] * c[1];
+    let cp = c[0] * p[0] + c[1] * p[1];
+    let pp = p[0] * p[0] + p[1] * p[1];
+    if cc == F::ZERO {
+        return (pp <= r * r).then_some((F::from_f64(-1e300), F::from_f64(1e300)));
+    }
+    let disc = cp * cp - cc * (pp - r * r);
+    if disc < F::ZERO {
+        return None;
+    }
+    let d = disc.sqrt();
+    Some(((cp - d) / cc, (cp + d) / cc))
+}
+
+fn min<F: Float>(a: F, b: F) -> F {
+    if a < b { a } else { b }
+}
+
+fn max<F: Float>(a: F, b: F) -> F {
+    if a > b { a } else { b }
+}
