@@ -209,6 +209,13 @@ fn closed_loop(
     if !(r.dt.is_finite() && r.dt > 0.0 && r.dt <= 1.0) {
         return Err(format!("error: --dt must be in (0, 1] s, found {}", r.dt));
     }
+    if duration / r.dt > 1.0e8 {
+        return Err(format!(
+            "error: {duration} s at --dt {} s is {:.0e} steps: at most 1e8",
+            r.dt,
+            duration / r.dt
+        ));
+    }
     let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
     let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
     let mut plant = Plant::new(model, act, start);
