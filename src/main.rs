@@ -211,7 +211,7 @@ fn closed_loop(
     }
     if duration / r.dt > 1.0e8 {
         return Err(format!(
-            "error: {duration} s at --dt {} s is {:.0e} steps: at most 1e8",
+            "error: {duration} s at --dt {:e} s is {:.0e} steps: at most 1e8",
             r.dt,
             duration / r.dt
         ));
