@@ -61,7 +61,6 @@ fn inputs<R: Robot<Float = f64>>(n: usize) -> Vec<(Posture, Velocity)> {
 
 /// The paper's forklift closed forms (39)-(43), written by hand with e = 1.45 m,
 /// l12 = 0.46 m, l3 = 2.70 m, r = 0.229 m, r3 = 0.19 m: the floor.
-#[inline(never)]
 fn forklift_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 5]> {
     use wmr::Float;
     let (s, c) = Float::sin_cos(p.theta);
@@ -93,6 +92,7 @@ mod inverse {
         });
     }
 
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
     fn derived<R: Robot<Float = f64>>(b: Bencher) {
         let xs = inputs::<R>(N);
         let sensed = R::Sensed::default();
@@ -104,6 +104,7 @@ mod inverse {
         });
     }
 
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
     fn generic<R: Robot<Float = f64>>(b: Bencher) {
         let m = model(R::INFO.name);
         let angles = m.initial_angles();
@@ -115,39 +116,6 @@ mod inverse {
             }
         });
     }
-
-    #[divan::bench]
-    fn forklift_derived(b: Bencher) {
-        derived::<Forklift>(b);
-    }
-    #[divan::bench]
-    fn forklift_generic(b: Bencher) {
-        generic::<Forklift>(b);
-    }
-    #[divan::bench]
-    fn car_derived(b: Bencher) {
-        derived::<Car>(b);
-    }
-    #[divan::bench]
-    fn car_generic(b: Bencher) {
-        generic::<Car>(b);
-    }
-    #[divan::bench]
-    fn mecanum_derived(b: Bencher) {
-        derived::<Mecanum>(b);
-    }
-    #[divan::bench]
-    fn mecanum_generic(b: Bencher) {
-        generic::<Mecanum>(b);
-    }
-    #[divan::bench]
-    fn swerve_derived(b: Bencher) {
-        derived::<Swerve>(b);
-    }
-    #[divan::bench]
-    fn swerve_generic(b: Bencher) {
-        generic::<Swerve>(b);
-    }
 }
 
 mod forward {
@@ -155,6 +123,7 @@ mod forward {
 
     const N: usize = 1024;
 
+    #[divan::bench(types = [Forklift, Mecanum, Swerve])]
     fn derived<R: Robot<Float = f64>>(b: Bencher) {
         let sensed = R::Sensed::default();
         let cmds: Vec<(f64, R::Command)> = inputs::<R>(N)
@@ -169,6 +138,7 @@ mod forward {
         });
     }
 
+    #[divan::bench(types = [Forklift, Mecanum, Swerve])]
     fn generic<R: Robot<Float = f64>>(b: Bencher) {
         let m = model(R::INFO.name);
         let angles = m.initial_angles();
@@ -182,30 +152,5 @@ mod forward {
                 let _ = black_box(m.forward(black_box(*theta), r).is_ok());
             }
         });
-    }
-
-    #[divan::bench]
-    fn forklift_derived(b: Bencher) {
-        derived::<Forklift>(b);
-    }
-    #[divan::bench]
-    fn forklift_generic(b: Bencher) {
-        generic::<Forklift>(b);
-    }
-    #[divan::bench]
-    fn mecanum_derived(b: Bencher) {
-        derived::<Mecanum>(b);
-    }
-    #[divan::bench]
-    fn mecanum_generic(b: Bencher) {
-        generic::<Mecanum>(b);
-    }
-    #[divan::bench]
-    fn swerve_derived(b: Bencher) {
-        derived::<Swerve>(b);
-    }
-    #[divan::bench]
-    fn swerve_generic(b: Bencher) {
-        generic::<Swerve>(b);
     }
 }

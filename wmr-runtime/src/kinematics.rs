@@ -395,17 +395,31 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
 /// Checks that a posture and velocity are finite, naming the first bad component.
 #[inline]
 pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError<'static>> {
+    // One test on the sum: NaN and infinities propagate through it (a sum of finite
+    // values overflows only near 1e308, which no robot takes).
     let omega = v.omega.unwrap_or(F::ZERO);
-    if p.x.is_finite()
-        && p.y.is_finite()
-        && p.theta.is_finite()
-        && v.vx.is_finite()
-        && v.vy.is_finite()
-        && omega.is_finite()
-    {
+    if (p.x + p.y + p.theta + v.vx + v.vy + omega).is_finite() {
         return Ok(());
     }
     Err(name_non_finite(p, v))
+}
+
+/// The slow path of a failed finiteness test over inputs and outputs: names the first
+/// non-finite input, else the sensed angles, else the outputs (the velocity overflowed).
+#[cold]
+pub fn non_finite<F: Float>(
+    p: &Posture<F>,
+    v: &Velocity<F>,
+    sensed_finite: bool,
+) -> IkError<'static> {
+    match name_non_finite(p, v) {
+        IkError::NonFinite(w) if w.starts_with("the sum") => IkError::NonFinite(if sensed_finite {
+            "a wheel motion (the velocity is too large for this geometry)"
+        } else {
+            "a sensed steering angle"
+        }),
+        e => e,
+    }
 }
 
 /// The slow path of [`check_inputs`]: which input is not finite.
@@ -419,7 +433,12 @@ fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> IkError<'static
         (v.vy, "velocity vy"),
         (v.omega.unwrap_or(F::ZERO), "velocity omega"),
     ];
-    IkError::NonFinite(checks.iter().find(|(x, _)| !x.is_finite()).map_or("an input", |(_, w)| w))
+    IkError::NonFinite(
+        checks
+            .iter()
+            .find(|(x, _)| !x.is_finite())
+            .map_or("the sum of the inputs (too large)", |(_, w)| w),
+    )
 }
 
 /// Relative tolerance of the omega (eq. 12) and lateral velocity (eq. 11) checks.

@@ -234,17 +234,26 @@ pub fn expand_model(
         .enumerate()
         .filter(|(_, (w, _))| matches!(w.kind(), WheelKind::Orientable | WheelKind::Castor))
         .map(|(i, (_, n))| quote!(#i => { sensed.#n = angle; true }));
-    let sensed_checks = steerable.iter().map(|(_, n)| {
-        let check = g.call("is_finite", quote!(sensed.#n));
-        quote!(&& #check)
-    });
+    // Finiteness is tested on sums: NaN and infinities propagate through them.
+    let sensed_terms: Vec<TokenStream> =
+        steerable.iter().map(|(_, n)| quote!(+ sensed.#n)).collect();
+    let zero_lit = g.lit(0.0);
+    let sensed_check = g.call("is_finite", quote!(#zero_lit #(#sensed_terms)*));
 
     // ---- Inverse kinematics.
     let (omega, omega_code) = omega_code(&g, model);
-    let commands = d.wheels.iter().zip(&names).map(|(w, n)| {
-        let body = wheel_code(&g, w, n, &omega);
-        quote!(#n: #body)
+    // Wheels that call libm (steered: atan, sin_cos) first, the linear ones after, so
+    // that fewer values live across the calls.
+    let mut order: Vec<usize> = (0..d.wheels.len()).collect();
+    order
+        .sort_by_key(|&i| !matches!(d.wheels[i].kind(), WheelKind::Orientable | WheelKind::Castor));
+    let temps: Vec<Ident> = (0..d.wheels.len()).map(|i| format_ident!("wheel_{}", i)).collect();
+    let wheel_lets = order.iter().map(|&i| {
+        let body = wheel_code(&g, &d.wheels[i], &names[i], &omega);
+        let t = &temps[i];
+        quote!(let #t = #body;)
     });
+    let commands = names.iter().zip(&temps).map(|(n, t)| quote!(#n: #t));
     let finite_checks = d.wheels.iter().zip(&names).map(|(w, n)| {
         let fields: &[&str] = match w.kind() {
             WheelKind::Fixed => &["phi_dot"],
@@ -252,13 +261,14 @@ pub fn expand_model(
             WheelKind::Castor => &["phi_dot", "beta_dot"],
             WheelKind::Swedish => &["phi_dot", "roller_phi_dot"],
         };
-        let checks = fields.iter().map(|fl| {
+        let terms = fields.iter().map(|fl| {
             let fl = format_ident!("{}", fl);
-            let check = g.call("is_finite", quote!(command.#n.#fl));
-            quote!(&& #check)
+            quote!(+ command.#n.#fl)
         });
-        quote!(#(#checks)*)
+        quote!(#(#terms)*)
     });
+    let output_check_with_inputs =
+        g.call("is_finite", quote!(inputs #(#sensed_terms)* #(#finite_checks)*));
     let sin_cos_t = g.call("sin_cos", quote!(posture.theta));
 
     // ---- Forward kinematics.
@@ -390,19 +400,21 @@ pub fn expand_model(
                     velocity: &::wmr::Velocity<#f>,
                     sensed: &#sensed,
                 ) -> ::core::result::Result<::wmr::Solution<#cmd, #f>, ::wmr::IkError<'static>> {
-                    ::wmr::kinematics::check_inputs(posture, velocity)?;
-                    if !(true #(#sensed_checks)*) {
-                        return ::core::result::Result::Err(::wmr::IkError::NonFinite("a sensed steering angle"));
-                    }
                     let (s, c) = #sin_cos_t;
                     // Velocity in R (eq. 4).
                     let u = velocity.vx * c + velocity.vy * s;
                     let v = velocity.vy * c - velocity.vx * s;
                     #omega_code
+                    // One finiteness test for every input and output: NaN and infinities
+                    // propagate through the sum; the slow path names the culprit.
+                    let inputs = posture.x + posture.y + posture.theta + velocity.vx + velocity.vy + w;
+                    #(#wheel_lets)*
                     let command = #cmd { #(#commands,)* };
-                    if !(true #(#finite_checks)*) {
-                        return ::core::result::Result::Err(::wmr::IkError::NonFinite(
-                            "a wheel motion (the velocity is too large for this geometry)",
+                    if !#output_check_with_inputs {
+                        return ::core::result::Result::Err(::wmr::kinematics::non_finite(
+                            posture,
+                            velocity,
+                            #sensed_check,
                         ));
                     }
                     ::core::result::Result::Ok(::wmr::Solution {
@@ -465,8 +477,11 @@ fn omega_code(g: &Gen, model: &Model) -> (Omega, TokenStream) {
             let name = &w.name;
             let inv_scale = g.lit(1.0 / c.scale);
             let code = quote! {
-                // Eq. (12): the fixed wheels fix omega.
-                let w = ::wmr::kinematics::check_omega(#name, velocity.omega, #required, (#abs_u + #abs_v) * #inv_scale)?;
+                // Eq. (12): the fixed wheels fix omega; a given one must agree.
+                let w = #required;
+                if let ::core::option::Option::Some(given) = velocity.omega {
+                    ::wmr::kinematics::check_omega(#name, ::core::option::Option::Some(given), w, (#abs_u + #abs_v) * #inv_scale)?;
+                }
             };
             (Omega { substitute: Some((ku, kv)) }, code)
         }
