@@ -223,16 +223,18 @@ fn integral_action_removes_the_steady_error() {
     let r = NoFeedForward(Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: 0.2, duration: 30.0 });
     let start = Posture::new(0.0, 0.0, 0.0);
     let plain = simulate(&m, &r, &[1.0], start, Actuators::IDEAL, 30.0);
+    let nan = wmr::Integral { gains: [f64::NAN, 0.5, 0.5], limit: 1.0 };
+    assert!(Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(nan).is_err());
     // Proportional only: e_x -> v / a = 0.2 m.
     assert!((plain.last(0) - 0.2).abs() < 1e-3, "{}", plain.last(0));
     let integral = wmr::Integral { gains: [0.5, 0.5, 0.5], limit: 1.0 };
-    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(integral);
+    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(integral).unwrap();
     let mut plant = Plant::new(&m, Actuators::IDEAL, start);
     let t = run(&mut ctrl, &mut plant, &r, 30.0, 10, |_| {}).unwrap();
     assert!(t.last(0).abs() < 1e-3, "{}", t.last(0));
     // A bound below the needed 0.4 m s leaves part of the error: the clamp holds.
     let clamped = wmr::Integral { gains: [0.5, 0.5, 0.5], limit: 0.2 };
-    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(clamped);
+    let mut ctrl = Controller::new(&m, &[1.0], 1e-3).unwrap().with_integral(clamped).unwrap();
     let mut plant = Plant::new(&m, Actuators::IDEAL, start);
     let t = run(&mut ctrl, &mut plant, &r, 30.0, 10, |_| {}).unwrap();
     // v = a e + k I with I <= 0.2: e = (0.2 - 0.5 * 0.2) / 1 = 0.1 m.

@@ -153,10 +153,22 @@ impl<K: Kinematics> Controller<K> {
         })
     }
 
-    /// Adds integral action with anti-windup.
-    pub fn with_integral(mut self, integral: Integral<K::Float>) -> Self {
+    /// Adds integral action with anti-windup; gains must be finite and non-negative,
+    /// the bound positive and finite.
+    pub fn with_integral(
+        mut self,
+        integral: Integral<K::Float>,
+    ) -> Result<Self, ControlError<'static>> {
+        let ok = |g: K::Float| g.is_finite() && g >= K::Float::ZERO;
+        if !integral.gains.iter().all(|g| ok(*g))
+            || !(integral.limit.is_finite() && integral.limit > K::Float::ZERO)
+        {
+            return Err(ControlError::NonFinite(
+                "an integral gain or bound (finite, gains >= 0, bound > 0)",
+            ));
+        }
         self.integral = Some(integral);
-        self
+        Ok(self)
     }
 
     /// Sets the heading loop's pole (on-axle robots; default twice the fastest pole,
