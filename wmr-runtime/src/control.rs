@@ -160,9 +160,10 @@ impl<K: Kinematics> Controller<K> {
         integral: Integral<K::Float>,
     ) -> Result<Self, ControlError<'static>> {
         let ok = |g: K::Float| g.is_finite() && g >= K::Float::ZERO;
-        if !integral.gains.iter().all(|g| ok(*g))
-            || !(integral.limit.is_finite() && integral.limit > K::Float::ZERO)
-        {
+        let valid = integral.gains.iter().all(|g| ok(*g))
+            && integral.limit.is_finite()
+            && integral.limit > K::Float::ZERO;
+        if !valid {
             return Err(ControlError::NonFinite(
                 "an integral gain or bound (finite, gains >= 0, bound > 0)",
             ));
