@@ -22,6 +22,10 @@ struct Gen {
 /// A term of a sum: a coefficient times an expression, or a bare constant.
 type Term = (f64, Option<TokenStream>);
 
+/// A constant no-slip row (omega column scaled) and its right-hand side, a coefficient
+/// times one reading, or zero.
+type ConstantRow = ([f64; 3], Option<(f64, TokenStream)>);
+
 impl Gen {
     fn new(float: FloatType) -> Self {
         let f = match float {
@@ -607,11 +611,17 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let mut rows: Vec<TokenStream> = Vec::new();
     let mut rhs: Vec<TokenStream> = Vec::new();
     let mut checks: Vec<TokenStream> = Vec::new();
-    let mut push = |row: [TokenStream; 3], b: TokenStream| {
+    // Rows whose entries are all constants, with their right-hand side as one
+    // coefficient times one reading (or zero): where every row is, the least squares
+    // folds to a constant pseudo-inverse at expansion time.
+    let mut constant: Vec<Option<ConstantRow>> = Vec::new();
+    let mut push = |row: [TokenStream; 3], b: TokenStream, numeric: Option<ConstantRow>| {
         rows.push(quote!([#(#row),*]));
         rhs.push(b);
+        constant.push(numeric);
     };
     let konst = |r: [f64; 3]| [g.lit(r[0]), g.lit(r[1]), g.lit(r[2] / l)];
+    let scaled = |r: [f64; 3]| [r[0], r[1], r[2] / l];
     for (w, n) in model.description.wheels.iter().zip(names) {
         let (x, y, r) = (w.x, w.y, w.radius);
         let phi = quote!(readings.#n.phi_dot);
@@ -620,9 +630,15 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
         }
         match w.params {
             KindParams::Fixed => {
-                push(konst(sliding(x, y, w.beta)), g.lit(0.0));
+                let sl = sliding(x, y, w.beta);
+                push(konst(sl), g.lit(0.0), Some((scaled(sl), None)));
                 if w.driven {
-                    push(konst(rolling(x, y, w.beta)), g.sum(&[(-r, Some(phi))]));
+                    let ro = rolling(x, y, w.beta);
+                    push(
+                        konst(ro),
+                        g.sum(&[(-r, Some(phi.clone()))]),
+                        Some((scaled(ro), Some((-r, phi)))),
+                    );
                 }
             }
             KindParams::Orientable { .. } => {
@@ -632,10 +648,10 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                 let sin_cos_b = g.call("sin_cos", beta);
                 prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 let lever = g.sum(&[(x / l, Some(quote!(#sb))), (-y / l, Some(quote!(#cb)))]);
-                push([quote!(#cb), quote!(#sb), lever], g.lit(0.0));
+                push([quote!(#cb), quote!(#sb), lever], g.lit(0.0), None);
                 if w.driven {
                     let arm = g.sum(&[(x / l, Some(quote!(#cb))), (y / l, Some(quote!(#sb)))]);
-                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r, Some(phi))]));
+                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r, Some(phi))]), None);
                 }
             }
             KindParams::Castor { offset: d, delta, steered } => {
@@ -660,6 +676,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                     push(
                         [quote!(#cbd), quote!(#sbd), lever],
                         g.sum(&[(d * cd, Some(beta_dot.clone()))]),
+                        None,
                     );
                     if w.driven {
                         let arm = g.sum(&[
@@ -668,18 +685,21 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                             (d * sd / l, None),
                         ]);
                         let b = g.sum(&[(-d * sd, Some(beta_dot)), (-r, Some(phi))]);
-                        push([quote!(-#sbd), quote!(#cbd), arm], b);
+                        push([quote!(-#sbd), quote!(#cbd), arm], b, None);
                     }
                 } else if w.driven {
                     let arm = g.sum(&[(x / l, Some(quote!(#cb))), (y / l, Some(quote!(#sb)))]);
-                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r * cd, Some(phi))]));
+                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r * cd, Some(phi))]), None);
                 }
             }
             KindParams::Swedish { gamma, .. } => {
                 if w.driven {
+                    let sl = sliding(x, y, w.beta + gamma);
+                    let k = -r * gamma.sin();
                     push(
-                        konst(sliding(x, y, w.beta + gamma)),
-                        g.sum(&[(-r * gamma.sin(), Some(phi))]),
+                        konst(sl),
+                        g.sum(&[(k, Some(phi.clone()))]),
+                        Some((scaled(sl), Some((k, phi)))),
                     );
                 }
             }
@@ -690,6 +710,15 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let inv_l = g.lit(1.0 / l);
     let sin_cos_t = g.call("sin_cos", quote!(theta));
     let theta_ok = g.call("is_finite", quote!(theta));
+    let all_constant: Option<Vec<ConstantRow>> = constant.into_iter().collect();
+    let solve = match all_constant {
+        Some(c) => folded_least_squares(g, &c),
+        None => quote! {
+            let mut rows: [[#f; 3]; #k] = [#(#rows),*];
+            let mut rhs: [#f; #k] = [#(#rhs),*];
+            let ([eu, ev, ew], residual) = ::wmr::kinematics::least_squares(&mut rows, &mut rhs)?;
+        },
+    };
     quote! {
         if !#theta_ok {
             return ::core::result::Result::Err(::wmr::FkError::NonFinite("heading theta"));
@@ -698,15 +727,67 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
             return ::core::result::Result::Err(::wmr::FkError::NonFinite("a wheel reading"));
         }
         #prelude
-        let mut rows: [[#f; 3]; #k] = [#(#rows),*];
-        let mut rhs: [#f; #k] = [#(#rhs),*];
-        let ([eu, ev, ew], residual) = ::wmr::kinematics::least_squares(&mut rows, &mut rhs)?;
+        #solve
         let w = ew * #inv_l;
         let (s, c) = #sin_cos_t;
         ::core::result::Result::Ok(::wmr::Odometry {
             velocity: ::wmr::Rates { vx: eu * c - ev * s, vy: eu * s + ev * c, omega: w },
             residual,
         })
+    }
+}
+
+/// Least squares with constant rows, folded at expansion time: (u, v, w scale) is the
+/// pseudo-inverse times the readings, computed here by the runtime's own least squares
+/// on each unit right-hand side, and the residual is (M P - I) b written out.
+fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
+    let k = rows.len();
+    // Column i of the pseudo-inverse: the solution for rhs = e_i.
+    let mut pinv: Vec<[f64; 3]> = Vec::with_capacity(k);
+    for i in 0..k {
+        let mut m: Vec<[f64; 3]> = rows.iter().map(|r| r.0).collect();
+        let mut b: Vec<f64> = (0..k).map(|j| if i == j { 1.0 } else { 0.0 }).collect();
+        match wmr_runtime::kinematics::least_squares(&mut m, &mut b) {
+            Ok((x, _)) => pinv.push(x),
+            Err(wmr_runtime::FkError::Singular { rank }) => {
+                return quote!(return ::core::result::Result::Err(::wmr::FkError::Singular { rank: #rank }););
+            }
+            Err(_) => {
+                return quote!(return ::core::result::Result::Err(::wmr::FkError::Singular { rank: 0 }););
+            }
+        }
+    }
+    // eta_j = sum_i P[j][i] c_i x_i over the rows with a reading.
+    let eta = |j: usize| {
+        let terms: Vec<(f64, Option<TokenStream>)> = rows
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.1.as_ref().map(|(c, x)| (pinv[i][j] * c, Some(x.clone()))))
+            .collect();
+        g.sum(&terms)
+    };
+    let (eu, ev, ew) = (eta(0), eta(1), eta(2));
+    // Residual row k: (M P)_{k i} c_i x_i - c_k x_k.
+    let residuals = rows.iter().enumerate().map(|(kk, rk)| {
+        let terms: Vec<(f64, Option<TokenStream>)> = rows
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| {
+                let (c, x) = r.1.as_ref()?;
+                let mp: f64 = (0..3).map(|j| rk.0[j] * pinv[i][j]).sum();
+                let delta = if i == kk { 1.0 } else { 0.0 };
+                Some(((mp - delta) * c, Some(x.clone())))
+            })
+            .collect();
+        let r = g.sum(&terms);
+        quote!((#r) * (#r))
+    });
+    let sqrt = g.call("sqrt", quote!(0.0 #(+ #residuals)*));
+    quote! {
+        let eu = #eu;
+        let ev = #ev;
+        let ew = #ew;
+        let residual = #sqrt;
     }
 }
 
