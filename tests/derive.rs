@@ -163,8 +163,9 @@ impl Visit for Agreement {
 fn derived_controllers_agree_with_the_generic_model() {
     let mut a = Agreement { robots: 0 };
     each(&mut a);
-    let files = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/robots")).unwrap().count();
-    assert_eq!(a.robots, files, "every file in robots/ is derived");
+    let count =
+        |d: &str| std::fs::read_dir(format!("{}/{d}", env!("CARGO_MANIFEST_DIR"))).unwrap().count();
+    assert_eq!(a.robots, count("robots") + count("tests/robots"), "every description is derived");
 }
 
 mod forklift32 {

@@ -7,22 +7,24 @@ use wmr::model::constraints::{Motion, residual_scale, residuals};
 use wmr::model::{KindParams, Model, Solution};
 use wmr::{AxleCase, Posture, Velocity};
 
-/// Every description in `robots/`, sorted by file name.
+/// Every description in `robots/` and `tests/robots/` (unusual geometries kept for the
+/// tests), sorted by file name within each.
 pub fn catalogue() -> Vec<(PathBuf, Model)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("robots/ exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|p| {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    for dir in ["robots", "tests/robots"] {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
+            .expect("the description folders exist")
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+            .collect();
+        files.sort();
+        for p in files {
             let m = Model::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            (p, m)
-        })
-        .collect()
+            out.push((p, m));
+        }
+    }
+    out
 }
 
 /// An admissible velocity for the model, from three free numbers: the full velocity for
