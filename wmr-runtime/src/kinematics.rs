@@ -542,6 +542,36 @@ pub fn steer<F: Float>(
     OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: true }
 }
 
+/// [`steer`] for a range narrower than a half turn, where at most one branch
+/// beta + k pi is reachable: computed directly, the same answer as `steer`.
+#[inline]
+pub fn steer_narrow<F: Float>(
+    a: F,
+    b: F,
+    inv_radius: F,
+    lo: F,
+    hi: F,
+    previous: F,
+) -> OrientableCommand<F> {
+    let n = (a * a + b * b).sqrt();
+    if n <= F::from_f64(crate::STANDSTILL_SPEED) {
+        return OrientableCommand { beta: previous, phi_dot: F::ZERO, reorient: false };
+    }
+    let beta = a.atan2(b);
+    let k = -floor_index(((beta - lo) / F::PI).to_f64()); // ceil((lo - beta) / pi)
+    let x = beta + F::from_f64(k as f64) * F::PI;
+    let eps = F::from_f64(1.0e-12);
+    if x <= hi + eps && x >= lo - eps {
+        let phi_dot = -n * inv_radius;
+        return OrientableCommand {
+            beta: x,
+            phi_dot: if k & 1 == 1 { -phi_dot } else { phi_dot },
+            reorient: false,
+        };
+    }
+    steer(a, b, inv_radius, Some((lo, hi)), previous)
+}
+
 /// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).
 #[inline]
 fn floor_index(x: f64) -> i64 {

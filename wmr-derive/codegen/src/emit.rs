@@ -562,6 +562,11 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
                         }
                     }
                 }
+                Some((lo, hi)) if hi - lo < std::f64::consts::PI - 1e-9 => {
+                    // Narrower than a half turn: at most one branch is reachable.
+                    let (lo, hi) = (g.lit(lo), g.lit(hi));
+                    quote!(::wmr::kinematics::steer_narrow(a, b, #inv_r, #lo, #hi, sensed.#n))
+                }
                 Some((lo, hi)) => {
                     let (lo, hi) = (g.lit(lo), g.lit(hi));
                     quote!(::wmr::kinematics::steer(a, b, #inv_r, ::core::option::Option::Some((#lo, #hi)), sensed.#n))
