@@ -792,6 +792,26 @@ mod tests {
     }
 
     #[test]
+    fn steer_narrow_is_steer() {
+        let ranges = [(0.96, 2.18), (-0.5, 0.5), (2.0, 4.5), (-7.0, -5.0), (0.52, 2.61)];
+        let mut checked = 0;
+        for i in 0..40 {
+            for j in 0..40 {
+                let (a, b) = ((i as f64 - 20.0) * 0.13, (j as f64 - 20.0) * 0.11);
+                for &(lo, hi) in &ranges {
+                    for prev in [lo, 0.5 * (lo + hi), hi] {
+                        let x = steer_narrow(a, b, 2.0, lo, hi, prev);
+                        let y = steer(a, b, 2.0, Some((lo, hi)), prev);
+                        assert_eq!(x, y, "a {a} b {b} range ({lo}, {hi}) prev {prev}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 40 * 40 * 5 * 3);
+    }
+
+    #[test]
     fn steer_picks_branches() {
         use core::f64::consts::{FRAC_PI_2, PI};
         // No range: four quadrants, phi_dot <= 0.

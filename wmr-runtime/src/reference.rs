@@ -329,7 +329,8 @@ mod tests {
     fn polyline_turns_at_its_corner_and_stops_at_the_end() {
         let p = Polyline { points: [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0]], speed: 0.5 };
         assert_eq!(p.length(), 3.0);
-        assert_eq!(p.corner_times().collect::<Vec<_>>(), [4.0]);
+        let mut corners = p.corner_times();
+        assert_eq!((corners.next(), corners.next()), (Some(4.0), None));
         let before = p.sample(3.9);
         let after = p.sample(4.1);
         assert!((before.x - 1.95).abs() < 1e-12 && before.chi == 0.0);
