@@ -4,20 +4,11 @@
 
 mod common;
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 use wmr::analysis::{Break, Manoeuvre, Planned, analyse};
 use wmr::model::Model;
 use wmr::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
-
-/// A heading from which a restricted robot moves forward along the reference: its
-/// fixed wheels' rolling direction, pointing away from them toward the origin.
-fn forward_heading(m: &Model, chi: f64) -> f64 {
-    let c = &m.description.wheels[m.class.constraint_wheel.unwrap()];
-    let d = c.beta + FRAC_PI_2;
-    let toward = d.cos() * c.x + d.sin() * c.y;
-    chi - if toward > 0.0 { d + PI } else { d }
-}
 
 fn simulate(
     m: &Model,
@@ -42,7 +33,7 @@ fn errors_decay_at_the_poles() {
     let mut types = std::collections::BTreeSet::new();
     for (path, m) in common::catalogue() {
         let full = m.class.robot_type.full_maneuverability();
-        let theta0 = if full { s0.theta + 0.05 } else { forward_heading(&m, s0.chi) + 0.05 };
+        let theta0 = if full { s0.theta + 0.05 } else { common::start_heading(&m, &s0) + 0.05 };
         let start = Posture::new(s0.x + 0.1, s0.y - 0.05, theta0);
         if m.class.axle == wmr::AxleCase::OnAxle {
             // The heading loop (not eq. 5) drives these: it must converge. A car's

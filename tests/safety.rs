@@ -5,10 +5,8 @@
 mod common;
 
 use std::f64::consts::FRAC_PI_2;
-use wmr::model::Model;
-use wmr::model::constraints::{Motion, residual_scale, residuals};
 use wmr::sim::{Actuators, Plant, Rng};
-use wmr::{Circle, Controller, Limits, Posture, Reference, Safe, Sample, Status, WheelCommand};
+use wmr::{Circle, Controller, Limits, Posture, Reference, Safe, Status, WheelCommand};
 
 const DT: f64 = 1e-3;
 
@@ -25,36 +23,6 @@ fn limits() -> Limits {
     }
 }
 
-/// The heading a catalogue robot starts with on a reference sample.
-fn heading(m: &Model, s: &Sample) -> f64 {
-    if m.class.robot_type.full_maneuverability() {
-        return s.theta;
-    }
-    let c = &m.description.wheels[m.class.constraint_wheel.unwrap()];
-    let d = c.beta + FRAC_PI_2;
-    let toward = d.cos() * c.x + d.sin() * c.y;
-    s.chi - if toward > 0.0 { d + std::f64::consts::PI } else { d }
-}
-
-/// Largest relative no-slip residual of commands for a body velocity.
-fn no_slip(m: &Model, wheels: &[WheelCommand], eta: [f64; 3]) -> f64 {
-    m.description
-        .wheels
-        .iter()
-        .zip(wheels)
-        .map(|(w, c)| {
-            let mo = Motion {
-                phi_dot: c.phi_dot(),
-                beta: c.beta().unwrap_or(w.beta),
-                beta_dot: c.beta_dot().unwrap_or(0.0),
-                roller_phi_dot: c.roller_phi_dot().unwrap_or(0.0),
-            };
-            let [a, b] = residuals(w, eta, &mo);
-            a.abs().max(b.abs()) / residual_scale(w, eta, &mo).max(1e-12)
-        })
-        .fold(0.0, f64::max)
-}
-
 fn body(v: &wmr::Rates, theta: f64) -> [f64; 3] {
     let (s, c) = theta.sin_cos();
     [v.vx * c + v.vy * s, -v.vx * s + v.vy * c, v.omega]
@@ -69,7 +37,7 @@ fn limits_hold_and_keep_the_no_slip_equations() {
     for (path, m) in common::catalogue() {
         let r = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 1.5, phase: 0.0 };
         let s0 = r.sample(0.0);
-        let start = Posture::new(s0.x + 0.2, s0.y, heading(&m, &s0));
+        let start = Posture::new(s0.x + 0.2, s0.y, common::start_heading(&m, &s0));
         let a = if m.class.robot_type == wmr::RobotType::Type4
             && m.class.axle == wmr::AxleCase::OnAxle
         {
@@ -103,9 +71,9 @@ fn limits_hold_and_keep_the_no_slip_equations() {
             if !rate_limited {
                 // Steering at its angle: the command is exact kinematics.
                 assert!(
-                    no_slip(&m, out.wheels, eta) < 1e-9,
+                    common::no_slip(&m, out.wheels, eta) < 1e-9,
                     "{what}: no-slip {}",
-                    no_slip(&m, out.wheels, eta)
+                    common::no_slip(&m, out.wheels, eta)
                 );
             }
             assert!(
@@ -154,7 +122,7 @@ fn scaling_keeps_the_curvature() {
         let tight = Limits { angular_speed: Some(0.2), wheel_speed: Some(3.0), ..Limits::NONE };
         let r = Circle { cx: 0.0, cy: 0.0, radius: 1.0, speed: 1.0, phase: 0.0 };
         let s0 = r.sample(0.0);
-        let p = Posture::new(s0.x, s0.y, heading(&m, &s0));
+        let p = Posture::new(s0.x, s0.y, common::start_heading(&m, &s0));
         let mut free = Controller::new(&m, &[1.0], DT).unwrap();
         let want = free.step(&s0, &p, &[]).unwrap().velocity;
         let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(tight));
@@ -220,7 +188,7 @@ fn halt_zeroes_every_driven_wheel() {
     for (path, m) in common::catalogue() {
         let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
         let s0 = r.sample(0.0);
-        let p = Posture::new(s0.x, s0.y, heading(&m, &s0));
+        let p = Posture::new(s0.x, s0.y, common::start_heading(&m, &s0));
         let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), None);
         let before: Vec<Option<f64>> =
             safe.step(Some(&s0), 0.0, &p, &[]).wheels.iter().map(|w| w.beta()).collect();

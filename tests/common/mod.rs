@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use wmr::model::constraints::{Motion, residual_scale, residuals};
 use wmr::model::{KindParams, Model, Solution};
-use wmr::{AxleCase, Posture, Velocity};
+use wmr::{AxleCase, Posture, Velocity, WheelCommand};
 
 /// Every description in `robots/` and `tests/robots/` (unusual geometries kept for the
 /// tests), sorted by file name within each.
@@ -54,14 +54,18 @@ pub fn body(solution: &Solution, theta: f64) -> [f64; 3] {
 
 /// Largest relative no-slip residual over every wheel's two equations (eqs. 1-3).
 pub fn worst_residual(model: &Model, solution: &Solution, theta: f64) -> f64 {
-    let eta = body(solution, theta);
+    let commands: Vec<WheelCommand> = solution.wheels.iter().map(|w| w.command).collect();
+    no_slip(model, &commands, body(solution, theta))
+}
+
+/// Largest relative no-slip residual of wheel commands for a body velocity (u, v, w).
+pub fn no_slip(model: &Model, commands: &[WheelCommand], eta: [f64; 3]) -> f64 {
     model
         .description
         .wheels
         .iter()
-        .zip(&solution.wheels)
-        .map(|(w, s)| {
-            let c = &s.command;
+        .zip(commands)
+        .map(|(w, c)| {
             let m = Motion {
                 phi_dot: c.phi_dot(),
                 beta: c.beta().unwrap_or(w.beta),
@@ -72,6 +76,19 @@ pub fn worst_residual(model: &Model, solution: &Solution, theta: f64) -> f64 {
             r1.abs().max(r2.abs()) / residual_scale(w, eta, &m).max(1e-300)
         })
         .fold(0.0, f64::max)
+}
+
+/// A heading from which a restricted robot moves forward along a path of tangent `chi`
+/// (its fixed wheels' rolling direction, pointing away from them toward the origin);
+/// theta_ref itself for full maneuverability.
+pub fn start_heading(m: &Model, s: &wmr::Sample) -> f64 {
+    if m.class.robot_type.full_maneuverability() {
+        return s.theta;
+    }
+    let c = &m.description.wheels[m.class.constraint_wheel.unwrap_or(0)];
+    let d = c.beta + std::f64::consts::FRAC_PI_2;
+    let toward = d.cos() * c.x + d.sin() * c.y;
+    s.chi - if toward > 0.0 { d + std::f64::consts::PI } else { d }
 }
 
 /// Random sensed angles: castors get the given angle, others keep the initial ones.
