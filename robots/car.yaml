@@ -37,4 +37,5 @@ limits:
   angular_speed: 0.8         # rad/s
   linear_acceleration: 3.0   # m/s^2
   angular_acceleration: 1.5  # rad/s^2
+  linear_jerk: 10.0          # m/s^3
   timeout: 0.2               # s without a fresh reference: brake to a stop

@@ -448,7 +448,7 @@ fn limits() {
     assert_eq!(
         errors(&t),
         vec![
-            "x.yaml:7:3: unknown key `top_speed`: expected one of `wheel_speed`, `wheel_acceleration`, `steering_rate`, `linear_speed`, `angular_speed`, `linear_acceleration`, `angular_acceleration`, `timeout`".to_string(),
+            "x.yaml:7:3: unknown key `top_speed`: expected one of `wheel_speed`, `wheel_acceleration`, `steering_rate`, `linear_speed`, `angular_speed`, `linear_acceleration`, `angular_acceleration`, `linear_jerk`, `angular_jerk`, `timeout`".to_string(),
             format!("{}: limit `timeout` must be positive, found -1; omit it for no limit", at(&t, 8, "-1")),
         ]
     );

@@ -19,6 +19,8 @@ fn limits() -> Limits {
         angular_speed: Some(0.6),
         linear_acceleration: Some(1.0),
         angular_acceleration: Some(2.0),
+        linear_jerk: None,
+        angular_jerk: None,
         timeout: Some(0.1),
     }
 }
@@ -255,4 +257,57 @@ fn injected_faults_never_reach_a_wheel() {
     let s = r.sample(10_000.0 * DT);
     let e = (s.x - plant.posture.x).hypot(s.y - plant.posture.y);
     assert!(e < 0.01, "tracking resumed: error {e} m after the faults stopped");
+}
+
+/// Jerk limits bound the change of acceleration from step to step while tracking; they
+/// are soft (they yield to the hard speed and acceleration limits), so the robot keeps
+/// tracking instead of braking.
+#[test]
+fn jerk_limits_hold() {
+    for name in ["mecanum", "forklift", "swerve"] {
+        let (_, m) =
+            common::catalogue().into_iter().find(|(_, m)| m.description.name == name).unwrap();
+        let l = Limits {
+            linear_jerk: Some(5.0),
+            angular_jerk: Some(10.0),
+            linear_acceleration: Some(2.0),
+            ..Limits::NONE
+        };
+        let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.8, phase: 0.0 };
+        let s0 = r.sample(0.0);
+        let start = Posture::new(s0.x + 0.3, s0.y, common::start_heading(&m, &s0));
+        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l));
+        let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+        let mut history: Vec<[f64; 3]> = Vec::new();
+        for k in 0..5000 {
+            let p = plant.posture;
+            let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &p, &[]);
+            assert!(
+                matches!(out.status, Status::Tracking | Status::Scaled(_)),
+                "{name} step {k}: {:?}",
+                out.status
+            );
+            history.push(body(&out.velocity, p.theta));
+            let w = out.wheels.to_vec();
+            plant.step(&w, DT).unwrap();
+        }
+        let speed = |e: [f64; 3]| e[0].hypot(e[1]);
+        let (mut within, mut total) = (0, 0);
+        for w in history.windows(3) {
+            let jerk =
+                ((speed(w[2]) - speed(w[1])) - (speed(w[1]) - speed(w[0]))).abs() / (DT * DT);
+            let angular = ((w[2][2] - w[1][2]) - (w[1][2] - w[0][2])).abs() / (DT * DT);
+            total += 1;
+            if jerk <= 5.0 * 1.001 + 1e-6 && angular <= 10.0 * 1.001 + 1e-6 {
+                within += 1;
+            }
+        }
+        assert!(
+            within as f64 >= 0.99 * total as f64,
+            "{name}: {within} of {total} steps within the jerk limits"
+        );
+        let s = r.sample(5.0);
+        let e = (s.x - plant.posture.x).hypot(s.y - plant.posture.y);
+        assert!(e < 0.05, "{name}: still tracking ({e} m)");
+    }
 }

@@ -128,6 +128,8 @@ const LIMIT_KEYS: &[&str] = &[
     "angular_speed",
     "linear_acceleration",
     "angular_acceleration",
+    "linear_jerk",
+    "angular_jerk",
     "timeout",
 ];
 const WHEEL_KEYS: &[&str] = &[
@@ -363,7 +365,8 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// `limits:`: a mapping of positive numbers (rad/s, rad/s^2, m/s, m/s^2, s).
+    /// `limits:`: a mapping of positive numbers (rad/s, rad/s^2, m/s, m/s^2, m/s^3,
+    /// rad/s^3, s).
     fn limits(&mut self, v: &Value) -> wmr_runtime::Limits<f64> {
         let mut out = wmr_runtime::Limits::NONE;
         let Some(map) = v.as_mapping() else {
@@ -401,6 +404,8 @@ impl<'a> Checker<'a> {
                 "angular_speed" => &mut out.angular_speed,
                 "linear_acceleration" => &mut out.linear_acceleration,
                 "angular_acceleration" => &mut out.angular_acceleration,
+                "linear_jerk" => &mut out.linear_jerk,
+                "angular_jerk" => &mut out.angular_jerk,
                 _ => &mut out.timeout,
             };
             *slot = Some(x);

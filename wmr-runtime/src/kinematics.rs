@@ -160,6 +160,10 @@ pub struct Limits<F = f64> {
     pub linear_acceleration: Option<F>,
     /// Largest change of omega per second (rad/s^2).
     pub angular_acceleration: Option<F>,
+    /// Largest change of the origin's acceleration per second (m/s^3).
+    pub linear_jerk: Option<F>,
+    /// Largest change of the angular acceleration per second (rad/s^3).
+    pub angular_jerk: Option<F>,
     /// A reference older than this (s) brings the robot to a stop.
     pub timeout: Option<F>,
 }
@@ -174,6 +178,8 @@ impl<F: Float> Limits<F> {
         angular_speed: None,
         linear_acceleration: None,
         angular_acceleration: None,
+        linear_jerk: None,
+        angular_jerk: None,
         timeout: None,
     };
 
@@ -188,6 +194,8 @@ impl<F: Float> Limits<F> {
             angular_speed: c(self.angular_speed),
             linear_acceleration: c(self.linear_acceleration),
             angular_acceleration: c(self.angular_acceleration),
+            linear_jerk: c(self.linear_jerk),
+            angular_jerk: c(self.angular_jerk),
             timeout: c(self.timeout),
         }
     }

@@ -49,6 +49,8 @@ pub struct Safe<K: Kinematics> {
     wheels: [WheelCommand<K::Float>; MAX_WHEELS],
     /// Body velocity (u, v, w) of the last command.
     body: [K::Float; 3],
+    /// ... and of the one before, for the jerk limits.
+    body_before: [K::Float; 3],
     halted: bool,
     n: usize,
 }
@@ -64,7 +66,15 @@ impl<K: Kinematics> Safe<K> {
             let spec = kin.wheel(i);
             *w = rest(spec.kind, spec.initial_angle);
         }
-        Safe { controller, limits, wheels, body: [K::Float::ZERO; 3], halted: false, n }
+        Safe {
+            controller,
+            limits,
+            wheels,
+            body: [K::Float::ZERO; 3],
+            body_before: [K::Float::ZERO; 3],
+            halted: false,
+            n,
+        }
     }
 
     /// The wrapped controller.
@@ -96,6 +106,7 @@ impl<K: Kinematics> Safe<K> {
                 other => rest(other.kind(), K::Float::ZERO),
             };
         }
+        self.body_before = self.body;
         self.body = [K::Float::ZERO; 3];
     }
 
@@ -190,6 +201,7 @@ impl<K: Kinematics> Safe<K> {
             return self.output(Status::Fault("a command would not be finite"));
         }
         self.wheels = wheels;
+        self.body_before = self.body;
         self.body = [body[0] * s, body[1] * s, body[2] * s];
         self.halted = false;
         let status = if s < K::Float::ONE { Status::Scaled(s) } else { Status::Tracking };
@@ -251,7 +263,39 @@ impl<K: Kinematics> Safe<K> {
             lo = max(lo, x);
             hi = min(hi, y);
         }
-        (lo <= hi + K::Float::from_f64(1e-12)).then_some(hi)
+        if lo > hi + K::Float::from_f64(1e-12) {
+            return None;
+        }
+        // Jerk (soft): the change of acceleration along the path (of the speed, which the
+        // scale sets; the direction is the command's) and of omega. Where it conflicts
+        // with the hard limits above it yields: s goes as near its interval as they allow.
+        let pp = &self.body_before;
+        let (mut jl, mut jh) = (K::Float::from_f64(-1e300), K::Float::from_f64(1e300));
+        if let Some(j) = l.linear_jerk {
+            let (now, before) = (prev_body[0].hypot(prev_body[1]), pp[0].hypot(pp[1]));
+            if let Some((x, y)) = interval(speed, now * two::<K::Float>() - before, j * dt * dt) {
+                jl = max(jl, x);
+                jh = min(jh, y);
+            }
+        }
+        if let Some(j) = l.angular_jerk
+            && let Some((x, y)) =
+                interval(body[2], prev_body[2] * two::<K::Float>() - pp[2], j * dt * dt)
+        {
+            jl = max(jl, x);
+            jh = min(jh, y);
+        }
+        // The largest s in both intervals; where they do not meet, the hard one's point
+        // nearest the jerk interval.
+        Some(if jl > jh {
+            hi
+        } else if jh < lo {
+            lo
+        } else if jl > hi {
+            hi
+        } else {
+            min(jh, hi)
+        })
     }
 
     /// Slows the last motion as fast as the acceleration limits allow (at once where
@@ -289,6 +333,7 @@ impl<K: Kinematics> Safe<K> {
         for wh in &mut self.wheels[..self.n] {
             *wh = scaled(*wh, s);
         }
+        self.body_before = self.body;
         self.body = [u * s, v * s, w * s];
         SafeOutput {
             wheels: &self.wheels[..self.n],
@@ -350,6 +395,10 @@ fn interval2<F: Float>(c: [F; 2], p: [F; 2], r: F) -> Option<(F, F)> {
     }
     let d = disc.sqrt();
     Some(((cp - d) / cc, (cp + d) / cc))
+}
+
+fn two<F: Float>() -> F {
+    F::from_f64(2.0)
 }
 
 fn min<F: Float>(a: F, b: F) -> F {

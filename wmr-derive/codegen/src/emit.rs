@@ -303,14 +303,18 @@ pub fn expand_model(
             }
             None => quote!(::core::option::Option::None),
         };
-        let (a, b, c2, d2, e, f2, g2, h) = (
+        let (a, b, c2, d2, e) = (
             o(l.wheel_speed),
             o(l.wheel_acceleration),
             o(l.steering_rate),
             o(l.linear_speed),
             o(l.angular_speed),
+        );
+        let (f2, g2, j1, j2, h) = (
             o(l.linear_acceleration),
             o(l.angular_acceleration),
+            o(l.linear_jerk),
+            o(l.angular_jerk),
             o(l.timeout),
         );
         quote!(::wmr::Limits {
@@ -321,6 +325,8 @@ pub fn expand_model(
             angular_speed: #e,
             linear_acceleration: #f2,
             angular_acceleration: #g2,
+            linear_jerk: #j1,
+            angular_jerk: #j2,
             timeout: #h,
         })
     };
