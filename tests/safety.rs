@@ -36,81 +36,97 @@ fn body(v: &wmr::Rates, theta: f64) -> [f64; 3] {
 #[test]
 fn limits_hold_and_keep_the_no_slip_equations() {
     let l = limits();
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 1.5, phase: 0.0 };
+    // A polyline whose corner asks every steered wheel to turn at once.
+    let corner = wmr::Polyline { points: vec![[3.0, 0.0], [3.0, 1.5], [0.0, 1.5]], speed: 1.0 };
     for (path, m) in common::catalogue() {
-        let r = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 1.5, phase: 0.0 };
-        let s0 = r.sample(0.0);
-        let start = Posture::new(s0.x + 0.2, s0.y, common::start_heading(&m, &s0));
-        let a = if m.class.robot_type == wmr::RobotType::Type4
-            && m.class.axle == wmr::AxleCase::OnAxle
-        {
-            0.5
-        } else {
-            1.0
-        };
-        let mut safe = Safe::new(Controller::new(&m, &[a], DT).unwrap(), Some(l));
-        let mut plant = Plant::new(&m, Actuators::IDEAL, start);
-        let n = m.description.wheels.len();
-        let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
-        let mut prev_body = [0.0; 3];
-        let mut scaled = 0;
-        let mut angles = [0.0; 16];
-        for k in 0..4000 {
-            plant.measured_angles(&mut angles[..n]);
-            let p = plant.posture;
-            let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &p, &angles[..n]);
-            let eta = body(&out.velocity, p.theta);
-            if matches!(out.status, Status::Scaled(_)) {
-                scaled += 1;
-            }
-            let what = format!("{} step {k} {:?}", path.display(), out.status);
-            assert!(out.wheels.iter().all(|w| w.is_finite()), "{what}");
-            let rate_limited = out.wheels.iter().zip(&prev).any(|(w, q)| match (w, q) {
-                (WheelCommand::Orientable(a), WheelCommand::Orientable(b)) => {
-                    (a.beta - b.beta).abs() >= 2.0 * DT - 1e-12
+        for (which, r) in [("circle", &circle as &dyn Reference<f64>), ("corner", &corner)] {
+            let s0 = r.sample(0.0);
+            let start = Posture::new(s0.x + 0.2, s0.y, common::start_heading(&m, &s0));
+            let a = if m.class.robot_type == wmr::RobotType::Type4
+                && m.class.axle == wmr::AxleCase::OnAxle
+            {
+                0.5
+            } else {
+                1.0
+            };
+            let mut safe = Safe::new(Controller::new(&m, &[a], DT).unwrap(), Some(l));
+            let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+            let n = m.description.wheels.len();
+            let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
+            let mut prev_body = [0.0; 3];
+            let mut scaled = 0;
+            let mut angles = [0.0; 16];
+            for k in 0..4000 {
+                plant.measured_angles(&mut angles[..n]);
+                let p = plant.posture;
+                let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &p, &angles[..n]);
+                let eta = body(&out.velocity, p.theta);
+                if matches!(out.status, Status::Scaled(_)) {
+                    scaled += 1;
                 }
-                _ => false,
-            });
-            if !rate_limited {
-                // Steering at its angle: the command is exact kinematics.
-                assert!(
-                    common::no_slip(&m, out.wheels, eta) < 1e-9,
-                    "{what}: no-slip {}",
-                    common::no_slip(&m, out.wheels, eta)
-                );
-            }
-            assert!(
-                eta[0].hypot(eta[1]) <= 0.4 + 1e-9 && eta[2].abs() <= 0.6 + 1e-9,
-                "{what}: {eta:?}"
-            );
-            assert!(
-                (eta[0] - prev_body[0]).hypot(eta[1] - prev_body[1]) <= 1.0 * DT + 1e-9,
-                "{what}: linear acceleration"
-            );
-            assert!(
-                (eta[2] - prev_body[2]).abs() <= 2.0 * DT + 1e-9,
-                "{what}: angular acceleration"
-            );
-            for (i, (w, q)) in out.wheels.iter().zip(&prev).enumerate() {
-                if m.description.wheels[i].driven {
-                    assert!(w.phi_dot().abs() <= 4.0 + 1e-9, "{what}: wheel speed");
+                let what = format!("{} {which} step {k} {:?}", path.display(), out.status);
+                assert!(out.wheels.iter().all(|w| w.is_finite()), "{what}");
+                let rate_limited = out.wheels.iter().zip(&prev).any(|(w, q)| match (w, q) {
+                    (WheelCommand::Orientable(a), WheelCommand::Orientable(b)) => {
+                        (a.beta - b.beta).abs() >= 2.0 * DT - 1e-12
+                    }
+                    _ => false,
+                });
+                if !rate_limited {
+                    // Steering at its angle: the command is exact kinematics.
                     assert!(
-                        (w.phi_dot() - q.phi_dot()).abs() <= 20.0 * DT + 1e-9,
-                        "{what}: wheel acceleration"
+                        common::no_slip(&m, out.wheels, eta) < 1e-9,
+                        "{what}: no-slip {}",
+                        common::no_slip(&m, out.wheels, eta)
                     );
                 }
-                if let (WheelCommand::Orientable(a), WheelCommand::Orientable(b)) = (w, q) {
-                    assert!((a.beta - b.beta).abs() <= 2.0 * DT + 1e-9, "{what}: steering rate");
+                assert!(
+                    eta[0].hypot(eta[1]) <= 0.4 + 1e-9 && eta[2].abs() <= 0.6 + 1e-9,
+                    "{what}: {eta:?}"
+                );
+                assert!(
+                    (eta[0] - prev_body[0]).hypot(eta[1] - prev_body[1]) <= 1.0 * DT + 1e-9,
+                    "{what}: linear acceleration"
+                );
+                assert!(
+                    (eta[2] - prev_body[2]).abs() <= 2.0 * DT + 1e-9,
+                    "{what}: angular acceleration"
+                );
+                for (i, (w, q)) in out.wheels.iter().zip(&prev).enumerate() {
+                    if m.description.wheels[i].driven {
+                        // A castor's rotation follows its swing, which no scale undoes:
+                        // its limits are soft (documented), the others hard.
+                        let castor = matches!(w, WheelCommand::Castor(_));
+                        let braking = out.status == Status::Decelerating;
+                        assert!(
+                            castor && braking || w.phi_dot().abs() <= 4.0 + 1e-9,
+                            "{what}: wheel speed"
+                        );
+                        assert!(
+                            castor || (w.phi_dot() - q.phi_dot()).abs() <= 20.0 * DT + 1e-9,
+                            "{what}: wheel acceleration"
+                        );
+                    }
+                    if let (WheelCommand::Orientable(a), WheelCommand::Orientable(b)) = (w, q) {
+                        assert!(
+                            (a.beta - b.beta).abs() <= 2.0 * DT + 1e-9,
+                            "{what}: steering rate"
+                        );
+                    }
                 }
+                prev = out.wheels.to_vec();
+                prev_body = eta;
+                plant.step(&prev, DT).unwrap();
             }
-            prev = out.wheels.to_vec();
-            prev_body = eta;
-            plant.step(&prev, DT).unwrap();
+            if which == "circle" {
+                assert!(
+                    scaled > 100,
+                    "{}: the limits were exercised ({scaled} scaled steps)",
+                    path.display()
+                );
+            }
         }
-        assert!(
-            scaled > 100,
-            "{}: the limits were exercised ({scaled} scaled steps)",
-            path.display()
-        );
     }
 }
 

@@ -165,15 +165,10 @@ impl<K: Kinematics> Safe<K> {
         };
         let (velocity, mut wheels) = out;
         let body = body_velocity(&velocity, estimate.theta);
-        let Some(s) = self.scale(&body, &wheels, &prev_wheels, &prev_body, dt) else {
-            return self.decelerate(estimate, sensed, dt);
-        };
-        if !(s >= K::Float::ZERO && s <= K::Float::ONE) {
-            return self.decelerate(estimate, sensed, dt);
-        }
-        // Steering that cannot turn this far in one step: turn at the limit and slow the
-        // robot until it catches up (stopped when 0.35 rad or more behind).
-        let mut s = s;
+        // Steering that cannot turn this far in one step turns at the limit, and the robot
+        // slows until it catches up (stopped when 0.35 rad or more behind): an upper bound
+        // on the scale, as hard as the others, so the acceleration limits still hold.
+        let mut catch_up = K::Float::ONE;
         if let Some(rate) = self.limits.steering_rate {
             let step = rate * dt;
             for i in 0..self.n {
@@ -184,14 +179,19 @@ impl<K: Kinematics> Safe<K> {
                     if want.abs() > step {
                         let excess = want.abs() - step;
                         c.beta = p.beta + if want > K::Float::ZERO { step } else { -step };
-                        let slow = K::Float::ONE - excess / K::Float::from_f64(0.35);
-                        s = if slow < s { slow } else { s };
+                        catch_up = min(
+                            catch_up,
+                            max(K::Float::ZERO, K::Float::ONE - excess / K::Float::from_f64(0.35)),
+                        );
                     }
                 }
             }
-            if s < K::Float::ZERO {
-                s = K::Float::ZERO;
-            }
+        }
+        let Some(s) = self.scale(&body, &wheels, &prev_wheels, &prev_body, dt, catch_up) else {
+            return self.decelerate(estimate, sensed, dt);
+        };
+        if !(s >= K::Float::ZERO && s <= K::Float::ONE) {
+            return self.decelerate(estimate, sensed, dt);
         }
         for w in &mut wheels[..self.n] {
             *w = scaled(*w, s);
@@ -212,19 +212,21 @@ impl<K: Kinematics> Safe<K> {
         }
     }
 
-    /// The largest s in [0, 1] within every limit, or `None` if none is.
-    fn scale(
+    /// The interval of scales s in [0, upper] that keep every speed and acceleration
+    /// limit, or `None` if it is empty.
+    fn bounds(
         &self,
         body: &[K::Float; 3],
         wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
         prev: &[WheelCommand<K::Float>; MAX_WHEELS],
         prev_body: &[K::Float; 3],
         dt: K::Float,
-    ) -> Option<K::Float> {
+        upper: K::Float,
+    ) -> Option<(K::Float, K::Float)> {
         let z = K::Float::ZERO;
         let l = &self.limits;
         let mut lo = z;
-        let mut hi = K::Float::ONE;
+        let mut hi = upper;
         let speed = body[0].hypot(body[1]);
         if let Some(v) = l.linear_speed
             && speed > v
@@ -246,8 +248,11 @@ impl<K: Kinematics> Safe<K> {
             {
                 hi = min(hi, m / phi.abs());
             }
-            if let Some(a) = l.wheel_acceleration {
-                // |s phi - was| <= a dt
+            // |s phi - was| <= a dt. A castor's rotation also follows its swing, which no
+            // scale can undo: its acceleration limit is not enforced (soft).
+            if let Some(a) = l.wheel_acceleration
+                && !matches!(wheels[i], WheelCommand::Castor(_))
+            {
                 let (x, y) = interval(phi, was, a * dt)?;
                 lo = max(lo, x);
                 hi = min(hi, y);
@@ -263,9 +268,23 @@ impl<K: Kinematics> Safe<K> {
             lo = max(lo, x);
             hi = min(hi, y);
         }
-        if lo > hi + K::Float::from_f64(1e-12) {
-            return None;
-        }
+        (lo <= hi + K::Float::from_f64(1e-12)).then_some((lo, hi))
+    }
+
+    /// The largest s in [0, 1] within every limit (jerk as near as they allow), or
+    /// `None` if none is.
+    fn scale(
+        &self,
+        body: &[K::Float; 3],
+        wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
+        prev: &[WheelCommand<K::Float>; MAX_WHEELS],
+        prev_body: &[K::Float; 3],
+        dt: K::Float,
+        upper: K::Float,
+    ) -> Option<K::Float> {
+        let (lo, hi) = self.bounds(body, wheels, prev, prev_body, dt, upper)?;
+        let speed = body[0].hypot(body[1]);
+        let l = &self.limits;
         // Jerk (soft): the change of acceleration along the path (of the speed, which the
         // scale sets; the direction is the command's) and of omega. Where it conflicts
         // with the hard limits above it yields: s goes as near its interval as they allow.
@@ -298,43 +317,85 @@ impl<K: Kinematics> Safe<K> {
         })
     }
 
-    /// Slows the last motion as fast as the acceleration limits allow (at once where
-    /// there are none), keeping its body velocity's direction: its path. Slowing by s
-    /// changes a quantity x by (1 - s)|x|, so each limit asks s >= 1 - a dt / |x|.
+    /// Slows the last motion as fast as the limits allow (at once where there are
+    /// none), keeping its body velocity's direction: its path. The wheels are those of
+    /// the last body velocity at the current posture and sensed angles (a castor's motion
+    /// depends on its angle, which moved), scaled by the smallest s the acceleration
+    /// limits accept; if the inverse kinematics refuses, the last command is scaled.
     fn decelerate(
         &mut self,
         estimate: &Posture<K::Float>,
         sensed: &[K::Float],
         dt: K::Float,
     ) -> SafeOutput<'_, K::Float> {
-        let _ = sensed;
-        let [u, v, w] = self.body;
         let z = K::Float::ZERO;
-        let mut s = z;
-        let mut keep = |limit: Option<K::Float>, x: K::Float| {
-            if let Some(a) = limit
-                && x.abs() > z
-            {
-                s = max(s, K::Float::ONE - a * dt / x.abs());
-            }
-        };
-        keep(self.limits.linear_acceleration, u.hypot(v));
-        keep(self.limits.angular_acceleration, w);
-        for i in 0..self.n {
-            if self.controller.kinematics().wheel(i).driven {
-                keep(self.limits.wheel_acceleration, self.wheels[i].phi_dot());
-            }
-        }
-        if s <= z || (u.hypot(v) + w.abs()) <= K::Float::from_f64(1e-9) {
+        let body = self.body;
+        if body[0].hypot(body[1]) + body[2].abs() <= K::Float::from_f64(1e-9) {
             self.halt_wheels();
             self.halted = true;
             return self.output(Status::Decelerating);
         }
-        for wh in &mut self.wheels[..self.n] {
-            *wh = scaled(*wh, s);
+        let n = self.n;
+        let mut angles = [z; MAX_WHEELS];
+        angles[..n].copy_from_slice(self.controller.angles());
+        for (i, a) in sensed.iter().enumerate().take(n) {
+            if self.controller.kinematics().wheel(i).kind == WheelKind::Castor {
+                angles[i] = *a;
+            }
+        }
+        let g = self.g_velocity_of(Some(estimate.theta));
+        let velocity = crate::types::Velocity::new(g.vx, g.vy, g.omega);
+        let mut now = self.wheels;
+        let solved = self
+            .controller
+            .kinematics()
+            .inverse_into(estimate, &velocity, &angles[..n], &mut now[..n])
+            .is_ok()
+            && now[..n].iter().all(|c| c.is_finite());
+        let mut base = if solved { now } else { self.wheels };
+        // Steering keeps its rate limit while braking too.
+        if let Some(rate) = self.limits.steering_rate {
+            let step = rate * dt;
+            for (b, p) in base[..n].iter_mut().zip(&self.wheels[..n]) {
+                if let (WheelCommand::Orientable(c), WheelCommand::Orientable(q)) = (b, p) {
+                    let want = wrap(c.beta - q.beta);
+                    if want.abs() > step {
+                        c.beta = q.beta + if want > z { step } else { -step };
+                    }
+                }
+            }
+        }
+        // The smallest scale the limits accept (s = 0, a stop, where they allow it).
+        let s = match self.bounds(&body, &base, &self.wheels, &body, dt, K::Float::ONE) {
+            Some((lo, _)) => max(lo, z),
+            None => {
+                // The wheel limits cannot all hold (a castor swung): keep the body's
+                // acceleration limits, slowing by s changes x by (1 - s)|x|.
+                let mut s = z;
+                for (limit, x) in [
+                    (self.limits.linear_acceleration, body[0].hypot(body[1])),
+                    (self.limits.angular_acceleration, body[2].abs()),
+                ] {
+                    if let Some(a) = limit
+                        && x > z
+                    {
+                        s = max(s, K::Float::ONE - a * dt / x);
+                    }
+                }
+                // (A swinging castor may then exceed its wheel limits while braking.)
+                s
+            }
+        };
+        if s <= z {
+            self.halt_wheels();
+            self.halted = true;
+            return self.output(Status::Decelerating);
+        }
+        for (w, b) in self.wheels[..n].iter_mut().zip(&base[..n]) {
+            *w = scaled(*b, s);
         }
         self.body_before = self.body;
-        self.body = [u * s, v * s, w * s];
+        self.body = [body[0] * s, body[1] * s, body[2] * s];
         SafeOutput {
             wheels: &self.wheels[..self.n],
             velocity: self.g_velocity_of(Some(estimate.theta)),
