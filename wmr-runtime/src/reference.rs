@@ -267,26 +267,6 @@ impl<F: Float, R: Reference<F>> Reference<F> for WithHeading<R, F> {
     }
 }
 
-/// A reference shifted in space and time: starts at `t0` (s) of `path`, with an offset.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Shifted<R, F = f64> {
-    /// The path.
-    pub path: R,
-    /// Time offset (s).
-    pub t0: F,
-}
-
-impl<F: Float, R: Reference<F>> Reference<F> for Shifted<R, F> {
-    fn sample(&self, t: F) -> Sample<F> {
-        let mut s = self.path.sample(t + self.t0);
-        s.hold = s.hold || t < F::ZERO;
-        s
-    }
-    fn duration(&self) -> F {
-        self.path.duration() - self.t0
-    }
-}
-
 /// Wraps an angle to (-pi, pi].
 pub fn wrap<F: Float>(a: F) -> F {
     let two = two_pi::<F>();

@@ -168,25 +168,14 @@ impl<K: Kinematics> Safe<K> {
         // Steering that cannot turn this far in one step turns at the limit, and the robot
         // slows until it catches up (stopped when 0.35 rad or more behind): an upper bound
         // on the scale, as hard as the others, so the acceleration limits still hold.
-        let mut catch_up = K::Float::ONE;
-        if let Some(rate) = self.limits.steering_rate {
-            let step = rate * dt;
-            for i in 0..self.n {
-                if let (WheelCommand::Orientable(c), WheelCommand::Orientable(p)) =
-                    (&mut wheels[i], prev_wheels[i])
-                {
-                    let want = wrap(c.beta - p.beta);
-                    if want.abs() > step {
-                        let excess = want.abs() - step;
-                        c.beta = p.beta + if want > K::Float::ZERO { step } else { -step };
-                        catch_up = min(
-                            catch_up,
-                            max(K::Float::ZERO, K::Float::ONE - excess / K::Float::from_f64(0.35)),
-                        );
-                    }
-                }
+        let catch_up = match self.limits.steering_rate {
+            Some(rate) => {
+                let excess =
+                    limit_steering(&mut wheels[..self.n], &prev_wheels[..self.n], rate * dt);
+                max(K::Float::ZERO, K::Float::ONE - excess / K::Float::from_f64(0.35))
             }
-        }
+            None => K::Float::ONE,
+        };
         let Some(s) = self.scale(&body, &wheels, &prev_wheels, &prev_body, dt, catch_up) else {
             return self.decelerate(estimate, sensed, dt);
         };
@@ -355,15 +344,7 @@ impl<K: Kinematics> Safe<K> {
         let mut base = if solved { now } else { self.wheels };
         // Steering keeps its rate limit while braking too.
         if let Some(rate) = self.limits.steering_rate {
-            let step = rate * dt;
-            for (b, p) in base[..n].iter_mut().zip(&self.wheels[..n]) {
-                if let (WheelCommand::Orientable(c), WheelCommand::Orientable(q)) = (b, p) {
-                    let want = wrap(c.beta - q.beta);
-                    if want.abs() > step {
-                        c.beta = q.beta + if want > z { step } else { -step };
-                    }
-                }
-            }
+            limit_steering(&mut base[..n], &self.wheels[..n], rate * dt);
         }
         // The smallest scale the limits accept (s = 0, a stop, where they allow it).
         let s = match self.bounds(&body, &base, &self.wheels, &body, dt, K::Float::ONE) {
@@ -407,6 +388,26 @@ impl<K: Kinematics> Safe<K> {
     pub fn is_halted(&self) -> bool {
         self.halted
     }
+}
+
+/// Turns each orientable wheel at most `step` from its previous angle; returns the
+/// largest angle any wheel is left behind by.
+fn limit_steering<F: Float>(
+    wheels: &mut [WheelCommand<F>],
+    previous: &[WheelCommand<F>],
+    step: F,
+) -> F {
+    let mut behind = F::ZERO;
+    for (w, p) in wheels.iter_mut().zip(previous) {
+        if let (WheelCommand::Orientable(c), WheelCommand::Orientable(q)) = (w, p) {
+            let want = wrap(c.beta - q.beta);
+            if want.abs() > step {
+                behind = max(behind, want.abs() - step);
+                c.beta = q.beta + if want > F::ZERO { step } else { -step };
+            }
+        }
+    }
+    behind
 }
 
 /// A wheel command for the velocity scaled by s: every rate times s, angles kept.
