@@ -6,7 +6,7 @@
 mod common;
 
 use wmr::model::{Model, Solution, WheelSolution};
-use wmr::{Commands, Posture, Robot, Velocity};
+use wmr::{Commands, Posture, Robot, Velocity, WheelCommand};
 
 include!("common/catalogue.rs");
 
@@ -40,6 +40,9 @@ fn close(a: f64, b: f64, size: f64) -> bool {
 
 struct Agreement {
     robots: usize,
+    /// Robots whose slipped readings left a residual (more independent readings than
+    /// motions).
+    slipping: Vec<String>,
 }
 
 impl Visit for Agreement {
@@ -62,6 +65,7 @@ impl Visit for Agreement {
         }
         let mut rng = Rng::new(0x5eed ^ path.len() as u64);
         let mut compared = 0;
+        let mut slipped_residual: f64 = 0.0;
         for case in 0..1000 {
             let theta = rng.range(-7.0, 7.0);
             let p = Posture::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0), theta);
@@ -154,15 +158,75 @@ impl Visit for Agreement {
                 + (a.vy - w.vy).abs()
                 + (a.omega - w.omega).abs() * model.class.scale;
             assert!(err <= 1e-9 * (1e-12 + fk_size), "{path} case {case}: FK(IK) off by {err:e}");
+
+            // Slipping readings: every reading off by up to 0.3, so the least squares
+            // leaves a residual; derived and generic still agree on it and on the motion.
+            let mut slipped = derived.command;
+            for i in 0..R::INFO.wheels.len() {
+                let mut n = || rng.range(-0.3, 0.3);
+                let noisy = match slipped.wheel(i).unwrap() {
+                    WheelCommand::Fixed(mut c) => {
+                        c.phi_dot += n();
+                        WheelCommand::Fixed(c)
+                    }
+                    WheelCommand::Orientable(mut c) => {
+                        c.phi_dot += n();
+                        c.beta += n();
+                        WheelCommand::Orientable(c)
+                    }
+                    WheelCommand::Castor(mut c) => {
+                        c.phi_dot += n();
+                        c.beta += n();
+                        c.beta_dot += n();
+                        WheelCommand::Castor(c)
+                    }
+                    WheelCommand::Swedish(mut c) => {
+                        c.phi_dot += n();
+                        WheelCommand::Swedish(c)
+                    }
+                };
+                assert!(slipped.set_wheel(i, noisy));
+            }
+            let fk_d = R::forward(theta, &slipped).unwrap();
+            let fk_g = model.forward(
+                theta,
+                &model.readings(&as_model_solution::<R>(&wmr::Solution {
+                    velocity: derived.velocity,
+                    command: slipped,
+                })),
+            );
+            let fk_g = fk_g.unwrap();
+            let (a, b) = (fk_d.velocity, fk_g.velocity);
+            let size = b.vx.abs() + b.vy.abs() + b.omega.abs() * model.class.scale;
+            assert!(
+                close(a.vx, b.vx, size) && close(a.vy, b.vy, size) && close(a.omega, b.omega, size),
+                "{path} case {case}: slipped forward {a:?} vs {b:?}"
+            );
+            assert!(
+                close(fk_d.residual, fk_g.residual, size),
+                "{path} case {case}: residual {} vs {}",
+                fk_d.residual,
+                fk_g.residual
+            );
+            slipped_residual = slipped_residual.max(fk_g.residual);
         }
         assert!(compared >= 1000 * model.description.wheels.len(), "{path}");
+        if slipped_residual > 1e-3 {
+            self.slipping.push(model.description.name.clone());
+        }
     }
 }
 
 #[test]
 fn derived_controllers_agree_with_the_generic_model() {
-    let mut a = Agreement { robots: 0 };
+    let mut a = Agreement { robots: 0, slipping: Vec::new() };
     each(&mut a);
+    // Each way the forward kinematics is generated met a real residual: folded constant
+    // rows (mecanum), folded with steered driven wheels (forklift, swerve), the runtime's
+    // least squares (car: its steered wheels are not driven).
+    for name in ["mecanum", "forklift", "swerve", "car"] {
+        assert!(a.slipping.iter().any(|n| n == name), "{name}: {:?}", a.slipping);
+    }
     let count =
         |d: &str| std::fs::read_dir(format!("{}/{d}", env!("CARGO_MANIFEST_DIR"))).unwrap().count();
     assert_eq!(a.robots, count("robots") + count("tests/robots"), "every description is derived");

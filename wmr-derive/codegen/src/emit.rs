@@ -623,8 +623,9 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let mut rhs: Vec<TokenStream> = Vec::new();
     let mut checks: Vec<TokenStream> = Vec::new();
     // Rows whose entries are all constants, with their right-hand side as one
-    // coefficient times one reading (or zero): where every row is, the least squares
-    // folds to a constant pseudo-inverse at expansion time.
+    // coefficient times one reading term (or zero); a driven orientable wheel's pair
+    // counts, rotated back to beta = 0. Where every row is, the least squares folds to
+    // a constant pseudo-inverse at expansion time.
     let mut constant: Vec<Option<ConstantRow>> = Vec::new();
     let mut push = |row: [TokenStream; 3], b: TokenStream, numeric: Option<ConstantRow>| {
         rows.push(quote!([#(#row),*]));
@@ -659,10 +660,25 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                 let sin_cos_b = g.call("sin_cos", beta);
                 prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 let lever = g.sum(&[(x / l, Some(quote!(#sb))), (-y / l, Some(quote!(#cb)))]);
-                push([quote!(#cb), quote!(#sb), lever], g.lit(0.0), None);
                 if w.driven {
+                    // Both rows are R(beta) times the rows at beta = 0, and R is a rotation:
+                    // the least squares is that of the beta = 0 rows (constant) with the
+                    // readings rotated back, R^T (0, -r phi_dot) = (r s phi_dot, -r c phi_dot),
+                    // and the residual norm is the same.
                     let arm = g.sum(&[(x / l, Some(quote!(#cb))), (y / l, Some(quote!(#sb)))]);
-                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r, Some(phi))]), None);
+                    let (sl, ro) = (sliding(x, y, 0.0), rolling(x, y, 0.0));
+                    push(
+                        [quote!(#cb), quote!(#sb), lever],
+                        g.lit(0.0),
+                        Some((scaled(sl), Some((r, quote!(#sb * #phi))))),
+                    );
+                    push(
+                        [quote!(-#sb), quote!(#cb), arm],
+                        g.sum(&[(-r, Some(phi.clone()))]),
+                        Some((scaled(ro), Some((-r, quote!(#cb * #phi))))),
+                    );
+                } else {
+                    push([quote!(#cb), quote!(#sb), lever], g.lit(0.0), None);
                 }
             }
             KindParams::Castor { offset: d, delta, steered } => {
@@ -749,8 +765,8 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
 }
 
 /// Least squares with constant rows, folded at expansion time: (u, v, w scale) is the
-/// pseudo-inverse times the readings, computed here by the runtime's own least squares
-/// on each unit right-hand side, and the residual is (M P - I) b written out.
+/// pseudo-inverse times the reading terms, computed here by the runtime's own least
+/// squares on each unit right-hand side, and the residual is (M P - I) b written out.
 fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
     let k = rows.len();
     // Column i of the pseudo-inverse: the solution for rhs = e_i.
@@ -790,11 +806,12 @@ fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
                 Some(((mp - delta) * c, Some(x.clone())))
             })
             .collect();
-        let r = g.sum(&terms);
-        quote!((#r) * (#r))
+        g.sum(&terms)
     });
-    let sqrt = g.call("sqrt", quote!(0.0 #(+ #residuals)*));
+    let names: Vec<Ident> = (0..k).map(|i| format_ident!("r_{}", i)).collect();
+    let sqrt = g.call("sqrt", quote!(0.0 #(+ #names * #names)*));
     quote! {
+        #(let #names = #residuals;)*
         let eu = #eu;
         let ev = #ev;
         let ew = #ew;
