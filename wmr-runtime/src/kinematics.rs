@@ -551,12 +551,20 @@ pub fn steer<F: Float>(
 }
 
 /// [`steer`] for a range narrower than a half turn, where at most one branch
-/// beta + k pi is reachable: computed directly, the same answer as `steer`.
+/// beta + k pi is reachable: the one in the half turn around the range's middle `mid`,
+/// `mid + atan(a' / b')`, with phi_dot signed by b' as in eq. (43), which is this for
+/// mid = 0. `(a', b')` is (a, b) rotated by -mid, `(a cos mid - b sin mid, a sin mid +
+/// b cos mid)`, and `(sin_mid, cos_mid)` its constants: the generated code folds the
+/// rotation into a and b. One atan, no atan2 and no rounding; out of the range (or not
+/// finite), the same answer as `steer`.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn steer_narrow<F: Float>(
     a: F,
     b: F,
     inv_radius: F,
+    mid: F,
+    (sin_mid, cos_mid): (F, F),
     lo: F,
     hi: F,
     previous: F,
@@ -565,19 +573,24 @@ pub fn steer_narrow<F: Float>(
     if n <= F::from_f64(crate::STANDSTILL_SPEED) {
         return OrientableCommand { beta: previous, phi_dot: F::ZERO, reorient: false };
     }
-    let beta = a.atan2(b);
-    let k = -floor_index(((beta - lo) / F::PI).to_f64()); // ceil((lo - beta) / pi)
-    let x = beta + F::from_f64(k as f64) * F::PI;
+    // b' = 0 gives mid +/- pi/2, outside a range narrower than a half turn.
+    let x = mid + (a / b).atan();
     let eps = F::from_f64(1.0e-12);
     if x <= hi + eps && x >= lo - eps {
-        let phi_dot = -n * inv_radius;
+        let phi_dot = n * inv_radius;
         return OrientableCommand {
             beta: x,
-            phi_dot: if k & 1 == 1 { -phi_dot } else { phi_dot },
+            phi_dot: if b > F::ZERO { -phi_dot } else { phi_dot },
             reorient: false,
         };
     }
-    steer(a, b, inv_radius, Some((lo, hi)), previous)
+    steer(
+        a * cos_mid + b * sin_mid,
+        b * cos_mid - a * sin_mid,
+        inv_radius,
+        Some((lo, hi)),
+        previous,
+    )
 }
 
 /// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).
@@ -802,21 +815,30 @@ mod tests {
     #[test]
     fn steer_narrow_is_steer() {
         let ranges = [(0.96, 2.18), (-0.5, 0.5), (2.0, 4.5), (-7.0, -5.0), (0.52, 2.61)];
-        let mut checked = 0;
+        let (mut checked, mut reachable) = (0, 0);
         for i in 0..40 {
             for j in 0..40 {
                 let (a, b) = ((i as f64 - 20.0) * 0.13, (j as f64 - 20.0) * 0.11);
                 for &(lo, hi) in &ranges {
-                    for prev in [lo, 0.5 * (lo + hi), hi] {
-                        let x = steer_narrow(a, b, 2.0, lo, hi, prev);
+                    let mid: f64 = 0.5 * (lo + hi);
+                    let (sm, cm) = mid.sin_cos();
+                    let (ar, br) = (a * cm - b * sm, a * sm + b * cm);
+                    for prev in [lo, mid, hi] {
+                        let x = steer_narrow(ar, br, 2.0, mid, (sm, cm), lo, hi, prev);
                         let y = steer(a, b, 2.0, Some((lo, hi)), prev);
-                        assert_eq!(x, y, "a {a} b {b} range ({lo}, {hi}) prev {prev}");
+                        let same = (x.beta - y.beta).abs() < 1e-14
+                            && (x.phi_dot - y.phi_dot).abs() < 1e-14
+                            && x.reorient == y.reorient;
+                        assert!(same, "a {a} b {b} range ({lo}, {hi}) prev {prev}: {x:?} {y:?}");
+                        reachable += usize::from(!y.reorient);
                         checked += 1;
                     }
                 }
             }
         }
         assert_eq!(checked, 40 * 40 * 5 * 3);
+        // Both outcomes are exercised: the direct branch and the flagged fallback.
+        assert!(reachable > checked / 4 && reachable < checked * 3 / 4, "{reachable} of {checked}");
     }
 
     #[test]

@@ -569,9 +569,21 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
                     }
                 }
                 Some((lo, hi)) if hi - lo < std::f64::consts::PI - 1e-9 => {
-                    // Narrower than a half turn: at most one branch is reachable.
-                    let (lo, hi) = (g.lit(lo), g.lit(hi));
-                    quote!(::wmr::kinematics::steer_narrow(a, b, #inv_r, #lo, #hi, sensed.#n))
+                    // Narrower than a half turn: at most one branch is reachable, the one
+                    // within a quarter turn of the middle; (a, b) is rotated by -mid here.
+                    let mid = 0.5 * (lo + hi);
+                    let (sm, cm) = mid.sin_cos();
+                    let ca = omega.apply([-1.0, 0.0, y]);
+                    let cb = omega.apply([0.0, 1.0, x]);
+                    let rot = |p: f64, q: f64| [0, 1, 2].map(|i| p * ca[i] + q * cb[i]);
+                    let (a_rot, b_rot) = (g.lin(rot(cm, -sm)), g.lin(rot(sm, cm)));
+                    let (lo, hi, mid, sm, cm) =
+                        (g.lit(lo), g.lit(hi), g.lit(mid), g.lit(sm), g.lit(cm));
+                    return quote!({
+                        let a = #a_rot;
+                        let b = #b_rot;
+                        ::wmr::kinematics::steer_narrow(a, b, #inv_r, #mid, (#sm, #cm), #lo, #hi, sensed.#n)
+                    });
                 }
                 Some((lo, hi)) => {
                     let (lo, hi) = (g.lit(lo), g.lit(hi));
