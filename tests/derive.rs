@@ -353,6 +353,13 @@ fn non_finite_inputs_are_errors() {
             )
             .is_err()
         );
+        // A given omega the fixed wheels would complete anyway (eq. 12) is still checked.
+        let model = Model::load("robots/forklift.yaml").unwrap();
+        let (p, v) = (Posture::new(0.0, 0.0, 0.0), Velocity::new(1.0, 0.0, x));
+        let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap_err();
+        assert_eq!(derived.to_string(), "velocity omega is not a finite number");
+        let generic = model.inverse(&p, &v, &model.initial_angles()).unwrap_err();
+        assert_eq!(generic.to_string(), derived.to_string());
         let mut c = Forklift::inverse(
             &Posture::new(0.0, 0.0, 0.0),
             &Velocity::linear(1.0, 0.5),

@@ -271,8 +271,15 @@ pub fn expand_model(
         });
         quote!(#(#terms)*)
     });
-    let output_check_with_inputs =
-        g.call("is_finite", quote!(inputs #(#sensed_terms)* #(#finite_checks)*));
+    // One finiteness test for every input and output: NaN and infinities propagate
+    // through the sum. u covers theta, vx and vy (a non-finite one makes u NaN or
+    // infinite, whatever the heading), w a given omega (one the fixed wheels complete
+    // comes from u); x, y and the sensed angles may reach no output, so they are added.
+    let w_term = if omega.substitute.is_some() { quote!() } else { quote!(+ w) };
+    let output_check_with_inputs = g.call(
+        "is_finite",
+        quote!(posture.x + posture.y + u #w_term #(#sensed_terms)* #(#finite_checks)*),
+    );
     let sin_cos_t = g.call("sin_cos", quote!(posture.theta));
 
     // ---- Forward kinematics.
@@ -415,11 +422,9 @@ pub fn expand_model(
                     let u = velocity.vx * c + velocity.vy * s;
                     let v = velocity.vy * c - velocity.vx * s;
                     #omega_code
-                    // One finiteness test for every input and output: NaN and infinities
-                    // propagate through the sum; the slow path names the culprit.
-                    let inputs = posture.x + posture.y + posture.theta + velocity.vx + velocity.vy + w;
                     #(#wheel_lets)*
                     let command = #cmd { #(#commands,)* };
+                    // The slow path names the culprit.
                     if !#output_check_with_inputs {
                         return ::core::result::Result::Err(::wmr::kinematics::non_finite(
                             posture,
