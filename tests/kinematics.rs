@@ -61,6 +61,36 @@ fn equations_per_wheel_follow_section_5() {
     assert_eq!(eqs("centre_steered")[0], vec!["36", "37"]);
 }
 
+/// The catalogue mecanum is the usual X assembly: each wheel's speed is the textbook
+/// (vx -/+ vy -/+ (lx + ly) omega) / r, the turn lever half wheelbase plus half track
+/// (the mirrored O assembly would give lx - ly, a badly conditioned turn).
+#[test]
+fn mecanum_matches_the_textbook_x_pattern() {
+    let model = Model::load("robots/mecanum.yaml").unwrap();
+    let (lx, ly, r) = (0.25, 0.2, 0.05);
+    for (vx, vy, w) in [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (0.3, -0.7, 0.4)] {
+        let sol = model
+            .inverse(
+                &posture(0.0, 0.0, 0.0),
+                &wmr::Velocity::new(vx, vy, w),
+                &model.initial_angles(),
+            )
+            .unwrap();
+        let k = lx + ly;
+        let expected = [
+            ("front_left", (vx - vy - k * w) / r),
+            ("front_right", (vx + vy + k * w) / r),
+            ("rear_left", (vx + vy - k * w) / r),
+            ("rear_right", (vx - vy + k * w) / r),
+        ];
+        for (wheel, (name, phi)) in sol.wheels.iter().zip(expected) {
+            assert_eq!(wheel.name, name);
+            let got = wheel.command.phi_dot();
+            assert!((got - phi).abs() < 1e-12, "{name} at ({vx}, {vy}, {w}): {got} vs {phi}");
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
