@@ -77,6 +77,62 @@ fn forklift_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 5]> {
     out.iter().all(|x| x.is_finite()).then_some(out)
 }
 
+/// A mecanum platform written by hand from the textbook (X assembly, half wheelbase
+/// 0.25 m, half track 0.2 m, r = 0.05 m, rollers r_r = 0.01 m at 45 degrees): wheel
+/// speeds (vx -/+ vy -/+ (lx + ly) omega) / r in R, roller rates (v + x omega) / (r_r
+/// sin(gamma)) (eq. 20 with beta = 90 degrees; gamma +45 degrees front left and rear
+/// right, -45 the others).
+fn mecanum_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 8]> {
+    use wmr::Float;
+    let (s, c) = Float::sin_cos(p.theta);
+    let (fwd, lat) = (v.vx * c + v.vy * s, -v.vx * s + v.vy * c);
+    let w = v.omega?;
+    let (k, r, rr) = (0.45, 0.05, 0.01 * core::f64::consts::FRAC_1_SQRT_2);
+    let out = [
+        (fwd - lat - k * w) / r,
+        (lat + 0.25 * w) / rr,
+        (fwd + lat + k * w) / r,
+        -(lat + 0.25 * w) / rr,
+        (fwd + lat - k * w) / r,
+        -(lat - 0.25 * w) / rr,
+        (fwd - lat + k * w) / r,
+        (lat - 0.25 * w) / rr,
+    ];
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
+/// A four-module swerve written by hand: each module's velocity (vx - y omega, vy + x
+/// omega) in R, its heading atan2 and speed; beta is the heading minus a quarter turn
+/// (the wheel plane is normal to the rolling direction) and phi_dot = -speed / r.
+fn swerve_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 8]> {
+    use wmr::Float;
+    let (s, c) = Float::sin_cos(p.theta);
+    let (fwd, lat) = (v.vx * c + v.vy * s, -v.vx * s + v.vy * c);
+    let w = v.omega?;
+    let mut out = [0.0; 8];
+    for (i, (x, y)) in [(0.3, 0.3), (0.3, -0.3), (-0.3, 0.3), (-0.3, -0.3)].into_iter().enumerate()
+    {
+        let (mx, my) = (fwd - y * w, lat + x * w);
+        out[2 * i] = Float::atan2(-mx, my);
+        out[2 * i + 1] = -Float::sqrt(mx * mx + my * my) / 0.05;
+    }
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
+/// The derived commands of a robot as the hand-written floors order them.
+fn flat<R: Robot<Float = f64>>(p: &Posture, v: &Velocity) -> Vec<f64> {
+    use wmr::Commands;
+    let sol = R::inverse(p, v, &R::Sensed::default()).expect("admissible inputs");
+    sol.command
+        .wheels()
+        .flat_map(|(_, c)| match c {
+            wmr::WheelCommand::Swedish(c) => vec![c.phi_dot, c.roller_phi_dot],
+            wmr::WheelCommand::Orientable(c) => vec![c.beta, c.phi_dot],
+            c => vec![c.phi_dot()],
+        })
+        .collect()
+}
+
 mod inverse {
     use super::*;
 
@@ -88,6 +144,40 @@ mod inverse {
         b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
             for (p, v) in &xs {
                 black_box(forklift_by_hand(black_box(p), v));
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn mecanum_hand_written(b: Bencher) {
+        let xs = inputs::<Mecanum>(N);
+        for (p, v) in &xs {
+            let (hand, derived) = (mecanum_by_hand(p, v).unwrap(), flat::<Mecanum>(p, v));
+            assert!(
+                hand.iter().zip(&derived).all(|(a, b)| (a - b).abs() < 1e-9),
+                "{hand:?} {derived:?}"
+            );
+        }
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                black_box(mecanum_by_hand(black_box(p), v));
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn swerve_hand_written(b: Bencher) {
+        let xs = inputs::<Swerve>(N);
+        for (p, v) in &xs {
+            let (hand, derived) = (swerve_by_hand(p, v).unwrap(), flat::<Swerve>(p, v));
+            assert!(
+                hand.iter().zip(&derived).all(|(a, b)| (a - b).abs() < 1e-9),
+                "{hand:?} {derived:?}"
+            );
+        }
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                black_box(swerve_by_hand(black_box(p), v));
             }
         });
     }
