@@ -26,6 +26,7 @@ codegen-units = 1
 TOML
 {
   echo '#![no_std]'
+  echo '#[allow(unused_imports)]'
   echo 'use wmr::{Posture, Robot, Velocity};'
   i=0
   for f in "$root"/robots/*.yaml; do
