@@ -1,6 +1,7 @@
 //! Inverse and forward kinematics: the derived controllers against the generic model
-//! solver (what a user without code generation would run) and, for the forklift, a
-//! hand-written implementation of the paper's closed forms (39)-(43) as the floor.
+//! solver (what a user without code generation would run) and hand-written floors: the
+//! paper's forklift closed forms (39)-(43), a textbook mecanum and a swerve; and the
+//! libm calls they all share.
 //! Run: `cargo bench --bench kinematics`. divan's allocation profiler counts heap
 //! allocations per call.
 
@@ -240,6 +241,49 @@ mod forward {
         b.counter(divan::counter::ItemsCount::new(reads.len())).bench_local(|| {
             for (theta, r) in &reads {
                 let _ = black_box(m.forward(black_box(*theta), r).is_ok());
+            }
+        });
+    }
+}
+
+/// The transcendental functions every controller is built on (through `wmr::Float`, i.e.
+/// libm), on the same varying inputs: what no code generation can remove.
+mod libm_calls {
+    use super::*;
+    use wmr::Float;
+
+    const N: usize = 1024;
+
+    fn angles() -> Vec<f64> {
+        (0..N).map(|i| 0.3 * i as f64 * 0.37).collect()
+    }
+
+    #[divan::bench]
+    fn sin_cos(b: Bencher) {
+        let xs = angles();
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for &x in &xs {
+                black_box(Float::sin_cos(black_box(x)));
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn atan(b: Bencher) {
+        let xs: Vec<f64> = angles().iter().map(|x| 3.0 * x.sin()).collect();
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for &x in &xs {
+                black_box(Float::atan(black_box(x)));
+            }
+        });
+    }
+
+    #[divan::bench]
+    fn atan2(b: Bencher) {
+        let xs = angles();
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for &x in &xs {
+                black_box(Float::atan2(black_box(x), 0.7));
             }
         });
     }
