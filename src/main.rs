@@ -32,8 +32,9 @@ enum Command {
     Ik {
         /// The robot description (YAML).
         file: String,
-        /// Posture X,Y,THETA in G (metres, radians).
-        #[arg(long, allow_hyphen_values = true, value_parser = parse_posture)]
+        /// Posture X,Y,THETA in G (metres, radians); default 0,0,0, where G and R
+        /// coincide and the velocity is the robot's own.
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_posture, default_value = "0,0,0")]
         posture: Posture,
         /// Velocity VX,VY[,OMEGA] in G (m/s, rad/s). Omega is completed where the robot
         /// fixes it (types 2 and 4 off axle).

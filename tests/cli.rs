@@ -121,6 +121,20 @@ fn ik_flags_reorientation() {
 }
 
 #[test]
+fn ik_posture_defaults_to_the_origin() {
+    // Without --posture, G and R coincide: the velocity is the robot's own.
+    let ik = |extra: &[&str]| {
+        let mut args = vec!["ik", "robots/mecanum.yaml", "--velocity", "0.3,-0.7,0.4", "--json"];
+        args.extend_from_slice(extra);
+        json(&args)
+    };
+    assert_eq!(ik(&[]), ik(&["--posture", "0,0,0"]));
+    // The textbook X mecanum front-left wheel: (vx - vy - (lx + ly) omega) / r.
+    let fl = ik(&[])["wheels"][0]["phi_dot"].as_f64().unwrap();
+    assert!((fl - (0.3 + 0.7 - 0.45 * 0.4) / 0.05).abs() < 1e-12, "{fl}");
+}
+
+#[test]
 fn bad_descriptions_and_arguments_exit_2() {
     let dir = std::env::temp_dir().join(format!("wmr-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
