@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use serde::Serialize;
 use std::process::ExitCode;
 use wmr::analysis::{Break, Planned, analyse};
-use wmr::model::{Model, Solution};
+use wmr::model::{Model, Solution, WheelReading};
 use wmr::report;
 use wmr::sim::{
     Actuators, DriveDynamics, Noise, Plant, SteerDynamics, Trace, practical_pole_limit, run, sweep,
@@ -41,9 +41,32 @@ enum Command {
         #[arg(long, allow_hyphen_values = true, value_parser = parse_velocity)]
         velocity: Velocity,
         /// Sensed castor angle or previous steering angle, WHEEL=ANGLE (radians).
-        #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_beta)]
+        #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
         betas: Vec<(String, f64)>,
         /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics (odometry): the robot velocity from wheel readings, by least
+    /// squares over every no-slip row whose motions are read, with the residual.
+    Fk {
+        /// The robot description (YAML).
+        file: String,
+        /// Heading THETA in G (radians); default 0, where the velocity is the robot's own.
+        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+        theta: f64,
+        /// A wheel's measured rotation rate, WHEEL=RATE (rad/s); wheels without one are
+        /// not read.
+        #[arg(long = "phi-dot", allow_hyphen_values = true, value_parser = parse_named)]
+        rates: Vec<(String, f64)>,
+        /// Sensed steering angle of an orientable or castor wheel, WHEEL=ANGLE (radians;
+        /// default: the file's initial angle).
+        #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
+        betas: Vec<(String, f64)>,
+        /// Measured steering rate of a castor, WHEEL=RATE (rad/s).
+        #[arg(long = "beta-dot", allow_hyphen_values = true, value_parser = parse_named)]
+        beta_dots: Vec<(String, f64)>,
+        /// Print JSON instead of a line.
         #[arg(long)]
         json: bool,
     },
@@ -280,13 +303,14 @@ fn parse_velocity(s: &str) -> Result<Velocity, String> {
     })
 }
 
-fn parse_beta(s: &str) -> Result<(String, f64), String> {
-    let (name, angle) = s.split_once('=').ok_or("expected WHEEL=ANGLE, e.g. caster=0.3")?;
-    let angle: f64 = angle.trim().parse().map_err(|_| format!("`{angle}` is not a number"))?;
-    if !angle.is_finite() {
-        return Err(format!("{angle} is not a finite angle"));
+/// `WHEEL=NUMBER` (an angle or a rate, by flag).
+fn parse_named(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s.split_once('=').ok_or("expected WHEEL=NUMBER, e.g. caster=0.3")?;
+    let value: f64 = value.trim().parse().map_err(|_| format!("`{value}` is not a number"))?;
+    if !value.is_finite() {
+        return Err(format!("{value} is not a finite number"));
     }
-    Ok((name.trim().to_string(), angle))
+    Ok((name.trim().to_string(), value))
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -333,21 +357,7 @@ fn execute(command: Command) -> Result<String, String> {
             let model = load(&file)?;
             let mut angles = model.initial_angles();
             for (name, angle) in betas {
-                let wheels = &model.description.wheels;
-                let i = wheels.iter().position(|w| w.name == name).ok_or_else(|| {
-                    let names: Vec<&str> = wheels.iter().map(|w| w.name.as_str()).collect();
-                    format!(
-                        "error: --beta {name}=...: no wheel named `{name}` (wheels: {})",
-                        names.join(", ")
-                    )
-                })?;
-                if matches!(wheels[i].kind(), WheelKind::Fixed | WheelKind::Swedish) {
-                    return Err(format!(
-                        "error: --beta {name}=...: wheel `{name}` is {}: its axle angle is constant",
-                        wheels[i].kind().as_str()
-                    ));
-                }
-                angles[i] = angle;
+                angles[steerable_wheel(&model, "--beta", &name)?] = angle;
             }
             let solution =
                 model.inverse(&posture, &velocity, &angles).map_err(|e| format!("error: {e}"))?;
@@ -355,6 +365,41 @@ fn execute(command: Command) -> Result<String, String> {
                 to_json(&solution)
             } else {
                 ik_report(&model, &solution, velocity.omega.is_none())
+            })
+        }
+        Command::Fk { file, theta, rates, betas, beta_dots, json } => {
+            let model = load(&file)?;
+            let wheels = &model.description.wheels;
+            let mut readings: Vec<WheelReading> = model
+                .initial_angles()
+                .into_iter()
+                .map(|beta| WheelReading { phi_dot: None, beta, beta_dot: None })
+                .collect();
+            for (name, rate) in rates {
+                readings[wheel_index(&model, "--phi-dot", &name)?].phi_dot = Some(rate);
+            }
+            for (name, angle) in betas {
+                readings[steerable_wheel(&model, "--beta", &name)?].beta = angle;
+            }
+            for (name, rate) in beta_dots {
+                let i = wheel_index(&model, "--beta-dot", &name)?;
+                if wheels[i].kind() != WheelKind::Castor {
+                    return Err(format!(
+                        "error: --beta-dot {name}=...: wheel `{name}` is {}: only a castor's steering rate is read (an orientable wheel's follows from its angle)",
+                        wheels[i].kind().as_str()
+                    ));
+                }
+                readings[i].beta_dot = Some(rate);
+            }
+            let odometry = model.forward(theta, &readings).map_err(|e| format!("error: {e}"))?;
+            let v = odometry.velocity;
+            Ok(if json {
+                to_json(&odometry)
+            } else {
+                format!(
+                    "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s\nno-slip residual: {:.3e} m/s\n",
+                    v.vx, v.vy, v.omega, odometry.residual
+                )
             })
         }
         Command::Simulate { file, run, poles, plan_stops, csv, svg } => {
@@ -477,6 +522,28 @@ fn hold_time(r: &RunArgs) -> f64 {
     let settle = r.steer_settling.map_or(0.0, |s| 1.5 * s);
     let rate = r.steer_rate.map_or(0.0, |w| std::f64::consts::PI / w);
     settle.max(rate).max(0.5)
+}
+
+/// The index of the wheel a `FLAG NAME=...` argument names.
+fn wheel_index(model: &Model, flag: &str, name: &str) -> Result<usize, String> {
+    let wheels = &model.description.wheels;
+    wheels.iter().position(|w| w.name == name).ok_or_else(|| {
+        let names: Vec<&str> = wheels.iter().map(|w| w.name.as_str()).collect();
+        format!("error: {flag} {name}=...: no wheel named `{name}` (wheels: {})", names.join(", "))
+    })
+}
+
+/// [`wheel_index`] for an argument that sets a steering angle.
+fn steerable_wheel(model: &Model, flag: &str, name: &str) -> Result<usize, String> {
+    let i = wheel_index(model, flag, name)?;
+    let kind = model.description.wheels[i].kind();
+    if matches!(kind, WheelKind::Fixed | WheelKind::Swedish) {
+        return Err(format!(
+            "error: {flag} {name}=...: wheel `{name}` is {}: its axle angle is constant",
+            kind.as_str()
+        ));
+    }
+    Ok(i)
 }
 
 fn to_json<T: Serialize>(value: &T) -> String {

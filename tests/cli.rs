@@ -135,6 +135,81 @@ fn ik_posture_defaults_to_the_origin() {
 }
 
 #[test]
+fn fk_recovers_what_ik_commands() {
+    // wmr ik's wheel motions, read back by wmr fk, give the velocity (in G) back, with no
+    // residual; a slipping encoder leaves one.
+    let ik = json(&[
+        "ik",
+        "robots/forklift.yaml",
+        "--posture",
+        "1,2,0.3",
+        "--velocity",
+        "0.2,0.5",
+        "--json",
+    ]);
+    let w = &ik["wheels"];
+    let arg = |name: &str, x: &Value| format!("{name}={}", x.as_f64().unwrap());
+    let fk = |left: f64| {
+        let (l, r, s) = (
+            format!("left={left}"),
+            arg("right", &w[1]["phi_dot"]),
+            arg("steer", &w[2]["phi_dot"]),
+        );
+        let b = arg("steer", &w[2]["beta"]);
+        json(&[
+            "fk",
+            "robots/forklift.yaml",
+            "--theta",
+            "0.3",
+            "--phi-dot",
+            &l,
+            "--phi-dot",
+            &r,
+            "--phi-dot",
+            &s,
+            "--beta",
+            &b,
+            "--json",
+        ])
+    };
+    let odo = fk(w[0]["phi_dot"].as_f64().unwrap());
+    for k in ["vx", "vy", "omega"] {
+        let (a, b) = (odo["velocity"][k].as_f64().unwrap(), ik["velocity"][k].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-9, "{k}: {a} vs {b}");
+    }
+    assert!(odo["residual"].as_f64().unwrap() < 1e-9);
+    let slipped = fk(w[0]["phi_dot"].as_f64().unwrap() + 1.0);
+    assert!(slipped["residual"].as_f64().unwrap() > 0.01, "{slipped}");
+}
+
+#[test]
+fn fk_errors_name_the_problem() {
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["fk", "robots/forklift.yaml"],
+            "error: the readings determine only 2 of the 3 velocity components at this steering configuration\n",
+        ),
+        (
+            &["fk", "robots/forklift.yaml", "--phi-dot", "lef=1"],
+            "error: --phi-dot lef=...: no wheel named `lef` (wheels: left, right, steer)\n",
+        ),
+        (
+            &["fk", "robots/forklift.yaml", "--beta", "left=1"],
+            "error: --beta left=...: wheel `left` is fixed: its axle angle is constant\n",
+        ),
+        (
+            &["fk", "robots/forklift.yaml", "--beta-dot", "steer=1"],
+            "error: --beta-dot steer=...: wheel `steer` is orientable: only a castor's steering rate is read (an orientable wheel's follows from its angle)\n",
+        ),
+    ];
+    for (args, message) in cases {
+        let out = wmr(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(String::from_utf8(out.stderr).unwrap(), message);
+    }
+}
+
+#[test]
 fn bad_descriptions_and_arguments_exit_2() {
     let dir = std::env::temp_dir().join(format!("wmr-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
