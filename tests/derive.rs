@@ -280,6 +280,15 @@ fn f32_forklift_agrees_with_f64() {
         for (x, y) in pairs {
             assert!((x - y).abs() <= 1e-5 * (1.0 + x.abs()), "{x} vs {y}");
         }
+        // The folded odometry in single precision reads the f32 command back.
+        let fa = Forklift::forward(theta, &a.command).unwrap();
+        let fb = Forklift32::forward(theta as f32, &b.command).unwrap();
+        let back = [(fa.velocity.vx, vx), (fa.velocity.vy, vy)];
+        for ((x, v), y) in back.into_iter().zip([fb.velocity.vx, fb.velocity.vy]) {
+            assert!((x - v).abs() < 1e-9 && (x - y as f64).abs() <= 1e-5, "{x} {v} {y}");
+        }
+        assert!((fa.velocity.omega - fb.velocity.omega as f64).abs() <= 1e-5);
+        assert!(fb.residual < 1e-5, "{}", fb.residual);
     }
 }
 
