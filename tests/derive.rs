@@ -362,8 +362,18 @@ fn non_finite_inputs_are_errors() {
             )
             .is_err()
         );
-        // A given omega the fixed wheels would complete anyway (eq. 12) is still checked.
+        // Every input field, alone non-finite: the derived error is the generic one.
         let model = Model::load("robots/forklift.yaml").unwrap();
+        for field in 0..5 {
+            let mut f = [0.1, 0.2, 0.3, 0.4, 0.5];
+            f[field] = x;
+            let (p, v) = (Posture::new(f[0], f[1], f[2]), Velocity::linear(f[3], f[4]));
+            let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap_err();
+            let generic = model.inverse(&p, &v, &model.initial_angles()).unwrap_err();
+            assert_eq!(derived.to_string(), generic.to_string(), "field {field} = {x}");
+            assert!(derived.to_string().ends_with("is not a finite number"), "{derived}");
+        }
+        // A given omega the fixed wheels would complete anyway (eq. 12) is still checked.
         let (p, v) = (Posture::new(0.0, 0.0, 0.0), Velocity::new(1.0, 0.0, x));
         let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap_err();
         assert_eq!(derived.to_string(), "velocity omega is not a finite number");
