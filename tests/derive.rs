@@ -211,6 +211,27 @@ impl Visit for Agreement {
             slipped_residual = slipped_residual.max(fk_g.residual);
         }
         assert!(compared >= 1000 * model.description.wheels.len(), "{path}");
+        // Each input field alone NaN or infinite: the derived error is the generic one.
+        let theta = 0.3;
+        let v = common::admissible(&model, theta, 0.4, 0.2, 0.1);
+        for bad in [f64::NAN, f64::INFINITY] {
+            for field in 0..6 {
+                let mut p = Posture::new(0.1, 0.2, theta);
+                let mut v = v;
+                match field {
+                    0 => p.x = bad,
+                    1 => p.y = bad,
+                    2 => p.theta = bad,
+                    3 => v.vx = bad,
+                    4 => v.vy = bad,
+                    _ => v.omega = Some(bad),
+                }
+                let derived = R::inverse(&p, &v, &R::Sensed::default()).unwrap_err().to_string();
+                let generic =
+                    model.inverse(&p, &v, &model.initial_angles()).unwrap_err().to_string();
+                assert_eq!(derived, generic, "{path}: field {field} = {bad}");
+            }
+        }
         if slipped_residual > 1e-3 {
             self.slipping.push(model.description.name.clone());
         }
