@@ -534,8 +534,17 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
         }
         KindParams::Orientable { steering_range } => {
             // Eq. (7): the contact point moves at (-a, b) in R.
-            let a = g.lin(omega.apply([-1.0, 0.0, y]));
-            let b = g.lin(omega.apply([0.0, 1.0, x]));
+            let (ca, cb) = (omega.apply([-1.0, 0.0, y]), omega.apply([0.0, 1.0, x]));
+            // A range narrower than a half turn reaches at most one branch, the one within
+            // a quarter turn of its middle: (a, b) is rotated by -mid here, at expansion.
+            let narrow = steering_range.filter(|&(lo, hi)| hi - lo < std::f64::consts::PI - 1e-9);
+            let mid = narrow.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi));
+            let (sm, cm) = mid.sin_cos();
+            let rot = |p: f64, q: f64| [0, 1, 2].map(|i| p * ca[i] + q * cb[i]);
+            let (a, b) = match narrow {
+                Some(_) => (g.lin(rot(cm, -sm)), g.lin(rot(sm, cm))),
+                None => (g.lin(ca), g.lin(cb)),
+            };
             let inv_r = g.lit(1.0 / r);
             let standstill = g.lit(wmr_runtime::STANDSTILL_SPEED);
             let zero = g.lit(0.0);
@@ -573,22 +582,10 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
                         }
                     }
                 }
-                Some((lo, hi)) if hi - lo < std::f64::consts::PI - 1e-9 => {
-                    // Narrower than a half turn: at most one branch is reachable, the one
-                    // within a quarter turn of the middle; (a, b) is rotated by -mid here.
-                    let mid = 0.5 * (lo + hi);
-                    let (sm, cm) = mid.sin_cos();
-                    let ca = omega.apply([-1.0, 0.0, y]);
-                    let cb = omega.apply([0.0, 1.0, x]);
-                    let rot = |p: f64, q: f64| [0, 1, 2].map(|i| p * ca[i] + q * cb[i]);
-                    let (a_rot, b_rot) = (g.lin(rot(cm, -sm)), g.lin(rot(sm, cm)));
+                Some((lo, hi)) if narrow.is_some() => {
                     let (lo, hi, mid, sm, cm) =
                         (g.lit(lo), g.lit(hi), g.lit(mid), g.lit(sm), g.lit(cm));
-                    return quote!({
-                        let a = #a_rot;
-                        let b = #b_rot;
-                        ::wmr::kinematics::steer_narrow(a, b, #inv_r, #mid, (#sm, #cm), #lo, #hi, sensed.#n)
-                    });
+                    quote!(::wmr::kinematics::steer_narrow(a, b, #inv_r, #mid, (#sm, #cm), #lo, #hi, sensed.#n))
                 }
                 Some((lo, hi)) => {
                     let (lo, hi) = (g.lit(lo), g.lit(hi));
