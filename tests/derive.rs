@@ -43,6 +43,8 @@ struct Agreement {
     /// Robots whose slipped readings left a residual (more independent readings than
     /// motions).
     slipping: Vec<String>,
+    /// Robots whose odometry overflowed on huge readings.
+    overflowed: usize,
 }
 
 impl Visit for Agreement {
@@ -232,6 +234,52 @@ impl Visit for Agreement {
                 assert_eq!(derived, generic, "{path}: field {field} = {bad}");
             }
         }
+        // Finite but huge: wheel motions overflow, and the derived and generic errors agree.
+        let huge = Velocity { vx: 1e308, vy: -1e308, omega: v.omega.map(|_| 1e308) };
+        let p = Posture::new(0.1, 0.2, theta);
+        let derived =
+            R::inverse(&p, &huge, &R::Sensed::default()).map(|_| ()).map_err(|e| e.to_string());
+        let generic = model
+            .inverse(&p, &huge, &model.initial_angles())
+            .map(|_| ())
+            .map_err(|e| e.to_string());
+        assert_eq!(derived, generic, "{path}: huge velocity");
+        assert!(derived.is_err(), "{path}");
+        // Huge readings: the odometry overflows in both, or in neither.
+        let mut readings = R::Command::default();
+        for i in 0..R::INFO.wheels.len() {
+            let big = match readings.wheel(i).unwrap() {
+                WheelCommand::Fixed(mut c) => {
+                    c.phi_dot = 1e308;
+                    WheelCommand::Fixed(c)
+                }
+                WheelCommand::Orientable(mut c) => {
+                    c.phi_dot = -1e308;
+                    WheelCommand::Orientable(c)
+                }
+                WheelCommand::Castor(mut c) => {
+                    c.phi_dot = 1e308;
+                    c.beta_dot = 1e308;
+                    WheelCommand::Castor(c)
+                }
+                WheelCommand::Swedish(mut c) => {
+                    c.phi_dot = -1e308;
+                    WheelCommand::Swedish(c)
+                }
+            };
+            assert!(readings.set_wheel(i, big));
+        }
+        let as_model = as_model_solution::<R>(&wmr::Solution {
+            velocity: wmr::Rates::default(),
+            command: readings,
+        });
+        let derived = R::forward(theta, &readings).map(|_| ()).map_err(|e| e.to_string());
+        let generic =
+            model.forward(theta, &model.readings(&as_model)).map(|_| ()).map_err(|e| e.to_string());
+        assert_eq!(derived, generic, "{path}: huge readings");
+        if derived.is_err() {
+            self.overflowed += 1;
+        }
         if slipped_residual > 1e-3 {
             self.slipping.push(model.description.name.clone());
         }
@@ -240,7 +288,7 @@ impl Visit for Agreement {
 
 #[test]
 fn derived_controllers_agree_with_the_generic_model() {
-    let mut a = Agreement { robots: 0, slipping: Vec::new() };
+    let mut a = Agreement { robots: 0, slipping: Vec::new(), overflowed: 0 };
     each(&mut a);
     // Each way the forward kinematics is generated met a real residual: folded constant
     // rows (mecanum), folded with steered driven wheels (forklift, swerve), the runtime's
@@ -248,6 +296,8 @@ fn derived_controllers_agree_with_the_generic_model() {
     for name in ["mecanum", "forklift", "swerve", "car"] {
         assert!(a.slipping.iter().any(|n| n == name), "{name}: {:?}", a.slipping);
     }
+    // Both outcomes of huge readings were compared: an overflow and a finite odometry.
+    assert!(a.overflowed >= 1 && a.overflowed < a.robots, "{} overflowed", a.overflowed);
     let count =
         |d: &str| std::fs::read_dir(format!("{}/{d}", env!("CARGO_MANIFEST_DIR"))).unwrap().count();
     assert_eq!(a.robots, count("robots") + count("tests/robots"), "every description is derived");

@@ -118,9 +118,7 @@ impl Model {
             })
             .collect();
         if wheels.iter().any(|w| !w.command.is_finite()) {
-            return Err(IkError::NonFinite(
-                "a wheel motion (the velocity is too large for this geometry)",
-            ));
+            return Err(IkError::NonFinite(wmr_runtime::kinematics::TOO_LARGE));
         }
         Ok(Solution { velocity: rates, wheels })
     }
@@ -166,6 +164,9 @@ impl Model {
         let (s, c) = theta.sin_cos();
         let velocity =
             Rates { vx: eta[0] * c - eta[1] * s, vy: eta[0] * s + eta[1] * c, omega: eta[2] };
+        if !(velocity.vx + velocity.vy + velocity.omega + residual).is_finite() {
+            return Err(FkError::NonFinite(wmr_runtime::kinematics::READINGS_TOO_LARGE));
+        }
         Ok(Odometry { velocity, residual })
     }
 }

@@ -401,16 +401,21 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
 }
 
 /// Checks that a posture and velocity are finite, naming the first bad component.
+/// Each is tested on its own: finite inputs whose motions overflow are reported by the
+/// wheels, as the generated code does.
 #[inline]
 pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError<'static>> {
-    // One test on the sum: NaN and infinities propagate through it (a sum of finite
-    // values overflows only near 1e308, which no robot takes).
-    let omega = v.omega.unwrap_or(F::ZERO);
-    if (p.x + p.y + p.theta + v.vx + v.vy + omega).is_finite() {
-        return Ok(());
+    match name_non_finite(p, v) {
+        None => Ok(()),
+        Some(what) => Err(IkError::NonFinite(what)),
     }
-    Err(name_non_finite(p, v))
 }
+
+/// Message of an odometry that overflows although every reading is finite.
+pub const READINGS_TOO_LARGE: &str = "the odometry (the readings are too large for this geometry)";
+
+/// Message of a wheel motion that overflows although every input is finite.
+pub const TOO_LARGE: &str = "a wheel motion (the velocity is too large for this geometry)";
 
 /// The slow path of a failed finiteness test over inputs and outputs: names the first
 /// non-finite input, else the sensed angles, else the outputs (the velocity overflowed).
@@ -420,19 +425,15 @@ pub fn non_finite<F: Float>(
     v: &Velocity<F>,
     sensed_finite: bool,
 ) -> IkError<'static> {
-    match name_non_finite(p, v) {
-        IkError::NonFinite(w) if w.starts_with("the sum") => IkError::NonFinite(if sensed_finite {
-            "a wheel motion (the velocity is too large for this geometry)"
-        } else {
-            "a sensed steering angle"
-        }),
-        e => e,
-    }
+    IkError::NonFinite(match name_non_finite(p, v) {
+        Some(what) => what,
+        None if !sensed_finite => "a sensed steering angle",
+        None => TOO_LARGE,
+    })
 }
 
-/// The slow path of [`check_inputs`]: which input is not finite.
-#[cold]
-fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> IkError<'static> {
+/// Which input is not finite, if any.
+fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Option<&'static str> {
     let checks = [
         (p.x, "posture x"),
         (p.y, "posture y"),
@@ -441,12 +442,7 @@ fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> IkError<'static
         (v.vy, "velocity vy"),
         (v.omega.unwrap_or(F::ZERO), "velocity omega"),
     ];
-    IkError::NonFinite(
-        checks
-            .iter()
-            .find(|(x, _)| !x.is_finite())
-            .map_or("the sum of the inputs (too large)", |(_, w)| w),
-    )
+    checks.iter().find(|(x, _)| !x.is_finite()).map(|(_, what)| *what)
 }
 
 /// Relative tolerance of the omega (eq. 12) and lateral velocity (eq. 11) checks.
@@ -684,11 +680,32 @@ pub fn least_squares<F: Float>(rows: &mut [[F; 3]], rhs: &mut [F]) -> Result<([F
     for i in 0..3 {
         eta[perm[i]] = y[i];
     }
-    let mut res = F::ZERO;
-    for b in rhs.iter() {
-        res = res + *b * *b;
+    Ok((eta, norm(rhs)))
+}
+
+/// Euclidean norm; the sum of squares, rescaled by the largest entry only where it
+/// overflows (readings near 1e154 and above), so that huge finite values stay finite.
+#[inline]
+pub fn norm<F: Float>(xs: &[F]) -> F {
+    let mut ss = F::ZERO;
+    for &x in xs {
+        ss = ss + x * x;
     }
-    Ok((eta, res.sqrt()))
+    if ss.is_finite() { ss.sqrt() } else { scaled_norm(xs) }
+}
+
+#[cold]
+fn scaled_norm<F: Float>(xs: &[F]) -> F {
+    let top = xs.iter().fold(F::ZERO, |m, x| max(m, x.abs()));
+    if !(top.is_finite() && top > F::ZERO) {
+        return top;
+    }
+    let mut ss = F::ZERO;
+    for &x in xs {
+        let y = x / top;
+        ss = ss + y * y;
+    }
+    top * ss.sqrt()
 }
 
 /// A robot whose controller `#[derive(WmrController)]` generated.
@@ -813,6 +830,15 @@ mod tests {
         assert_eq!(least_squares(&mut rows, &mut [1.0]), Err(FkError::Singular { rank: 0 }));
         let mut rows = [[f64::NAN, 0.0, 0.0]];
         assert!(least_squares(&mut rows, &mut [1.0]).is_err());
+    }
+
+    #[test]
+    fn norm_stays_finite_for_huge_finite_values() {
+        assert_eq!(norm(&[3.0, 4.0]), 5.0);
+        assert!((norm(&[3e300, -4e300]) / 5e300 - 1.0).abs() < 1e-15);
+        assert_eq!(norm(&[f64::INFINITY, 1.0]), f64::INFINITY);
+        assert!(norm(&[f64::NAN, 1.0]).is_nan());
+        assert_eq!(norm::<f64>(&[]), 0.0);
     }
 
     #[test]

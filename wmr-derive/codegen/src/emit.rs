@@ -751,6 +751,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let inv_l = g.lit(1.0 / l);
     let sin_cos_t = g.call("sin_cos", quote!(theta));
     let theta_ok = g.call("is_finite", quote!(theta));
+    let odometry_ok = g.call("is_finite", quote!(velocity.vx + velocity.vy + w + residual));
     let all_constant: Option<Vec<ConstantRow>> = constant.into_iter().collect();
     let solve = match all_constant {
         Some(c) => folded_least_squares(g, &c),
@@ -771,10 +772,12 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
         #solve
         let w = ew * #inv_l;
         let (s, c) = #sin_cos_t;
-        ::core::result::Result::Ok(::wmr::Odometry {
-            velocity: ::wmr::Rates { vx: eu * c - ev * s, vy: eu * s + ev * c, omega: w },
-            residual,
-        })
+        let velocity = ::wmr::Rates { vx: eu * c - ev * s, vy: eu * s + ev * c, omega: w };
+        // Finite readings can still overflow the sums (the model tests the same).
+        if !#odometry_ok {
+            return ::core::result::Result::Err(::wmr::FkError::NonFinite(::wmr::kinematics::READINGS_TOO_LARGE));
+        }
+        ::core::result::Result::Ok(::wmr::Odometry { velocity, residual })
     }
 }
 
@@ -823,13 +826,13 @@ fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
         g.sum(&terms)
     });
     let names: Vec<Ident> = (0..k).map(|i| format_ident!("r_{}", i)).collect();
-    let sqrt = g.call("sqrt", quote!(0.0 #(+ #names * #names)*));
+    let norm = quote!(::wmr::kinematics::norm(&[#(#names),*]));
     quote! {
         #(let #names = #residuals;)*
         let eu = #eu;
         let ev = #ev;
         let ew = #ew;
-        let residual = #sqrt;
+        let residual = #norm;
     }
 }
 
