@@ -1,7 +1,7 @@
-//! Instruction counts (not time) of the forklift's inverse kinematics: the derived
-//! controller and the hand-written closed forms, 10 000 calls each in out-of-line
-//! loops, for `valgrind --tool=callgrind --toggle-collect=<loop>`; see BENCHMARKS.md.
-//! Run alone it only checks that both loops agree.
+//! Instruction counts (not time) of the forklift's inverse kinematics, the derived
+//! controller and the hand-written closed forms, and of its derived forward kinematics:
+//! 10 000 calls each in out-of-line loops, for `valgrind --tool=callgrind
+//! --toggle-collect=<loop>`; see BENCHMARKS.md. Run alone it only checks the loops.
 
 use std::hint::black_box;
 use wmr::{Float, Posture, Robot, Velocity, WmrController};
@@ -9,6 +9,10 @@ use wmr::{Float, Posture, Robot, Velocity, WmrController};
 #[derive(WmrController)]
 #[wmr(path = "robots/forklift.yaml")]
 struct Forklift;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml")]
+struct Readings;
 
 const N: usize = 10_000;
 
@@ -59,8 +63,33 @@ fn hand_loop(xs: &[(Posture, Velocity)]) -> f64 {
     acc
 }
 
+/// The derived odometry (forward kinematics) over the commands of `derived_loop`.
+#[inline(never)]
+fn forward_loop(readings: &[(f64, ForkliftCommand)]) -> f64 {
+    let mut acc = 0.0;
+    for (theta, c) in readings {
+        if let Ok(o) = Forklift::forward(black_box(*theta), c) {
+            acc += o.velocity.vx + o.residual;
+        }
+    }
+    acc
+}
+
 fn main() {
     let xs = inputs();
     let (a, b) = (derived_loop(&xs), hand_loop(&xs));
     assert!((a - b).abs() < 1e-6 * (1.0 + b.abs()), "{a} vs {b}");
+    // Readings from a second derive of the same file, so that `derived_loop` stays the
+    // only caller of `Forklift::inverse` (and inlines it, as an application would).
+    let sensed = ReadingsSensed::default();
+    let readings: Vec<(f64, ForkliftCommand)> = xs
+        .iter()
+        .filter_map(|(p, v)| {
+            let c = Readings::inverse(p, v, &sensed).ok()?.command;
+            Some((p.theta, ForkliftCommand { left: c.left, right: c.right, steer: c.steer }))
+        })
+        .collect();
+    let vx: f64 = xs.iter().map(|(_, v)| v.vx).sum();
+    let back = forward_loop(&readings);
+    assert!((back - vx).abs() < 1e-6 * (1.0 + vx.abs()), "{back} vs {vx}");
 }

@@ -380,6 +380,30 @@ fn the_issue_example_compiles_and_runs() -> Result<(), Box<dyn std::error::Error
 }
 
 #[test]
+fn forklift_at_b_zero_takes_the_nearer_quarter_turn() {
+    // Straight along X in R (b = 0 in eq. 43): both +/-pi/2 are reachable, with opposite
+    // wheel speeds; the one nearer the previous angle is kept, as the generic model does.
+    use forklift64::{Forklift, ForkliftSensed};
+    use std::f64::consts::FRAC_PI_2;
+    let model = Model::load("robots/forklift.yaml").unwrap();
+    let (p, v) = (Posture::new(0.0, 0.0, 0.0), Velocity::linear(1.0, 0.0));
+    for (previous, expected) in [(0.5, FRAC_PI_2), (-0.5, -FRAC_PI_2)] {
+        let derived = Forklift::inverse(&p, &v, &ForkliftSensed { steer: previous }).unwrap();
+        let steer = derived.command.steer;
+        assert!((steer.beta - expected).abs() < 1e-15 && !steer.reorient, "{steer:?}");
+        let mut angles = model.initial_angles();
+        angles[2] = previous;
+        // The file places the steer wheel in polar form (x = 2.7 cos(-pi/2) ~ 1.7e-16 m
+        // in the model; exactly 0 after folding), so the angles agree to rounding.
+        let generic = model.inverse(&p, &v, &angles).unwrap();
+        assert!((generic.wheels[2].command.beta().unwrap() - steer.beta).abs() < 1e-12);
+        assert!((generic.wheels[2].command.phi_dot() - steer.phi_dot).abs() < 1e-12);
+        // The contact point moves at (-a, b) = (-0.862, 0) m/s (eq. 7): |phi_dot| = 0.862 / r3.
+        assert!((steer.phi_dot.abs() - (2.70 - 1.45) / 1.45 / 0.19).abs() < 1e-12);
+    }
+}
+
+#[test]
 fn solution_serializes_like_wmr_ik() {
     use forklift64::{Forklift, ForkliftSensed};
     let p = Posture::new(1.0, 2.0, 0.3);

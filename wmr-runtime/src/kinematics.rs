@@ -405,10 +405,11 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
 /// wheels, as the generated code does.
 #[inline]
 pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError<'static>> {
-    match name_non_finite(p, v) {
-        None => Ok(()),
-        Some(what) => Err(IkError::NonFinite(what)),
+    let omega = v.omega.unwrap_or(F::ZERO);
+    if [p.x, p.y, p.theta, v.vx, v.vy, omega].iter().all(|x| x.is_finite()) {
+        return Ok(());
     }
+    Err(IkError::NonFinite(name_non_finite(p, v).unwrap_or(TOO_LARGE)))
 }
 
 /// Message of an odometry that overflows although every reading is finite.
@@ -433,6 +434,7 @@ pub fn non_finite<F: Float>(
 }
 
 /// Which input is not finite, if any.
+#[cold]
 fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Option<&'static str> {
     let checks = [
         (p.x, "posture x"),
@@ -521,13 +523,12 @@ pub fn steer<F: Float>(
     let first_in = -idx((beta - lo) / pi); // ceil((lo - beta) / pi)
     let last_in = idx((hi - beta) / pi);
     let candidates = [near - 1, near, near + 1, first_in, last_in];
-    let eps = F::from_f64(1.0e-12);
     let angle = |k: i64| beta + F::from_f64(k as f64) * pi;
     let signed = |k: i64| if k & 1 == 1 { -phi_dot } else { phi_dot };
     let mut best: Option<(i64, F)> = None; // (k, distance)
     for &k in &candidates {
         let x = angle(k);
-        if x >= lo - eps && x <= hi + eps {
+        if within((lo, hi), x) {
             let d = (x - previous).abs();
             if best.is_none_or(|(_, bd)| d < bd) {
                 best = Some((k, d));
@@ -547,6 +548,23 @@ pub fn steer<F: Float>(
     }
     let k = nearest.0;
     OrientableCommand { beta: angle(k), phi_dot: signed(k), reorient: true }
+}
+
+/// [`steer`] with a range, out of line and as (beta, phi_dot), returned in registers:
+/// for the rare branches of the generated code (b = 0 in eq. 43, an angle out of a
+/// narrow range), so that the hot branches keep their command in registers. The flag
+/// is `!within(range, beta)`: `steer` flags exactly the angles outside the range.
+#[inline(never)]
+pub fn steer_rare<F: Float>(a: F, b: F, inv_radius: F, range: (F, F), previous: F) -> (F, F) {
+    let c = steer(a, b, inv_radius, Some(range), previous);
+    (c.beta, c.phi_dot)
+}
+
+/// Whether `beta` is in `range`, to the tolerance of the branch choice.
+#[inline]
+pub fn within<F: Float>((lo, hi): (F, F), beta: F) -> bool {
+    let eps = F::from_f64(1.0e-12);
+    beta >= lo - eps && beta <= hi + eps
 }
 
 /// [`steer`] for a range narrower than a half turn, where at most one branch
@@ -574,8 +592,7 @@ pub fn steer_narrow<F: Float>(
     }
     // b' = 0 gives mid +/- pi/2, outside a range narrower than a half turn.
     let x = mid + (a / b).atan();
-    let eps = F::from_f64(1.0e-12);
-    if x <= hi + eps && x >= lo - eps {
+    if within((lo, hi), x) {
         let phi_dot = n * inv_radius;
         return OrientableCommand {
             beta: x,
@@ -583,13 +600,14 @@ pub fn steer_narrow<F: Float>(
             reorient: false,
         };
     }
-    steer(
+    let (beta, phi_dot) = steer_rare(
         a * cos_mid + b * sin_mid,
         b * cos_mid - a * sin_mid,
         inv_radius,
-        Some((lo, hi)),
+        (lo, hi),
         previous,
-    )
+    );
+    OrientableCommand { beta, phi_dot, reorient: !within((lo, hi), beta) }
 }
 
 /// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).

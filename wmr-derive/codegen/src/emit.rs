@@ -578,7 +578,9 @@ fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
                         } else if b < #zero {
                             ::wmr::OrientableCommand { beta: #atan, phi_dot: n * #inv_r, reorient: false }
                         } else {
-                            ::wmr::kinematics::steer(a, b, #inv_r, ::core::option::Option::Some((#lo, #hi)), sensed.#n)
+                            // b = 0: both +/-pi/2 are reachable (no reorientation).
+                            let (beta, phi_dot) = ::wmr::kinematics::steer_rare(a, b, #inv_r, (#lo, #hi), sensed.#n);
+                            ::wmr::OrientableCommand { beta, phi_dot, reorient: false }
                         }
                     }
                 }
@@ -826,13 +828,16 @@ fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
         g.sum(&terms)
     });
     let names: Vec<Ident> = (0..k).map(|i| format_ident!("r_{}", i)).collect();
-    let norm = quote!(::wmr::kinematics::norm(&[#(#names),*]));
+    let ss_ok = g.call("is_finite", quote!(ss));
+    let sqrt = g.call("sqrt", quote!(ss));
     quote! {
         #(let #names = #residuals;)*
         let eu = #eu;
         let ev = #ev;
         let ew = #ew;
-        let residual = #norm;
+        // The runtime's norm rescales where the squares overflow (huge finite readings).
+        let ss = 0.0 #(+ #names * #names)*;
+        let residual = if #ss_ok { #sqrt } else { ::wmr::kinematics::norm(&[#(#names),*]) };
     }
 }
 
