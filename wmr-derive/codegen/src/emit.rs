@@ -654,7 +654,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
         let (x, y, r) = (w.x, w.y, w.radius);
         let phi = quote!(readings.#n.phi_dot);
         if w.driven {
-            checks.push(g.call("is_finite", phi.clone()));
+            checks.push(phi.clone());
         }
         match w.params {
             KindParams::Fixed => {
@@ -672,7 +672,7 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
             KindParams::Orientable { .. } => {
                 let (sb, cb) = (format_ident!("s_{}", n), format_ident!("c_{}", n));
                 let beta = quote!(readings.#n.beta);
-                checks.push(g.call("is_finite", beta.clone()));
+                checks.push(beta.clone());
                 let sin_cos_b = g.call("sin_cos", beta);
                 prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 let lever = g.sum(&[(x / l, Some(quote!(#sb))), (-y / l, Some(quote!(#cb)))]);
@@ -703,11 +703,11 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
                 let (sbd, cbd) = (format_ident!("sd_{}", n), format_ident!("cd_{}", n));
                 let beta = quote!(readings.#n.beta);
                 let beta_dot = quote!(readings.#n.beta_dot);
-                checks.push(g.call("is_finite", beta.clone()));
+                checks.push(beta.clone());
                 let sin_cos_b = g.call("sin_cos", beta);
                 prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
                 if steered {
-                    checks.push(g.call("is_finite", beta_dot.clone()));
+                    checks.push(beta_dot.clone());
                     let s_shift = g.sum(&[(cd, Some(quote!(#sb))), (sd, Some(quote!(#cb)))]);
                     let c_shift = g.sum(&[(cd, Some(quote!(#cb))), (-sd, Some(quote!(#sb)))]);
                     prelude.extend(quote!(let #sbd = #s_shift; let #cbd = #c_shift;));
@@ -753,6 +753,8 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
     let inv_l = g.lit(1.0 / l);
     let sin_cos_t = g.call("sin_cos", quote!(theta));
     let theta_ok = g.call("is_finite", quote!(theta));
+    let inputs_ok = g.call("is_finite", quote!(theta #(+ #checks)*));
+    let each_ok: Vec<TokenStream> = checks.iter().map(|x| g.call("is_finite", x.clone())).collect();
     let odometry_ok = g.call("is_finite", quote!(velocity.vx + velocity.vy + w + residual));
     let all_constant: Option<Vec<ConstantRow>> = constant.into_iter().collect();
     let solve = match all_constant {
@@ -764,11 +766,15 @@ fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
         },
     };
     quote! {
-        if !#theta_ok {
-            return ::core::result::Result::Err(::wmr::FkError::NonFinite("heading theta"));
-        }
-        if !(true #(&& #checks)*) {
-            return ::core::result::Result::Err(::wmr::FkError::NonFinite("a wheel reading"));
+        // One finiteness test on a sum (NaN and infinities propagate); only where it
+        // fails (or huge finite readings overflowed it) is each one tested.
+        if !#inputs_ok {
+            if !#theta_ok {
+                return ::core::result::Result::Err(::wmr::FkError::NonFinite("heading theta"));
+            }
+            if !(true #(&& #each_ok)*) {
+                return ::core::result::Result::Err(::wmr::FkError::NonFinite("a wheel reading"));
+            }
         }
         #prelude
         #solve
