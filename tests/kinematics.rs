@@ -91,6 +91,53 @@ fn mecanum_matches_the_textbook_x_pattern() {
     }
 }
 
+/// The catalogue car turns about the instantaneous centre on its rear axle line: each
+/// front wheel steers by atan(L / (R -/+ t/2)) (the Ackermann condition cot(outer) -
+/// cot(inner) = t / L) and every wheel rolls at its distance to that centre times omega.
+#[test]
+fn car_follows_the_ackermann_geometry() {
+    let model = Model::load("robots/car.yaml").unwrap();
+    let (wheelbase, track, r) = (2.6, 1.5, 0.31);
+    for radius in [4.0, 7.5, -5.0, 20.0, -60.0] {
+        let speed = 1.2;
+        let w = speed / radius;
+        let sol = model
+            .inverse(
+                &posture(0.0, 0.0, 0.0),
+                &wmr::Velocity::new(speed, 0.0, w),
+                &model.initial_angles(),
+            )
+            .unwrap();
+        let c = |name: &str| sol.wheels.iter().find(|x| x.name == name).unwrap().command;
+        // The wheels' y offsets measured toward the centre of the turn.
+        for (name, y) in [("front_left", 0.75), ("front_right", -0.75)] {
+            let steer = c(name).beta().unwrap() - FRAC_PI_2;
+            let expected = (wheelbase / (radius - y)).atan();
+            assert!(
+                (steer - expected).abs() < 1e-12,
+                "{name} at R = {radius}: {steer} vs {expected}"
+            );
+            // Beyond the +/-35 degree range the angle is still the one the motion needs,
+            // flagged for reorientation.
+            assert_eq!(
+                c(name).reorient(),
+                expected.abs() > 35f64.to_radians(),
+                "{name} at R = {radius}"
+            );
+            let distance = wheelbase.hypot(radius - y);
+            assert!((c(name).phi_dot().abs() - distance * w.abs() / r).abs() < 1e-9, "{name}");
+        }
+        for (name, y) in [("rear_left", 0.75), ("rear_right", -0.75)] {
+            assert!(
+                (c(name).phi_dot().abs() - (radius - y).abs() * w.abs() / r).abs() < 1e-9,
+                "{name}"
+            );
+        }
+        let cot = |name: &str| 1.0 / (c(name).beta().unwrap() - FRAC_PI_2).tan();
+        assert!(((cot("front_right") - cot("front_left")) - track / wheelbase).abs() < 1e-9);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
