@@ -138,6 +138,49 @@ fn car_follows_the_ackermann_geometry() {
     }
 }
 
+/// The differential drive and the swerve against their textbook forms: wheel speeds
+/// (v -/+ omega b / 2) / r; each module pointed along its contact velocity (vx - y omega,
+/// vy + x omega) and rolling at its magnitude over r.
+#[test]
+fn differential_drive_and_swerve_match_the_textbook() {
+    let dd = Model::load("robots/differential_drive.yaml").unwrap();
+    for (v, w) in [(1.0, 0.5), (-0.4, 0.0), (0.0, -2.0)] {
+        let sol = dd
+            .inverse(&posture(0.0, 0.0, 0.0), &wmr::Velocity::new(v, 0.0, w), &dd.initial_angles())
+            .unwrap();
+        let (l, r) = (sol.wheels[0].command.phi_dot(), sol.wheels[1].command.phi_dot());
+        assert!(
+            (l - (v - w * 0.25) / 0.1).abs() < 1e-12 && (r - (v + w * 0.25) / 0.1).abs() < 1e-12
+        );
+    }
+    let swerve = Model::load("robots/swerve.yaml").unwrap();
+    for (vx, vy, w) in [(1.0, 0.0, 0.0), (0.3, -0.8, 0.0), (0.0, 0.0, 1.5), (0.5, 0.2, -0.7)] {
+        let sol = swerve
+            .inverse(
+                &posture(0.0, 0.0, 0.0),
+                &wmr::Velocity::new(vx, vy, w),
+                &swerve.initial_angles(),
+            )
+            .unwrap();
+        for (wheel, (x, y)) in
+            sol.wheels.iter().zip([(0.3, 0.3), (0.3, -0.3), (-0.3, 0.3), (-0.3, -0.3)])
+        {
+            let (mx, my) = (vx - y * w, vy + x * w);
+            let c = wheel.command;
+            // The rolling direction (-sin beta, cos beta), signed by phi_dot, is the heading.
+            let beta = c.beta().unwrap();
+            let along = -c.phi_dot() * 0.05;
+            let (dx, dy) = (-beta.sin() * along, beta.cos() * along);
+            assert!(
+                (dx - mx).abs() < 1e-12 && (dy - my).abs() < 1e-12,
+                "{}: ({dx}, {dy}) vs ({mx}, {my})",
+                wheel.name
+            );
+            assert!((c.phi_dot().abs() - mx.hypot(my) / 0.05).abs() < 1e-12);
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
