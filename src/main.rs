@@ -216,7 +216,7 @@ fn actuators(r: &RunArgs) -> Result<Actuators, String> {
         None => DriveDynamics::Ideal,
     };
     let steer_rate_limit = r.steer_rate.map(|x| positive(x, "--steer-rate")).transpose()?;
-    let noise = r.noise.map(|seed| Noise { seed, position: 0.01, angle: 0.01 });
+    let noise = r.noise.map(|seed| Noise { seed, position: 0.01, angle: 0.01, encoder: 0.0 });
     Ok(Actuators { steer, drive, steer_rate_limit, noise })
 }
 

@@ -180,7 +180,7 @@ fn seeded_noise_repeats() {
         common::catalogue().into_iter().find(|(_, m)| m.description.name == "swerve").unwrap();
     let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
     let noisy = |seed| Actuators {
-        noise: Some(Noise { seed, position: 0.01, angle: 0.01 }),
+        noise: Some(Noise { seed, position: 0.01, angle: 0.01, encoder: 0.0 }),
         ..Actuators::IDEAL
     };
     let a = simulate(&m, &r, &[1.0], Posture::new(2.0, 0.0, FRAC_PI_2), noisy(7), 5.0);
@@ -268,4 +268,49 @@ fn dead_reckoning_follows_the_plant() {
         let e = (odo.posture.x - p.x).hypot(odo.posture.y - p.y);
         assert!(e < tolerance * distance, "{name}: drift {e} m over {distance} m");
     }
+}
+
+/// Encoder noise makes dead reckoning drift as a random walk: for a differential drive
+/// driving straight, with white noise sigma on each wheel's phi_dot sampled every dt,
+/// the distance estimate r (phi_l + phi_r) / 2 errs by r sigma sqrt(dt T / 2) after T
+/// and the heading r (phi_r - phi_l) / (2 b) by r sigma sqrt(dt T / 2) / b (b the half
+/// track), over 200 seeded runs within 15 % (the sample spread's own error is ~5 %).
+#[test]
+fn encoder_noise_drifts_the_odometry_as_a_random_walk() {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/differential_drive.yaml")]
+    struct Dd;
+    use wmr::{DeadReckoning, Robot, WheelCommand};
+    let (r, b, sigma, dt, t): (f64, f64, f64, f64, f64) = (0.1, 0.25, 0.5, 1e-3, 10.0);
+    let start = Posture::new(0.0, 0.0, 0.0);
+    let command = Dd::inverse(&start, &wmr::Velocity::new(1.0, 0.0, 0.0), &DdSensed::default())
+        .unwrap()
+        .command;
+    let commands: Vec<WheelCommand> = wmr::Commands::wheels(&command).map(|(_, c)| c).collect();
+    let (mut along, mut heading) = (Vec::new(), Vec::new());
+    for seed in 0..200 {
+        let noise = Noise { seed, position: 0.0, angle: 0.0, encoder: sigma };
+        let mut plant = Plant::new(Dd, Actuators { noise: Some(noise), ..Actuators::IDEAL }, start);
+        let mut odometry = DeadReckoning::new(start);
+        let mut read = commands.clone();
+        for _ in 0..(t / dt).round() as usize {
+            plant.step(&commands, dt).unwrap();
+            plant.encoders(&mut read);
+            odometry.update(&Dd, &read, dt).unwrap();
+        }
+        let (p, q) = (plant.posture, odometry.posture);
+        along.push((q.x - p.x) * p.theta.cos() + (q.y - p.y) * p.theta.sin());
+        heading.push(q.theta - p.theta);
+        // The plant itself went straight: the noise is in the readings only.
+        assert!((p.x - t).abs() < 1e-9 && p.y.abs() < 1e-9, "{p:?}");
+    }
+    let spread = |xs: &[f64]| {
+        let m = xs.iter().sum::<f64>() / xs.len() as f64;
+        (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (xs.len() - 1) as f64).sqrt()
+    };
+    let expected_along = r * sigma * (dt * t / 2.0).sqrt();
+    let expected_heading = expected_along / b;
+    let (a, h) = (spread(&along), spread(&heading));
+    assert!((a / expected_along - 1.0).abs() < 0.15, "along {a:e} vs {expected_along:e}");
+    assert!((h / expected_heading - 1.0).abs() < 0.15, "heading {h:e} vs {expected_heading:e}");
 }

@@ -49,6 +49,9 @@ pub struct Noise {
     pub position: f64,
     /// On theta of the estimated posture and on sensed angles (rad).
     pub angle: f64,
+    /// On the rates the encoders read ([`Plant::encoders`]): every wheel's phi_dot and a
+    /// castor's beta_dot (rad/s), drawn each sample.
+    pub encoder: f64,
 }
 
 /// The actuators of every wheel.
@@ -147,6 +150,38 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
     /// The actual wheel motions (what encoders would read).
     pub fn wheels(&self) -> &[WheelCommand] {
         &self.actual[..self.n]
+    }
+
+    /// What the encoders read: the actual wheel motions with the noise's `encoder` on
+    /// every rotation and steering rate and its `angle` on the steering angles; `out`
+    /// takes one entry per wheel (extra entries are left alone). Without noise, the
+    /// actual motions.
+    pub fn encoders(&mut self, out: &mut [WheelCommand]) {
+        let (rate, angle) = self.actuators.noise.map_or((0.0, 0.0), |n| (n.encoder, n.angle));
+        for (o, actual) in out.iter_mut().zip(&self.actual[..self.n]) {
+            let mut draw = |sigma: f64| if sigma > 0.0 { sigma * self.rng.normal() } else { 0.0 };
+            *o = match *actual {
+                WheelCommand::Fixed(mut c) => {
+                    c.phi_dot += draw(rate);
+                    WheelCommand::Fixed(c)
+                }
+                WheelCommand::Swedish(mut c) => {
+                    c.phi_dot += draw(rate);
+                    WheelCommand::Swedish(c)
+                }
+                WheelCommand::Orientable(mut c) => {
+                    c.phi_dot += draw(rate);
+                    c.beta += draw(angle);
+                    WheelCommand::Orientable(c)
+                }
+                WheelCommand::Castor(mut c) => {
+                    c.phi_dot += draw(rate);
+                    c.beta_dot += draw(rate);
+                    c.beta += draw(angle);
+                    WheelCommand::Castor(c)
+                }
+            };
+        }
     }
 
     /// The posture a sensor reports: the true one plus noise.
