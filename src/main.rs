@@ -148,9 +148,17 @@ struct RunArgs {
     /// Overshoot of the second-order traction (fraction, e.g. 0.15).
     #[arg(long, default_value_t = 0.15)]
     drive_overshoot: f64,
-    /// Seeded Gaussian noise on the measured posture (1 cm, 0.01 rad) and castor angles.
+    /// Seeded Gaussian noise on the measured posture (1 cm, 0.01 rad) and sensed angles
+    /// (0.01 rad; with --odometry the posture comes from the encoders instead).
     #[arg(long)]
     noise: Option<u64>,
+    /// Gaussian noise on every encoder rate (rad/s, drawn each sample; needs --noise).
+    #[arg(long)]
+    encoder_noise: Option<f64>,
+    /// Localize by dead reckoning from the encoders instead of a posture sensor: the
+    /// controller sees the odometry's estimate; the summary adds its final drift.
+    #[arg(long)]
+    odometry: bool,
 }
 
 #[derive(Clone, Copy)]
@@ -216,7 +224,17 @@ fn actuators(r: &RunArgs) -> Result<Actuators, String> {
         None => DriveDynamics::Ideal,
     };
     let steer_rate_limit = r.steer_rate.map(|x| positive(x, "--steer-rate")).transpose()?;
-    let noise = r.noise.map(|seed| Noise { seed, position: 0.01, angle: 0.01, encoder: 0.0 });
+    let encoder = match (r.encoder_noise, r.noise) {
+        (None, _) => 0.0,
+        (Some(_), None) => {
+            return Err("error: --encoder-noise needs --noise SEED (the generator's seed)".into());
+        }
+        (Some(x), Some(_)) if x.is_finite() && x >= 0.0 => x,
+        (Some(x), Some(_)) => {
+            return Err(format!("error: --encoder-noise must be zero or positive, found {x}"));
+        }
+    };
+    let noise = r.noise.map(|seed| Noise { seed, position: 0.01, angle: 0.01, encoder });
     Ok(Actuators { steer, drive, steer_rate_limit, noise })
 }
 
@@ -243,6 +261,9 @@ fn closed_loop(
     let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
     let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
     let mut plant = Plant::new(model, act, start);
+    if r.odometry {
+        plant = plant.with_odometry();
+    }
     let steps = (duration / r.dt) as u64;
     let bar = if show_progress && steps > 200_000 {
         let b = indicatif::ProgressBar::new(steps);

@@ -189,6 +189,12 @@ pub fn summary(model: &Model, trace: &Trace, poles: [f64; 3], stops: &[f64]) -> 
             rate
         );
     }
+    if let Some(d) = trace.drift {
+        let _ = writeln!(
+            out,
+            "localized by odometry: the errors are the true ones; the estimate drifted {d:.3e} m"
+        );
+    }
     out
 }
 

@@ -210,6 +210,47 @@ fn fk_errors_name_the_problem() {
 }
 
 #[test]
+fn simulate_on_odometry_reports_its_drift() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "robots/forklift.yaml",
+            "--reference",
+            "circle:4,0.5",
+            "--duration",
+            "10",
+            "--odometry",
+        ];
+        args.extend_from_slice(extra);
+        let out = wmr(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        let line =
+            text.lines().find(|l| l.starts_with("localized by odometry")).unwrap().to_string();
+        line.rsplit(' ').nth(1).unwrap().parse::<f64>().unwrap()
+    };
+    // Exact encoders: the odometry integrates exactly what moved the plant.
+    assert_eq!(run(&[]), 0.0);
+    // Noisy encoders drift, the same for the same seed.
+    let noisy = run(&["--noise", "3", "--encoder-noise", "0.05"]);
+    assert!(noisy > 1e-5 && noisy < 0.1, "{noisy}");
+    assert_eq!(run(&["--noise", "3", "--encoder-noise", "0.05"]), noisy);
+    let out = wmr(&[
+        "simulate",
+        "robots/forklift.yaml",
+        "--reference",
+        "circle:4,0.5",
+        "--encoder-noise",
+        "0.05",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8(out.stderr).unwrap(),
+        "error: --encoder-noise needs --noise SEED (the generator's seed)\n"
+    );
+}
+
+#[test]
 fn bad_descriptions_and_arguments_exit_2() {
     let dir = std::env::temp_dir().join(format!("wmr-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -6,7 +6,7 @@
 // Wheels are indexed across parallel fixed arrays (specs, actual, commands, states).
 #![allow(clippy::needless_range_loop)]
 
-use crate::control::{ControlError, Controller, arc_step, body_velocity};
+use crate::control::{ControlError, Controller, DeadReckoning, arc_step, body_velocity};
 use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
 use crate::kinematics::{FkError, WheelCommand};
 use crate::reference::{Reference, Sample, wrap};
@@ -132,6 +132,7 @@ pub struct Plant<K: Kinematics<Float = f64>> {
     rate: [f64; MAX_WHEELS], // d(phi_dot)/dt of second-order traction
     n: usize,
     rng: Rng,
+    odometry: Option<DeadReckoning<f64>>,
 }
 
 impl<K: Kinematics<Float = f64>> Plant<K> {
@@ -144,7 +145,21 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
             *a = rest(w.kind, w.initial_angle);
         }
         let seed = actuators.noise.map_or(0, |n| n.seed);
-        Plant { kin, actuators, posture, actual, rate: [0.0; MAX_WHEELS], n, rng: Rng::new(seed) }
+        let rng = Rng::new(seed);
+        Plant { kin, actuators, posture, actual, rate: [0.0; MAX_WHEELS], n, rng, odometry: None }
+    }
+
+    /// Localizes by dead reckoning from the encoders ([`Plant::encoders`], noisy with
+    /// the noise's `encoder` and `angle`) instead of a posture sensor: from here on
+    /// [`Plant::measured_posture`] is the odometry's estimate, started at the true posture.
+    pub fn with_odometry(mut self) -> Self {
+        self.odometry = Some(DeadReckoning::new(self.posture));
+        self
+    }
+
+    /// The dead reckoning, when the plant localizes by it.
+    pub fn odometry(&self) -> Option<&DeadReckoning<f64>> {
+        self.odometry.as_ref()
     }
 
     /// The actual wheel motions (what encoders would read).
@@ -184,8 +199,12 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
     }
 
-    /// The posture a sensor reports: the true one plus noise.
+    /// The posture a sensor reports: the true one plus noise, or the odometry's
+    /// estimate ([`Plant::with_odometry`]).
     pub fn measured_posture(&mut self) -> Posture {
+        if let Some(odometry) = &self.odometry {
+            return odometry.posture;
+        }
         match self.actuators.noise {
             Some(n) => Posture::new(
                 self.posture.x + n.position * self.rng.normal(),
@@ -280,6 +299,14 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
         self.posture =
             arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
+        if self.odometry.is_some() {
+            // What the encoders read over this step, integrated as an application would.
+            let mut read = self.actual;
+            self.encoders(&mut read[..self.n]);
+            if let Some(odometry) = &mut self.odometry {
+                odometry.update(&self.kin, &read[..self.n], dt)?;
+            }
+        }
         Ok(())
     }
 }
@@ -364,6 +391,9 @@ pub struct Trace {
     pub records: Vec<Record>,
     /// Steps whose inverse kinematics failed (the wheels kept their last command).
     pub failed_steps: usize,
+    /// Where the plant localizes by odometry: the distance between its estimate and the
+    /// true posture at the end (m).
+    pub drift: Option<f64>,
 }
 
 impl Trace {
@@ -496,6 +526,10 @@ where
             trace.failed_steps += 1;
         }
     }
+    trace.drift = plant.odometry().map(|o| {
+        let (e, p) = (o.posture, plant.posture);
+        (e.x - p.x).hypot(e.y - p.y)
+    });
     Ok(trace)
 }
 
