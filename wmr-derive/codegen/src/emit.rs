@@ -834,16 +834,13 @@ fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
         g.sum(&terms)
     });
     let names: Vec<Ident> = (0..k).map(|i| format_ident!("r_{}", i)).collect();
-    let ss_ok = g.call("is_finite", quote!(ss));
-    let sqrt = g.call("sqrt", quote!(ss));
     quote! {
         #(let #names = #residuals;)*
         let eu = #eu;
         let ev = #ev;
         let ew = #ew;
         // The runtime's norm rescales where the squares overflow (huge finite readings).
-        let ss = 0.0 #(+ #names * #names)*;
-        let residual = if #ss_ok { #sqrt } else { ::wmr::kinematics::norm(&[#(#names),*]) };
+        let residual = ::wmr::kinematics::norm(&[#(#names),*]);
     }
 }
 
