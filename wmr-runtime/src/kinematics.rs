@@ -460,10 +460,10 @@ pub fn check_omega<'a, F: Float>(
     linear: F,
 ) -> Result<F, IkError<'a>> {
     if let Some(g) = given {
-        let tol = F::from_f64(CONSTRAINT_TOLERANCE) * (max(required.abs(), g.abs()) + linear);
         if !g.is_finite() {
             return Err(IkError::NonFinite("velocity omega"));
         }
+        let tol = F::from_f64(CONSTRAINT_TOLERANCE) * (max(required.abs(), g.abs()) + linear);
         if (g - required).abs() > tol {
             return Err(IkError::OmegaContradicts {
                 wheel,

@@ -175,27 +175,15 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         let (rate, angle) = self.actuators.noise.map_or((0.0, 0.0), |n| (n.encoder, n.angle));
         for (o, actual) in out.iter_mut().zip(&self.actual[..self.n]) {
             let mut draw = |sigma: f64| if sigma > 0.0 { sigma * self.rng.normal() } else { 0.0 };
-            *o = match *actual {
-                WheelCommand::Fixed(mut c) => {
-                    c.phi_dot += draw(rate);
-                    WheelCommand::Fixed(c)
-                }
-                WheelCommand::Swedish(mut c) => {
-                    c.phi_dot += draw(rate);
-                    WheelCommand::Swedish(c)
-                }
-                WheelCommand::Orientable(mut c) => {
-                    c.phi_dot += draw(rate);
-                    c.beta += draw(angle);
-                    WheelCommand::Orientable(c)
-                }
-                WheelCommand::Castor(mut c) => {
-                    c.phi_dot += draw(rate);
+            *o = with_phi(*actual, actual.phi_dot() + draw(rate));
+            match o {
+                WheelCommand::Orientable(c) => c.beta += draw(angle),
+                WheelCommand::Castor(c) => {
                     c.beta_dot += draw(rate);
                     c.beta += draw(angle);
-                    WheelCommand::Castor(c)
                 }
-            };
+                WheelCommand::Fixed(_) | WheelCommand::Swedish(_) => {}
+            }
         }
     }
 
