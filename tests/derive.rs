@@ -213,10 +213,11 @@ impl Visit for Agreement {
             slipped_residual = slipped_residual.max(fk_g.residual);
         }
         assert!(compared >= 1000 * model.description.wheels.len(), "{path}");
-        // Each input field alone NaN or infinite: the derived error is the generic one.
+        // Each input field alone NaN or infinite: the derived error is the generic one,
+        // a finiteness error.
         let theta = 0.3;
         let v = common::admissible(&model, theta, 0.4, 0.2, 0.1);
-        for bad in [f64::NAN, f64::INFINITY] {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             for field in 0..6 {
                 let mut p = Posture::new(0.1, 0.2, theta);
                 let mut v = v;
@@ -232,6 +233,7 @@ impl Visit for Agreement {
                 let generic =
                     model.inverse(&p, &v, &model.initial_angles()).unwrap_err().to_string();
                 assert_eq!(derived, generic, "{path}: field {field} = {bad}");
+                assert!(derived.ends_with("is not a finite number"), "{path}: {derived}");
             }
         }
         // Finite but huge: wheel motions overflow, and the derived and generic errors agree.
@@ -457,18 +459,8 @@ fn non_finite_inputs_are_errors() {
             )
             .is_err()
         );
-        // Every input field, alone non-finite: the derived error is the generic one.
-        let model = Model::load("robots/forklift.yaml").unwrap();
-        for field in 0..5 {
-            let mut f = [0.1, 0.2, 0.3, 0.4, 0.5];
-            f[field] = x;
-            let (p, v) = (Posture::new(f[0], f[1], f[2]), Velocity::linear(f[3], f[4]));
-            let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap_err();
-            let generic = model.inverse(&p, &v, &model.initial_angles()).unwrap_err();
-            assert_eq!(derived.to_string(), generic.to_string(), "field {field} = {x}");
-            assert!(derived.to_string().ends_with("is not a finite number"), "{derived}");
-        }
         // A given omega the fixed wheels would complete anyway (eq. 12) is still checked.
+        let model = Model::load("robots/forklift.yaml").unwrap();
         let (p, v) = (Posture::new(0.0, 0.0, 0.0), Velocity::new(1.0, 0.0, x));
         let derived = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap_err();
         assert_eq!(derived.to_string(), "velocity omega is not a finite number");
