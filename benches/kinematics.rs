@@ -149,11 +149,15 @@ mod inverse {
         });
     }
 
-    #[divan::bench]
-    fn mecanum_hand_written(b: Bencher) {
-        let xs = inputs::<Mecanum>(N);
+    /// Times a hand-written floor for `R`, after checking it against the derived
+    /// commands (in the order `flat` gives them).
+    fn floor<R: Robot<Float = f64>, const K: usize>(
+        b: Bencher,
+        by_hand: impl Fn(&Posture, &Velocity) -> Option<[f64; K]>,
+    ) {
+        let xs = inputs::<R>(N);
         for (p, v) in &xs {
-            let (hand, derived) = (mecanum_by_hand(p, v).unwrap(), flat::<Mecanum>(p, v));
+            let (hand, derived) = (by_hand(p, v).unwrap(), flat::<R>(p, v));
             assert!(
                 hand.iter().zip(&derived).all(|(a, b)| (a - b).abs() < 1e-9),
                 "{hand:?} {derived:?}"
@@ -161,26 +165,19 @@ mod inverse {
         }
         b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
             for (p, v) in &xs {
-                black_box(mecanum_by_hand(black_box(p), v));
+                black_box(by_hand(black_box(p), v));
             }
         });
     }
 
     #[divan::bench]
+    fn mecanum_hand_written(b: Bencher) {
+        floor::<Mecanum, 8>(b, mecanum_by_hand);
+    }
+
+    #[divan::bench]
     fn swerve_hand_written(b: Bencher) {
-        let xs = inputs::<Swerve>(N);
-        for (p, v) in &xs {
-            let (hand, derived) = (swerve_by_hand(p, v).unwrap(), flat::<Swerve>(p, v));
-            assert!(
-                hand.iter().zip(&derived).all(|(a, b)| (a - b).abs() < 1e-9),
-                "{hand:?} {derived:?}"
-            );
-        }
-        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
-            for (p, v) in &xs {
-                black_box(swerve_by_hand(black_box(p), v));
-            }
-        });
+        floor::<Swerve, 8>(b, swerve_by_hand);
     }
 
     #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
