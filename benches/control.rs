@@ -3,8 +3,8 @@
 //! forklift stability sweep (50 poles x 60 s at 1 kHz). Run: `cargo bench --bench control`.
 
 use divan::{Bencher, black_box};
-use wmr::sim::{Actuators, Plant, run, sweep};
 use wmr::{Circle, Controller, Line, Posture, Reference, WmrController};
+use wmr_sim::sim::{Actuators, Plant, run, sweep};
 
 #[global_allocator]
 static ALLOC: divan::AllocProfiler = divan::AllocProfiler::system();

@@ -1,5 +1,7 @@
 //! A car-like robot with the origin at its rear axle (type 4 on axle): the heading loop, with gentle poles since the steering range bounds the curvature; it converges to a circle of 8 m.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

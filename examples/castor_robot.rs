@@ -1,5 +1,7 @@
 //! One steered drive wheel plus castors (type 3, eqs. 8, 10 and 17, 18): the errors decay at the poles on a circle.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

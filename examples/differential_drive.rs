@@ -1,5 +1,7 @@
 //! A differential drive with the origin on its axle (type 2): it cannot realize eq. (5) exactly, so the heading loop turns it toward the control velocity; it converges to a circle.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

@@ -1,5 +1,7 @@
 //! A differential drive tracking a point 0.3 m ahead of its axle (type 2 off axle): any C0 trajectory, omega from eq. (12); the errors decay at the poles on a lemniscate.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

@@ -2,10 +2,10 @@
 //! dead-reckoning odometry from noisy wheel encoders, closed here around the simulated
 //! plant. Everything inside the loop is allocation-free; a counting allocator proves it.
 
-use wmr::sim::{Actuators, DriveDynamics, Noise, Plant, SteerDynamics};
 use wmr::{
     Circle, Controller, DeadReckoning, Posture, Reference, Robot, WheelCommand, WmrController,
 };
+use wmr_sim::sim::{Actuators, DriveDynamics, Noise, Plant, SteerDynamics};
 
 /// The paper's forklift, generated at compile time.
 #[derive(WmrController)]

@@ -8,10 +8,13 @@
 //! a tracking error, and the planned stop (hold, reorient, continue) removes it.
 
 use std::f64::consts::FRAC_PI_2;
-use wmr::analysis::{Planned, analyse};
-use wmr::report::{Demo, demo};
-use wmr::sim::Actuators;
 use wmr::{Polyline, Posture, Reference, WheelCommand};
+use wmr_sim::analysis::{Planned, analyse};
+use wmr_sim::sim::Actuators;
+
+#[path = "common/demo.rs"]
+mod demo;
+use demo::{Demo, demo};
 
 fn main() -> Result<(), String> {
     let path = Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 };
@@ -32,8 +35,8 @@ fn main() -> Result<(), String> {
         c.robot_type.number(),
         c.robot_type.mobility(),
         c.robot_type.steerability(),
-        c.references,
-        c.reference_condition
+        model.plan.tracking.references(),
+        model.plan.tracking
     );
     println!("\nFig. 7, a = 2 1/s, ideal low level, from the null posture:");
     let rate = trace.fitted_decay(1, 1e-3).unwrap_or(f64::NAN);

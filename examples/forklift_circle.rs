@@ -3,9 +3,12 @@
 //! 1.5 s) and second-order traction (settling 3.5 s, 15 % overshoot). The tracking is
 //! acceptable and the steering angle is constantly being corrected.
 
-use wmr::report::{Demo, demo};
-use wmr::sim::Actuators;
 use wmr::{Circle, Posture};
+use wmr_sim::sim::Actuators;
+
+#[path = "common/demo.rs"]
+mod demo;
+use demo::{Demo, demo};
 
 fn main() -> Result<(), String> {
     let circle =

@@ -2,9 +2,8 @@
 //! 0.5 m/s with the measured low-level dynamics, for a = 1 and a = 0.5 1/s: faster and
 //! more oscillating at 1, slower and less oscillating at 0.5.
 
-use wmr::report::{Demo, demo};
-use wmr::sim::{Actuators, Trace};
 use wmr::{Line, Posture};
+use wmr_sim::sim::{Actuators, Trace};
 
 /// Sign changes of the lateral error after it first crosses zero: the oscillation.
 fn crossings(t: &Trace) -> usize {
@@ -17,6 +16,10 @@ fn settling(t: &Trace) -> f64 {
     let e0 = t.records.first().map_or(1.0, |r| r.errors[0].abs());
     t.records.iter().rev().find(|r| r.errors[0].abs() > 0.02 * e0).map_or(0.0, |r| r.t)
 }
+
+#[path = "common/demo.rs"]
+mod demo;
+use demo::{Demo, demo};
 
 fn main() -> Result<(), String> {
     let line =

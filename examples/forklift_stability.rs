@@ -5,8 +5,8 @@
 //! criterion a <= 5 / (2 * 3.5) = 0.71 1/s.
 
 use wmr::model::Model;
-use wmr::sim::{Actuators, Plant, practical_pole_limit, run, sweep};
 use wmr::{Controller, Line, Posture};
+use wmr_sim::sim::{Actuators, Plant, practical_pole_limit, run, sweep};
 
 fn main() -> Result<(), String> {
     let model = Model::load(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/forklift.yaml"))

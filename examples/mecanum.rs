@@ -1,5 +1,7 @@
 //! A four-wheel mecanum platform (type 1): x, y and theta decay at their own poles on a lemniscate, theta along the tangent.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

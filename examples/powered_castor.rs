@@ -1,5 +1,7 @@
 //! An omnidirectional robot on powered castors (type 1, eqs. 17, 18 at the sensed castor angles): the errors decay at the poles on a circle.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

@@ -1,5 +1,7 @@
 //! A four-module swerve drive (type 5, eqs. 8, 10): x, y, theta decay at their poles on a lemniscate.
 
+#[path = "common/demo.rs"]
+mod demo;
 #[path = "common/types.rs"]
 mod types;
 

@@ -5,10 +5,10 @@
 mod common;
 
 use std::f64::consts::FRAC_PI_2;
-use wmr::analysis::{Break, Manoeuvre, Planned, analyse};
 use wmr::model::Model;
-use wmr::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
+use wmr_sim::analysis::{Break, Manoeuvre, Planned, analyse};
+use wmr_sim::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
 
 fn simulate(
     m: &Model,
@@ -116,21 +116,32 @@ fn table_4_finds_the_corner() {
     assert_eq!(events[0].manoeuvre, Manoeuvre::ReorientWheels);
     let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.5, phase: 0.0 };
     assert!(analyse(&&fork, &circle, 40.0, 0.0).is_empty());
-    assert!(analyse(&&get("mecanum"), &fig7(), 16.0, 0.0).is_empty());
+    // A type 1 robot's condition is p_ref C0 with theta_ref = chi: the corner's quarter
+    // turn of theta_ref breaks it (turn on the spot), a circle does not.
+    let mecanum = analyse(&&get("mecanum"), &fig7(), 16.0, 0.0);
+    let got: Vec<(f64, Break, f64, Manoeuvre)> =
+        mecanum.iter().map(|e| (e.t, e.what, e.jump, e.manoeuvre)).collect();
+    assert_eq!(got.len(), 1, "{got:?}");
+    assert!((got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
+    assert_eq!((got[0].1, got[0].3), (Break::Heading, Manoeuvre::ReorientRobot));
+    assert!(analyse(&&get("mecanum"), &circle, 40.0, 0.0).is_empty());
     // A differential drive on its axle must turn on the spot at the corner.
     let diff = analyse(&&get("differential_drive"), &fig7(), 16.0, 0.0);
     assert_eq!(diff.iter().map(|e| e.manoeuvre).collect::<Vec<_>>(), [Manoeuvre::ReorientRobot]);
     // A swerve drive (p_ref C1) breaks where the derivative jumps: at the corner, by
-    // |(0, 0.5) - (0.5, 0)| = 0.5 sqrt 2 m/s, and at the end's sudden stop, by 0.5 m/s.
+    // |(0, 0.5) - (0.5, 0)| = 0.5 sqrt 2 m/s, and at the end's sudden stop, by 0.5 m/s;
+    // at the corner theta_ref = chi itself jumps by a quarter turn (C0 fails too).
     let swerve = analyse(&&get("swerve"), &fig7(), 16.0, 0.0);
     let got: Vec<(f64, Break, f64)> = swerve.iter().map(|e| (e.t, e.what, e.jump)).collect();
-    assert_eq!(got.len(), 2, "{got:?}");
+    assert_eq!(got.len(), 3, "{got:?}");
     assert!(
         (got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - 0.5 * 2f64.sqrt()).abs() < 1e-9,
         "{got:?}"
     );
-    assert!((got[1].0 - 16.0).abs() < 2e-3 && (got[1].2 - 0.5).abs() < 1e-9, "{got:?}");
-    assert!(got.iter().all(|g| g.1 == Break::Derivative));
+    assert!((got[1].0 - 8.0).abs() < 2e-3 && (got[1].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
+    assert!((got[2].0 - 16.0).abs() < 2e-3 && (got[2].2 - 0.5).abs() < 1e-9, "{got:?}");
+    let kinds: Vec<Break> = got.iter().map(|g| g.1).collect();
+    assert_eq!(kinds, [Break::Derivative, Break::Heading, Break::Derivative]);
 }
 
 /// With slow steering, the plain polyline leaves an error at the corner; with the

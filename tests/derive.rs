@@ -10,7 +10,7 @@ use wmr::{Commands, Posture, Robot, Velocity, WheelCommand};
 
 include!("common/catalogue.rs");
 
-use wmr::sim::Rng;
+use wmr_sim::sim::Rng;
 
 trait Range {
     fn range(&mut self, lo: f64, hi: f64) -> f64;
@@ -55,14 +55,13 @@ impl Visit for Agreement {
         assert_eq!(R::INFO.robot_type, model.class.robot_type);
         assert_eq!(R::INFO.axle, model.class.axle);
         assert_eq!(R::INFO.wheels.len(), model.description.wheels.len());
-        for (info, (w, eqs)) in R::INFO
-            .wheels
-            .iter()
-            .zip(model.description.wheels.iter().zip(&model.class.wheel_equations))
+        assert_eq!(R::INFO.tracking, model.plan.tracking);
+        for (info, (w, plan)) in
+            R::INFO.wheels.iter().zip(model.description.wheels.iter().zip(model.plan.wheels()))
         {
             assert_eq!(
                 (info.name, info.kind, info.equations),
-                (w.name.as_str(), w.kind(), eqs.as_slice())
+                (w.name.as_str(), w.kind(), plan.equations)
             );
         }
         let mut rng = Rng::new(0x5eed ^ path.len() as u64);
@@ -377,7 +376,8 @@ fn the_issue_example_compiles_and_runs() -> Result<(), Box<dyn std::error::Error
     let expected = ((2.70 - 1.45) * (0.2 * c + 0.5 * s) / (1.45 * (-0.2 * s + 0.5 * c))).atan();
     assert!((steer_angle - expected).abs() < 1e-12);
     assert_eq!(sol.command.wheel_named("steer").and_then(|w| w.beta()), Some(steer_angle));
-    assert_eq!(Forklift::INFO.wheels[2].equations, &["15", "16", "43"]);
+    use wmr::Equation::{E15, E16, E43};
+    assert_eq!(Forklift::INFO.wheels[2].equations, &[E15, E16, E43]);
     Ok(())
 }
 

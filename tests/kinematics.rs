@@ -34,7 +34,7 @@ fn catalogue_classifies_as_designed() {
             .unwrap_or_else(|| panic!("robots/{name}.yaml is missing"));
         assert_eq!(m.class.robot_type.number(), *t, "{name}: type");
         assert_eq!(m.class.axle, *axle, "{name}: axle case");
-        assert_eq!(m.class.references, *refs, "{name}: references");
+        assert_eq!(m.plan.tracking.references(), *refs, "{name}: references");
         let rt = m.class.robot_type;
         assert_eq!(rt.maneuverability(), if rt.full_maneuverability() { 3 } else { 2 });
     }
@@ -48,7 +48,11 @@ fn equations_per_wheel_follow_section_5() {
     let models = catalogue();
     let eqs = |name: &str| {
         let (_, m) = models.iter().find(|(_, m)| m.description.name == name).unwrap();
-        m.class.wheel_equations.clone()
+        m.plan
+            .wheels()
+            .iter()
+            .map(|w| w.equations.iter().map(|e| e.number()).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
     };
     assert_eq!(eqs("forklift"), vec![vec!["16"], vec!["16"], vec!["15", "16", "43"]]);
     assert_eq!(eqs("car")[0], vec!["14"]);
@@ -257,14 +261,17 @@ proptest! {
             let k = classify(&d).map_err(|e| TestCaseError::fail(format!("{}: {e}", path.display())))?;
             prop_assert_eq!(k.robot_type, model.class.robot_type, "{}", path.display());
             prop_assert_eq!(k.axle, model.class.axle);
-            prop_assert_eq!(k.references, model.class.references);
-            prop_assert_eq!(k.reference_condition, model.class.reference_condition);
+            let plan = wmr::model::plan::plan(&d, &k);
+            prop_assert_eq!(plan.tracking, model.plan.tracking);
             // (43) depends on where the range sits, which the rotation moves.
-            let strip = |eqs: &Vec<Vec<&'static str>>| -> Vec<Vec<&'static str>> {
-                eqs.iter().map(|e| e.iter().copied().filter(|x| *x != "43").collect()).collect()
+            let strip = |p: &wmr::Plan| -> Vec<Vec<wmr::Equation>> {
+                p.wheels()
+                    .iter()
+                    .map(|w| w.equations.iter().copied().filter(|x| *x != wmr::Equation::E43).collect())
+                    .collect()
             };
-            let mut before = strip(&model.class.wheel_equations);
-            let mut after = strip(&k.wheel_equations);
+            let mut before = strip(&model.plan);
+            let mut after = strip(&plan);
             before.sort();
             after.sort();
             prop_assert_eq!(before, after);
@@ -347,8 +354,11 @@ fn restricted_robots_complete_or_check_omega() {
     assert_eq!(
         err.to_string(),
         format!(
-            "omega = 0.000000 rad/s contradicts the sliding constraint of fixed wheel \"left\" (eq. 12), which requires omega = {:.6} rad/s for this linear velocity; omit omega to have it completed",
-            done.velocity.omega
+            "omega = 0.000000 rad/s contradicts the sliding constraint of fixed wheel \"left\" (eq. 12), which requires omega = {:.6} rad/s for this linear velocity (rounding allows {:.2e}); omit omega to have it completed",
+            done.velocity.omega,
+            // The tolerance: 1e-9 (|omega| + (|u| + |v|) / scale), scale = l3 = 2.70 m.
+            1e-9 * (done.velocity.omega.abs()
+                + ((0.2 * c + 0.5 * s).abs() + (0.5 * c - 0.2 * s).abs()) / 2.70)
         )
     );
     let diff = get("differential_drive");
@@ -365,7 +375,7 @@ fn restricted_robots_complete_or_check_omega() {
         .unwrap_err();
     assert_eq!(
         err.to_string(),
-        "the origin of R is on the axle of fixed wheel \"left\", so it cannot move along that axle (eq. 11), but the velocity has 0.500000 m/s along it; give a velocity along the rolling direction"
+        "the origin of R is on the axle of fixed wheel \"left\", so it cannot move along that axle (eq. 11), but the velocity has 0.500000 m/s along it, more than the 1.50e-9 m/s rounding allows; give a velocity along the rolling direction"
     );
     let swerve = get("swerve");
     let err =
@@ -414,6 +424,6 @@ fn forward_reports_slip_and_singular_readings() {
         readings.iter().map(|r| wmr::model::WheelReading { phi_dot: None, ..*r }).collect();
     assert_eq!(
         fork.forward(0.0, &none).unwrap_err().to_string(),
-        "the readings determine only 2 of the 3 velocity components at this steering configuration"
+        "the readings determine only 1 of the 2 velocity components the fixed wheels leave free at this steering configuration"
     );
 }

@@ -5,8 +5,8 @@
 mod common;
 
 use std::f64::consts::FRAC_PI_2;
-use wmr::sim::{Actuators, Plant, Rng};
 use wmr::{Circle, Controller, Limits, Posture, Reference, Safe, Status, WheelCommand};
+use wmr_sim::sim::{Actuators, Plant, Rng};
 
 const DT: f64 = 1e-3;
 

@@ -1,9 +1,9 @@
 //! Shared by the per-type examples: a circle or lemniscate from a small offset, ideal
 //! low level, and a report of each referenced error's decay against its pole.
 
-use wmr::report::{Demo, demo};
-use wmr::sim::Actuators;
+use crate::demo::{Demo, demo};
 use wmr::{Posture, Reference};
+use wmr_sim::sim::Actuators;
 
 /// Runs `robot` on `reference` from `offset` (added to the reference's first posture,
 /// with `heading` the robot's initial theta) and prints the decay rates.
@@ -34,7 +34,7 @@ pub fn track(
             wmr::AxleCase::OffAxle => "origin off the fixed axle: omega from eq. 12",
             wmr::AxleCase::NoFixedWheel => "full maneuverability",
         },
-        model.class.reference_condition
+        model.plan.tracking
     );
     if model.class.axle == wmr::AxleCase::OnAxle {
         // The heading loop is not eq. (6): its errors converge, at no single rate.
@@ -46,7 +46,7 @@ pub fn track(
         );
         return Ok(());
     }
-    for (k, c) in model.class.references.iter().enumerate() {
+    for (k, c) in model.plan.tracking.references().iter().enumerate() {
         let pole = poles.get(k).or(poles.first()).copied().unwrap_or(f64::NAN);
         match trace.fitted_decay(k, 1e-3) {
             Some(r) => {

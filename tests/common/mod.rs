@@ -10,7 +10,7 @@ use wmr::{AxleCase, Posture, Velocity, WheelCommand};
 /// Every description in `robots/` and `tests/robots/` (unusual geometries kept for the
 /// tests), sorted by file name within each.
 pub fn catalogue() -> Vec<(PathBuf, Model)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = repo_root();
     let mut out = Vec::new();
     for dir in ["robots", "tests/robots"] {
         let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
@@ -25,6 +25,13 @@ pub fn catalogue() -> Vec<(PathBuf, Model)> {
         }
     }
     out
+}
+
+/// The repository's root: the folder of the crate running the test, or the first of its
+/// parents that holds `robots/` (the command line's tests run from `wmr-cli/`).
+pub fn repo_root() -> PathBuf {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.ancestors().find(|p| p.join("robots").is_dir()).unwrap_or(here).to_path_buf()
 }
 
 /// An admissible velocity for the model, from three free numbers: the full velocity for

@@ -1,6 +1,6 @@
-//! Campion's classification (equations.md section 4), the axle case, the references the
-//! planner must give, Table 4's reference condition, the adequate actuation criterion,
-//! and the paper's equations that apply to each wheel (section 5).
+//! Campion's classification (paper section II.B): the type from the ranks of the
+//! sliding rows, the axle case, and the adequate actuation criterion. What follows from
+//! it for each wheel is the plan's ([`crate::plan`]).
 
 use crate::constraints::{Row, rolling, sliding};
 use crate::description::{Description, KindParams, diagnostic};
@@ -30,15 +30,6 @@ pub struct Classification {
     /// The fixed wheel whose sliding row fixes omega (eq. 12) or the heading (eq. 11):
     /// the one farthest from the origin's line, for conditioning.
     pub constraint_wheel: Option<usize>,
-    /// Per wheel, in file order: the paper's equations that give its motions.
-    pub wheel_equations: Vec<Vec<&'static str>>,
-    /// The equations that complete or constrain the robot velocity.
-    pub velocity_equations: Vec<&'static str>,
-    /// The coordinates the planner must give.
-    pub references: &'static [&'static str],
-    /// Table 4: the condition on the reference for tracking with no error, and what to
-    /// do where it fails.
-    pub reference_condition: &'static str,
     /// Length scale of the geometry (metres), used to scale tolerances.
     pub scale: f64,
 }
@@ -226,85 +217,7 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     let orientable_off_origin = orientables.len() > 1
         || orientables.iter().any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
 
-    let (references, reference_condition, velocity_equations): (&[&str], &str, Vec<&str>) =
-        match (robot_type, axle) {
-            (RobotType::Type1, _) => (&["x", "y", "theta"], "p_ref C0", vec![]),
-            (RobotType::Type2, AxleCase::OnAxle) => {
-                (&["x", "y"], "chi C0 (stop and reorient the robot at chi jumps)", vec!["11", "28"])
-            }
-            (RobotType::Type2, _) => (&["x", "y"], "x_ref, y_ref C0", vec!["12"]),
-            (RobotType::Type4, AxleCase::OnAxle) => (
-                &["x", "y"],
-                "kappa C0 (stop and reorient the orientable wheel at kappa jumps)",
-                vec!["11", "33"],
-            ),
-            (RobotType::Type4, _) => (
-                &["x", "y"],
-                "chi C0 (stop and reorient the orientable wheel at chi jumps)",
-                vec!["12"],
-            ),
-            (RobotType::Type3 | RobotType::Type5, _) if orientable_off_origin => (
-                &["x", "y", "theta"],
-                "p_ref C1 (stop and reorient the orientable wheels at derivative jumps)",
-                vec![],
-            ),
-            (RobotType::Type3 | RobotType::Type5, _) => (
-                &["x", "y", "theta"],
-                "theta_ref C0, chi C0 (stop and reorient the orientable wheel at chi jumps)",
-                vec![],
-            ),
-        };
-
-    let wheel_equations = d
-        .wheels
-        .iter()
-        .map(|w| {
-            let mut eqs: Vec<&'static str> = match (w.params, axle) {
-                (KindParams::Fixed, AxleCase::OnAxle) if robot_type == RobotType::Type2 => {
-                    vec!["14", "29"]
-                }
-                (KindParams::Fixed, AxleCase::OnAxle) => vec!["14"],
-                (KindParams::Fixed, _) => vec!["16"],
-                (KindParams::Orientable { .. }, AxleCase::OffAxle) => vec!["15", "16"],
-                (KindParams::Orientable { .. }, AxleCase::OnAxle) => vec!["13", "14", "34", "35"],
-                (KindParams::Orientable { .. }, AxleCase::NoFixedWheel)
-                    if orientable_off_origin =>
-                {
-                    vec!["8", "10"]
-                }
-                (KindParams::Orientable { .. }, AxleCase::NoFixedWheel) => vec!["36", "37"],
-                (KindParams::Castor { .. }, _) => vec!["17", "18"],
-                (KindParams::Swedish { .. }, _) => vec!["19", "20"],
-            };
-            if let KindParams::Orientable { steering_range: Some(range) } = w.params
-                && two_quadrant(range)
-            {
-                eqs.push("43");
-            }
-            eqs
-        })
-        .collect();
-
-    Ok(Classification {
-        robot_type,
-        axle,
-        orientable_off_origin,
-        constraint_wheel,
-        wheel_equations,
-        velocity_equations,
-        references,
-        reference_condition,
-        scale,
-    })
-}
-
-/// Whether a steering range makes the two-quadrant form (eq. 43) the whole answer: it
-/// contains every angle of (-pi/2, pi/2) and no angle of another half-turn window,
-/// so `atan(A / B)` is always reachable and the branch choice adds nothing.
-pub fn two_quadrant((lo, hi): (f64, f64)) -> bool {
-    use std::f64::consts::FRAC_PI_2;
-    let eps = 1.0e-12;
-    (lo - -FRAC_PI_2).abs() <= eps && (hi - FRAC_PI_2).abs() <= eps
+    Ok(Classification { robot_type, axle, orientable_off_origin, constraint_wheel, scale })
 }
 
 /// The paper's adequate actuation criterion (section III.B): the actuated wheel motions

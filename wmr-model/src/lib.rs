@@ -1,8 +1,8 @@
 //! The `wmr` robot description model: read and validate a description, classify the
-//! robot (Campion's five types), select the paper's equations for each wheel, and solve
-//! the kinematics generically at run time.
-//!
-//! One model serves the derive (at compile time), the `wmr` command line and the tests.
+//! robot (Campion's five types), and make its kinematic plan: every wheel's equation,
+//! decided once (`wmr_runtime::plan`). The loaded [`Model`] evaluates that plan at run
+//! time (no allocation per call), implements `wmr_runtime::Kinematics`, and is what the
+//! derive prints, so that both accept and reject the same files with the same messages.
 //!
 //! ```
 //! let text = "name: diff\nwheels:\n  - {name: left, kind: fixed, position: {x: 0, y: 0.2}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: right, kind: fixed, position: {x: 0, y: -0.2}, beta: 1.5707963267948966, radius: 0.1}\n";
@@ -16,40 +16,35 @@ pub mod constraints;
 pub mod description;
 pub mod error;
 pub mod locate;
-pub mod solver;
+pub mod plan;
+mod solution;
 
 pub use classify::Classification;
 pub use description::{Description, KindParams, Wheel};
 pub use error::{Diagnostic, Errors};
-pub use solver::{Solution, WheelReading, WheelSolution};
-pub use wmr_runtime::{FkError, IkError, Odometry, Rates};
+pub use solution::{Solution, WheelSolution};
+pub use wmr_runtime::{FkError, IkError, Odometry, Plan, Rates, WheelReading};
 
-/// A validated, classified robot.
+/// A validated, classified robot and its plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     /// What the file says.
     pub description: Description,
     /// What follows from it.
     pub class: Classification,
+    /// How each wheel's motion follows from the robot's: what every consumer evaluates
+    /// or prints.
+    pub plan: Box<Plan>,
 }
 
 impl Model {
-    /// Parses, validates and classifies a description. `file` names it in diagnostics.
+    /// Parses, validates, classifies and plans a description. `file` names it in
+    /// diagnostics.
     pub fn parse(file: &str, text: &str) -> Result<Model, Errors> {
         let description = description::parse(file, text)?;
         let class = classify::classify(&description)?;
-        Ok(Model { description, class })
-    }
-
-    /// With the origin on the fixed axle: the angle in R of the only direction the origin
-    /// can move along, the fixed wheels' rolling direction (eq. 11).
-    pub fn rolling_direction(&self) -> Option<f64> {
-        match (self.class.axle, self.class.constraint_wheel) {
-            (wmr_runtime::AxleCase::OnAxle, Some(i)) => {
-                Some(self.description.wheels[i].beta + std::f64::consts::FRAC_PI_2)
-            }
-            _ => None,
-        }
+        let plan = Box::new(plan::plan(&description, &class));
+        Ok(Model { description, class, plan })
     }
 
     /// Reads a file and parses it; the path as given names it in diagnostics.
@@ -67,5 +62,11 @@ impl Model {
                 source_line: String::new(),
             }])),
         }
+    }
+
+    /// With the origin on the fixed axle: the angle in R of the only direction the origin
+    /// can move along, the fixed wheels' rolling direction (eq. 11).
+    pub fn rolling_direction(&self) -> Option<f64> {
+        self.plan.rolling_direction
     }
 }

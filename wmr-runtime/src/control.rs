@@ -2,17 +2,18 @@
 //! the robot's inverse kinematics, and dead-reckoning odometry. `no_std`, no allocation:
 //! wheel data live in fixed arrays of [`MAX_WHEELS`].
 
-use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
-use crate::kinematics::{FkError, IkError, Rates, WheelCommand};
+use crate::command::{Rates, WheelCommand};
+use crate::error::{FkError, IkError};
+use crate::kinematics::{Kinematics, MAX_WHEELS};
 use crate::math::Float;
 use crate::reference::{Sample, wrap};
-use crate::types::{AxleCase, Posture, Velocity, WheelKind};
+use crate::types::{AxleCase, Posture, Velocity, WheelKind, to_robot};
 use core::fmt;
 
 /// Why a controller cannot be built or a step cannot be taken.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
-pub enum ControlError<'a> {
+pub enum ControlError {
     /// Poles are one per referenced coordinate (2 or 3), or a single one for all.
     PoleCount {
         /// Coordinates the planner gives.
@@ -37,10 +38,10 @@ pub enum ControlError<'a> {
     /// An input is NaN or infinite.
     NonFinite(&'static str),
     /// The inverse kinematics refused the control velocity.
-    Kinematics(IkError<'a>),
+    Kinematics(IkError),
 }
 
-impl fmt::Display for ControlError<'_> {
+impl fmt::Display for ControlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ControlError::PoleCount { expected, found } => write!(
@@ -63,8 +64,7 @@ impl fmt::Display for ControlError<'_> {
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for ControlError<'_> {}
+impl core::error::Error for ControlError {}
 
 /// What one control step commands.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,17 +112,16 @@ pub struct Controller<K: Kinematics> {
 impl<K: Kinematics> Controller<K> {
     /// A controller with poles `a` (1/s: one per referenced coordinate, or one for all)
     /// and sample time `dt` (s). Rejects poles that break 1/a >= 10 T.
-    pub fn new(kin: K, poles: &[K::Float], dt: K::Float) -> Result<Self, ControlError<'static>> {
-        type E = ControlError<'static>;
+    pub fn new(kin: K, poles: &[K::Float], dt: K::Float) -> Result<Self, ControlError> {
         if !(dt.is_finite() && dt > K::Float::ZERO) {
-            return Err(E::SampleTime(dt.to_f64()));
+            return Err(ControlError::SampleTime(dt.to_f64()));
         }
         let refs = if kin.robot_type().full_maneuverability() { 3 } else { 2 };
         let mut a = [K::Float::ZERO; 3];
         match poles.len() {
             1 => a = [poles[0]; 3],
             n if n == refs => a[..n].copy_from_slice(poles),
-            n => return Err(E::PoleCount { expected: refs, found: n }),
+            n => return Err(ControlError::PoleCount { expected: refs, found: n }),
         }
         if refs == 2 {
             a[2] = a[0];
@@ -134,11 +133,11 @@ impl<K: Kinematics> Controller<K> {
         let heading_pole = min(K::Float::from_f64(2.0) * max_of(a), max);
         let n = kin.wheel_count().min(MAX_WHEELS);
         let mut angles = [K::Float::ZERO; MAX_WHEELS];
-        let mut wheels = [rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
+        let mut wheels = [WheelCommand::rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
         for i in 0..n {
             let w = kin.wheel(i);
             angles[i] = w.initial_angle;
-            wheels[i] = rest(w.kind, w.initial_angle);
+            wheels[i] = WheelCommand::rest(w.kind, w.initial_angle);
         }
         Ok(Controller {
             kin,
@@ -155,10 +154,7 @@ impl<K: Kinematics> Controller<K> {
 
     /// Adds integral action with anti-windup; gains must be finite and non-negative,
     /// the bound positive and finite.
-    pub fn with_integral(
-        mut self,
-        integral: Integral<K::Float>,
-    ) -> Result<Self, ControlError<'static>> {
+    pub fn with_integral(mut self, integral: Integral<K::Float>) -> Result<Self, ControlError> {
         let ok = |g: K::Float| g.is_finite() && g >= K::Float::ZERO;
         let valid = integral.gains.iter().all(|g| ok(*g))
             && integral.limit.is_finite()
@@ -174,7 +170,7 @@ impl<K: Kinematics> Controller<K> {
 
     /// Sets the heading loop's pole (on-axle robots; default twice the fastest pole,
     /// within 1 / (10 T)).
-    pub fn with_heading_pole(mut self, pole: K::Float) -> Result<Self, ControlError<'static>> {
+    pub fn with_heading_pole(mut self, pole: K::Float) -> Result<Self, ControlError> {
         check_pole(pole, K::Float::ONE / (K::Float::from_f64(10.0) * self.dt))?;
         self.heading_pole = pole;
         Ok(self)
@@ -208,7 +204,7 @@ impl<K: Kinematics> Controller<K> {
         reference: &Sample<K::Float>,
         estimate: &Posture<K::Float>,
         sensed: &[K::Float],
-    ) -> Result<Output<'_, K::Float>, ControlError<'_>> {
+    ) -> Result<Output<'_, K::Float>, ControlError> {
         let r = reference;
         let finite = [r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.w_t].iter().all(|v| v.is_finite());
         if !finite {
@@ -238,14 +234,7 @@ impl<K: Kinematics> Controller<K> {
         if r.hold && !self.turns_in_place() {
             // A planned stop: steer for the motion that follows, roll nothing.
             for w in &mut self.wheels[..n] {
-                *w = match *w {
-                    WheelCommand::Orientable(mut c) => {
-                        c.phi_dot = K::Float::ZERO;
-                        WheelCommand::Orientable(c)
-                    }
-                    WheelCommand::Castor(c) => rest(WheelKind::Castor, c.beta),
-                    other => rest(other.kind(), K::Float::ZERO),
-                };
+                *w = w.at_rest();
             }
         }
         for i in 0..n {
@@ -342,7 +331,7 @@ impl<F: Float> F2<F> {
     }
 }
 
-fn check_pole<F: Float>(p: F, max: F) -> Result<(), ControlError<'static>> {
+fn check_pole<F: Float>(p: F, max: F) -> Result<(), ControlError> {
     if !(p.is_finite() && p > F::ZERO) {
         return Err(ControlError::PoleNotPositive { pole: p.to_f64() });
     }
@@ -389,8 +378,8 @@ pub fn arc_step<F: Float>(p: &Posture<F>, body: [F; 3], dt: F) -> Posture<F> {
 
 /// The body velocity (u, v, w) of a G velocity at heading theta (eq. 4).
 pub fn body_velocity<F: Float>(v: &Rates<F>, theta: F) -> [F; 3] {
-    let (s, c) = (theta.sin(), theta.cos());
-    [v.vx * c + v.vy * s, -v.vx * s + v.vy * c, v.omega]
+    let (u, w) = to_robot(theta.sin_cos(), v.vx, v.vy);
+    [u, w, v.omega]
 }
 
 /// Posture estimation by integrating the forward kinematics of the sensed wheel

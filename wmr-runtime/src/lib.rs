@@ -1,37 +1,66 @@
 //! The `no_std`, allocation-free runtime of `wmr` kinematic controllers.
 //!
 //! It holds the types every controller shares (posture, velocity, wheel kinds and
-//! commands, the classification of a robot, the [`Robot`] trait that derived
-//! controllers implement), the pieces of kinematics that generated code and the
-//! generic model share, and the one math module through which they call `sin`, `cos`,
+//! commands, the [`Robot`] trait that derived controllers implement), the kinematic
+//! [`Plan`] and its evaluator (robots loaded at run time), the control loop and its
+//! safety layer, and the one math module through which everything calls `sin`, `cos`,
 //! `atan2` and `sqrt` (libm, so it builds without `std`).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
-#[cfg(feature = "std")]
-pub mod analysis;
+mod command;
 pub mod control;
-pub mod dynamic;
-pub mod kinematics;
+mod error;
+pub mod eval;
+mod info;
+mod kinematics;
+mod limits;
+pub mod lsq;
 pub mod math;
+pub mod plan;
 pub mod reference;
+mod robot;
 pub mod safety;
-#[cfg(feature = "std")]
-pub mod sim;
+pub mod steer;
 mod types;
 
-pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
-pub use dynamic::{Kinematics, MAX_WHEELS, WheelSpec};
-pub use reference::{Circle, Lemniscate, Line, Polyline, Reference, Sample, WithHeading};
-pub use safety::{Safe, SafeOutput, Status};
-
-pub use kinematics::{
-    CastorCommand, Commands, FixedCommand, FkError, IkError, Limits, Odometry, OrientableCommand,
-    Rates, Robot, RobotInfo, Solution, SwedishCommand, WheelCommand, WheelInfo,
+#[cfg(feature = "serde")]
+pub use command::NamedWheel;
+pub use command::{
+    CastorCommand, Commands, FixedCommand, Odometry, OrientableCommand, Rates, Solution,
+    SwedishCommand, WheelCommand, WheelIter,
 };
+pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
+pub use error::{
+    FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE, TOO_LARGE, WheelName,
+    missing_omega_message,
+};
+pub use eval::WheelReading;
+pub use info::{RobotInfo, WheelInfo};
+pub use kinematics::{Kinematics, MAX_WHEELS, WheelSpec};
+pub use limits::{LimitError, LimitKey, Limits};
 pub use math::Float;
-pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
+pub use plan::{Equation, Equations, Plan, Tracking};
+pub use reference::{Circle, Lemniscate, Line, Polyline, Reference, Sample, WithHeading};
+pub use robot::Robot;
+pub use safety::{Safe, SafeOutput, Status};
+pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind, to_global, to_robot};
 
-/// Below this wheel-plane speed (m/s) an orientable wheel's angle is undefined: the
-/// controllers hold the previous angle and command no rotation (equations.md section 3).
-pub const STANDSTILL_SPEED: f64 = 1.0e-9;
+/// What generated code calls, and nothing else should: its items may change with the
+/// derive, which is version-locked to this crate.
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::error::{
+        READINGS_TOO_LARGE, check_lateral, check_omega, missing_omega_message, non_finite,
+    };
+    pub use crate::lsq::{least_squares_in, norm};
+    pub use crate::plan::{Condition, Equation, Manoeuvre, Tracking};
+    pub use crate::steer::{steer_free, steer_narrow, steer_rare, steer_two_quadrant, steer_wide};
+    pub use crate::types::{to_global, to_robot};
+    pub use crate::{
+        AxleCase, CastorCommand, Commands, FixedCommand, FkError, Float, IkError, Limits, Odometry,
+        OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType, Solution, SwedishCommand,
+        Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
+    };
+    pub use core;
+}

@@ -20,6 +20,22 @@ pub trait Float:
     const ONE: Self;
     /// Pi.
     const PI: Self;
+    /// The machine epsilon of the type.
+    const EPSILON: Self;
+    /// Relative tolerance of every decision taken on rounded numbers at run time: the
+    /// no-slip constraints on the input velocity (eqs. 11, 12) and the rank of the
+    /// odometry's least squares. 1e-9 in `f64`; 64 epsilons (7.6e-6) in `f32`, whose
+    /// rounding alone exceeds 1e-9 (a velocity built in f32 along the rolling direction
+    /// keeps about 1e-7 of it across the axle).
+    const TOLERANCE: Self;
+    /// Below this wheel-plane speed (m/s) a steered wheel's angle is undefined: it holds
+    /// the previous angle and rolls at zero. 1e-9 in `f64`; 256 epsilons (3.1e-5) in
+    /// `f32`, above the rounding of the contact velocity of a robot moving at metres
+    /// per second.
+    const STANDSTILL: Self;
+    /// Absolute tolerance of steering-range membership (rad): 1e-12 in `f64`, 100
+    /// epsilons (1.2e-5) in `f32`, above the rounding of an angle within a few turns.
+    const ANGLE_TOLERANCE: Self;
     /// Converts an `f64` literal (rounding for `f32`).
     fn from_f64(x: f64) -> Self;
     /// Widens to `f64`.
@@ -50,6 +66,10 @@ macro_rules! impl_float {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
             const PI: Self = $pi;
+            const EPSILON: Self = <$t>::EPSILON;
+            const TOLERANCE: Self = max_const(1.0e-9, 64.0 * <$t>::EPSILON as f64) as $t;
+            const STANDSTILL: Self = max_const(1.0e-9, 256.0 * <$t>::EPSILON as f64) as $t;
+            const ANGLE_TOLERANCE: Self = max_const(1.0e-12, 100.0 * <$t>::EPSILON as f64) as $t;
             #[inline]
             fn from_f64(x: f64) -> Self {
                 x as $t
@@ -96,6 +116,11 @@ macro_rules! impl_float {
             }
         }
     };
+}
+
+/// `max` in constant context (tolerances are computed from the type's epsilon).
+const fn max_const(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
 }
 
 impl_float!(f64, sin, cos, sincos, atan2, atan, sqrt, hypot, fabs, core::f64::consts::PI);

@@ -7,7 +7,7 @@ use crate::math::Float;
 
 /// A reference at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[cfg_attr(feature = "std", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Sample<F = f64> {
     /// x_ref (m).
     pub x: F,

@@ -7,12 +7,13 @@
 //! omega / v: the path. [`Safe`] picks the largest such s that keeps every limit, instead
 //! of clipping wheels one by one (which would change the path).
 
+use crate::command::{Rates, WheelCommand};
 use crate::control::{ControlError, Controller, body_velocity};
-use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
-use crate::kinematics::{Limits, Rates, WheelCommand};
+use crate::kinematics::{Kinematics, MAX_WHEELS};
+use crate::limits::Limits;
 use crate::math::Float;
 use crate::reference::{Sample, wrap};
-use crate::types::{Posture, WheelKind};
+use crate::types::{Posture, WheelKind, to_global};
 
 /// What a safe step did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,10 +62,10 @@ impl<K: Kinematics> Safe<K> {
         let kin = controller.kinematics();
         let n = kin.wheel_count().min(MAX_WHEELS);
         let limits = limits.unwrap_or_else(|| kin.limits());
-        let mut wheels = [rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
+        let mut wheels = [WheelCommand::rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
         for (i, w) in wheels.iter_mut().enumerate().take(n) {
             let spec = kin.wheel(i);
-            *w = rest(spec.kind, spec.initial_angle);
+            *w = WheelCommand::rest(spec.kind, spec.initial_angle);
         }
         Safe {
             controller,
@@ -97,14 +98,7 @@ impl<K: Kinematics> Safe<K> {
 
     fn halt_wheels(&mut self) {
         for w in &mut self.wheels[..self.n] {
-            *w = match *w {
-                WheelCommand::Orientable(mut c) => {
-                    c.phi_dot = K::Float::ZERO;
-                    WheelCommand::Orientable(c)
-                }
-                WheelCommand::Castor(c) => rest(WheelKind::Castor, c.beta),
-                other => rest(other.kind(), K::Float::ZERO),
-            };
+            *w = w.at_rest();
         }
         self.body_before = self.body;
         self.body = [K::Float::ZERO; 3];
@@ -116,8 +110,8 @@ impl<K: Kinematics> Safe<K> {
 
     fn g_velocity_of(&self, theta: Option<K::Float>) -> Rates<K::Float> {
         let [u, v, w] = self.body;
-        let (s, c) = theta.unwrap_or(K::Float::ZERO).sin_cos();
-        Rates { vx: u * c - v * s, vy: u * s + v * c, omega: w }
+        let (vx, vy) = to_global(theta.unwrap_or(K::Float::ZERO).sin_cos(), u, v);
+        Rates { vx, vy, omega: w }
     }
 
     /// One safe step. `age` is how old the reference sample is (s); a sample older than
@@ -149,7 +143,7 @@ impl<K: Kinematics> Safe<K> {
         let prev_body = self.body;
         let out = match self.controller.step(reference, estimate, sensed) {
             Ok(o) => (o.velocity, {
-                let mut w = [rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
+                let mut w = [WheelCommand::rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
                 w[..o.wheels.len()].copy_from_slice(o.wheels);
                 w
             }),
@@ -183,7 +177,7 @@ impl<K: Kinematics> Safe<K> {
             return self.decelerate(estimate, sensed, dt);
         }
         for w in &mut wheels[..self.n] {
-            *w = scaled(*w, s);
+            *w = w.scaled(s);
         }
         if wheels[..self.n].iter().any(|w| !w.is_finite()) {
             self.halt_wheels();
@@ -373,7 +367,7 @@ impl<K: Kinematics> Safe<K> {
             return self.output(Status::Decelerating);
         }
         for (w, b) in self.wheels[..n].iter_mut().zip(&base[..n]) {
-            *w = scaled(*b, s);
+            *w = b.scaled(s);
         }
         self.body_before = self.body;
         self.body = [body[0] * s, body[1] * s, body[2] * s];
@@ -408,30 +402,6 @@ fn limit_steering<F: Float>(
         }
     }
     behind
-}
-
-/// A wheel command for the velocity scaled by s: every rate times s, angles kept.
-fn scaled<F: Float>(w: WheelCommand<F>, s: F) -> WheelCommand<F> {
-    match w {
-        WheelCommand::Fixed(mut c) => {
-            c.phi_dot = c.phi_dot * s;
-            WheelCommand::Fixed(c)
-        }
-        WheelCommand::Orientable(mut c) => {
-            c.phi_dot = c.phi_dot * s;
-            WheelCommand::Orientable(c)
-        }
-        WheelCommand::Castor(mut c) => {
-            c.phi_dot = c.phi_dot * s;
-            c.beta_dot = c.beta_dot * s;
-            WheelCommand::Castor(c)
-        }
-        WheelCommand::Swedish(mut c) => {
-            c.phi_dot = c.phi_dot * s;
-            c.roller_phi_dot = c.roller_phi_dot * s;
-            WheelCommand::Swedish(c)
-        }
-    }
 }
 
 /// The s with |s x - was| <= r, as an interval; `None` if empty.

@@ -4,7 +4,7 @@ use crate::math::Float;
 
 /// Posture p = (x, y, theta) of frame R in the global frame G (metres, radians).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Posture<F = f64> {
     /// x of the origin of R in G.
     pub x: F,
@@ -28,7 +28,7 @@ impl<F: Float> Posture<F> {
 /// restricted maneuverability whose origin is off its fixed wheels' axle gets omega from
 /// the fixed wheels' constraint (paper eq. 12).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Velocity<F = f64> {
     /// Velocity of the origin of R along G's X axis.
     pub vx: F,
@@ -55,15 +55,27 @@ impl<F: Float> Velocity<F> {
     /// robot's heading.
     #[inline]
     pub fn in_robot_frame(&self, theta: F) -> (F, F) {
-        let (s, c) = (theta.sin(), theta.cos());
-        (self.vx * c + self.vy * s, -self.vx * s + self.vy * c)
+        to_robot(theta.sin_cos(), self.vx, self.vy)
     }
+}
+
+/// Eq. (4): a vector of G in R, given (sin theta, cos theta) of the heading:
+/// u = vx cos(theta) + vy sin(theta), v = vy cos(theta) - vx sin(theta).
+#[inline]
+pub fn to_robot<F: Float>((s, c): (F, F), vx: F, vy: F) -> (F, F) {
+    (vx * c + vy * s, vy * c - vx * s)
+}
+
+/// The inverse of eq. (4): a vector of R in G, given (sin theta, cos theta).
+#[inline]
+pub fn to_global<F: Float>((s, c): (F, F), u: F, v: F) -> (F, F) {
+    (u * c - v * s, u * s + v * c)
 }
 
 /// The four wheel kinds of the paper (section II.A).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "std", serde(rename_all = "lowercase"))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum WheelKind {
     /// Fixed wheel: constant axle angle (eq. 2).
     Fixed,

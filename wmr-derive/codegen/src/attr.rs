@@ -21,9 +21,12 @@ pub struct Attr {
     pub span: Span,
     /// The scalar type.
     pub float: FloatType,
+    /// The path of the `wmr` crate as the user's crate names it (`crate = "..."`,
+    /// as serde's attribute of the same name; default `::wmr`).
+    pub krate: Option<proc_macro2::TokenStream>,
 }
 
-const USAGE: &str = "expected #[wmr(path = \"robots/name.yaml\")] or #[wmr(path = \"robots/name.yaml\", float = \"f32\")]";
+const USAGE: &str = "expected #[wmr(path = \"robots/name.yaml\")], with optional `float = \"f32\"` and `crate = \"path::to::wmr\"`";
 
 /// Reads the attribute; every problem becomes one error, combined.
 pub fn parse(input: &DeriveInput) -> syn::Result<Attr> {
@@ -35,6 +38,7 @@ pub fn parse(input: &DeriveInput) -> syn::Result<Attr> {
     }
     let mut path: Option<LitStr> = None;
     let mut float: Option<(FloatType, LitStr)> = None;
+    let mut krate: Option<proc_macro2::TokenStream> = None;
     let mut seen = false;
     let mut errors: Option<syn::Error> = None;
     let mut push = |e: syn::Error| match &mut errors {
@@ -68,6 +72,19 @@ pub fn parse(input: &DeriveInput) -> syn::Result<Attr> {
                 }
                 float = Some((t, lit));
                 Ok(())
+            } else if meta.path.is_ident("crate") {
+                let lit: LitStr = meta.value()?.parse()?;
+                if krate.is_some() {
+                    return Err(syn::Error::new(lit.span(), "duplicate `crate`"));
+                }
+                let path: syn::Path = lit.parse().map_err(|_| {
+                    syn::Error::new(
+                        lit.span(),
+                        format!("`crate = \"{}\"` is not a path: expected e.g. \"::wmr\" or \"my_wmr\"", lit.value()),
+                    )
+                })?;
+                krate = Some(quote::quote!(#path));
+                Ok(())
             } else {
                 Err(meta.error(format!("unknown key in #[wmr(...)]: {USAGE}")))
             }
@@ -93,7 +110,12 @@ pub fn parse(input: &DeriveInput) -> syn::Result<Attr> {
     };
     let value = lit.value();
     check_path(&value).map_err(|m| syn::Error::new(lit.span(), m))?;
-    Ok(Attr { path: value, span: lit.span(), float: float.map_or(FloatType::F64, |(t, _)| t) })
+    Ok(Attr {
+        path: value,
+        span: lit.span(),
+        float: float.map_or(FloatType::F64, |(t, _)| t),
+        krate,
+    })
 }
 
 /// The path must stay inside the using crate, so that builds are reproducible and the

@@ -1,38 +1,39 @@
-//! Token emission: the selected equations of each wheel, with constants folded.
+//! Printing a robot's kinematic plan as Rust: every constant of the plan written as a
+//! literal, zero and unit terms dropped, sin/cos of each angle computed once, no loops,
+//! no heap, no panicking operation. Nothing here decides an equation: the plan
+//! (`wmr_runtime::plan`, made by `wmr_model::plan`) did; each function below prints one
+//! generated item or one part of the plan.
 
 use crate::attr::FloatType;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use syn::Visibility;
 use wmr_model::Model;
-use wmr_model::classify::two_quadrant;
-use wmr_model::constraints::{rolling, sliding};
-use wmr_model::description::{KindParams, Wheel};
-use wmr_runtime::{AxleCase, RobotType, WheelKind};
+use wmr_runtime::plan::{
+    Branch, Condition, Equation, Equations, Folded, ForwardPlan, Lin, Manoeuvre, Motion, Omega,
+    Plan, Term, Trig, TrigLin, WheelPlan,
+};
+use wmr_runtime::{AxleCase, LimitKey, RobotType, WheelKind};
 
-/// Coefficients below this fraction of the largest one in a sum are zero in exact
-/// arithmetic (cos(pi/2) = 6e-17): dropped, as LLVM may not fold `x * 0.0` under IEEE.
-const ZERO: f64 = 1.0e-15;
-
-struct Gen {
+/// The printer: the float type and the path to the runtime.
+pub(crate) struct Gen {
     float: FloatType,
     f: TokenStream,
+    /// What generated code calls: `KRATE::__private`, with KRATE `::wmr` or the
+    /// attribute's `crate = "..."`.
+    rt: TokenStream,
 }
 
 /// A term of a sum: a coefficient times an expression, or a bare constant.
-type Term = (f64, Option<TokenStream>);
-
-/// A constant no-slip row (omega column scaled) and its right-hand side, a coefficient
-/// times one reading, or zero.
-type ConstantRow = ([f64; 3], Option<(f64, TokenStream)>);
+type Term2 = (f64, Option<TokenStream>);
 
 impl Gen {
-    fn new(float: FloatType) -> Self {
+    pub(crate) fn new(float: FloatType, krate: &TokenStream) -> Self {
         let f = match float {
             FloatType::F64 => quote!(f64),
             FloatType::F32 => quote!(f32),
         };
-        Gen { float, f }
+        Gen { float, f, rt: quote!(#krate::__private) }
     }
 
     /// A literal of the controller's float type. Negative values are a `-` and a
@@ -52,13 +53,19 @@ impl Gen {
         if x < 0.0 { quote!(-#l) } else { quote!(#l) }
     }
 
-    /// `sum(c_i * e_i)` with zero terms dropped and unit coefficients elided.
-    fn sum(&self, terms: &[Term]) -> TokenStream {
-        let top = terms.iter().map(|(c, _)| c.abs()).fold(0.0, f64::max);
+    /// An `f64` literal (the constants of `RobotInfo` are `f64` whatever the float).
+    fn lit64(x: f64) -> TokenStream {
+        let l = Literal::f64_suffixed(x.abs());
+        if x < 0.0 { quote!(-#l) } else { quote!(#l) }
+    }
+
+    /// `sum(c_i * e_i)` with zero terms dropped (the plan zeroed those at rounding
+    /// level) and unit coefficients elided.
+    fn sum(&self, terms: &[Term2]) -> TokenStream {
         let mut out = TokenStream::new();
         let mut first = true;
         for (c, e) in terms {
-            if *c == 0.0 || c.abs() <= ZERO * top {
+            if *c == 0.0 {
                 continue;
             }
             let neg = *c < 0.0;
@@ -83,75 +90,125 @@ impl Gen {
         if first { self.lit(0.0) } else { out }
     }
 
-    /// A linear form in the body velocity (u, v, w).
-    fn lin(&self, c: [f64; 3]) -> TokenStream {
-        self.sum(&[(c[0], Some(quote!(u))), (c[1], Some(quote!(v))), (c[2], Some(quote!(w)))])
+    /// A linear form of the body velocity (u, v, w).
+    fn lin(&self, l: &Lin) -> TokenStream {
+        self.sum(&[(l.u, Some(quote!(u))), (l.v, Some(quote!(v))), (l.w, Some(quote!(w)))])
     }
 
+    /// A coefficient k + s sin(beta) + c cos(beta), with (sin, cos) bound to `s`, `c`.
+    fn trig(&self, t: &Trig, s: &Ident, c: &Ident) -> Vec<Term2> {
+        vec![(t.k, None), (t.s, Some(quote!(#s))), (t.c, Some(quote!(#c)))]
+    }
+
+    /// A coefficient times an expression: `(k + s sb + c cb) * x`, the product
+    /// distributed over the terms so that no parenthesis is left.
+    fn trig_times(&self, t: &Trig, s: &Ident, c: &Ident, x: &TokenStream) -> Vec<Term2> {
+        vec![(t.k, Some(quote!(#x))), (t.s, Some(quote!(#s * #x))), (t.c, Some(quote!(#c * #x)))]
+    }
+
+    /// A form of (u, v, w) with coefficients in an angle.
+    fn trig_lin(&self, l: &TrigLin, s: &Ident, c: &Ident) -> TokenStream {
+        let mut terms = self.trig_times(&l.u, s, c, &quote!(u));
+        terms.extend(self.trig_times(&l.v, s, c, &quote!(v)));
+        terms.extend(self.trig_times(&l.w, s, c, &quote!(w)));
+        self.sum(&terms)
+    }
+
+    /// A call of a `Float` method.
     fn call(&self, name: &str, args: TokenStream) -> TokenStream {
         let f = &self.f;
+        let rt = &self.rt;
         let m = format_ident!("{}", name);
-        quote!(<#f as ::wmr::Float>::#m(#args))
+        quote!(<#f as #rt::Float>::#m(#args))
     }
-}
 
-/// Where omega comes from, and the linear forms with it substituted where the geometry
-/// fixes it (eq. 12: w = ku u + kv v).
-struct Omega {
-    substitute: Option<(f64, f64)>,
-}
-
-impl Omega {
-    fn apply(&self, c: [f64; 3]) -> [f64; 3] {
-        match self.substitute {
-            Some((ku, kv)) => [c[0] + c[2] * ku, c[1] + c[2] * kv, 0.0],
-            None => c,
+    fn option(&self, x: Option<TokenStream>) -> TokenStream {
+        let rt = &self.rt;
+        match x {
+            Some(t) => quote!(#rt::core::option::Option::Some(#t)),
+            None => quote!(#rt::core::option::Option::None),
         }
     }
 }
 
-fn scale3(r: [f64; 3], k: f64) -> [f64; 3] {
-    [r[0] * k, r[1] * k, r[2] * k]
+fn robot_type_tokens(g: &Gen, t: RobotType) -> TokenStream {
+    let rt = &g.rt;
+    let v = format_ident!("Type{}", t.number());
+    quote!(#rt::RobotType::#v)
 }
 
-fn robot_type_tokens(t: RobotType) -> TokenStream {
-    match t {
-        RobotType::Type1 => quote!(::wmr::RobotType::Type1),
-        RobotType::Type2 => quote!(::wmr::RobotType::Type2),
-        RobotType::Type3 => quote!(::wmr::RobotType::Type3),
-        RobotType::Type4 => quote!(::wmr::RobotType::Type4),
-        RobotType::Type5 => quote!(::wmr::RobotType::Type5),
-    }
-}
-
-fn axle_tokens(a: AxleCase) -> TokenStream {
+fn axle_tokens(g: &Gen, a: AxleCase) -> TokenStream {
+    let rt = &g.rt;
     match a {
-        AxleCase::NoFixedWheel => quote!(::wmr::AxleCase::NoFixedWheel),
-        AxleCase::OnAxle => quote!(::wmr::AxleCase::OnAxle),
-        AxleCase::OffAxle => quote!(::wmr::AxleCase::OffAxle),
+        AxleCase::NoFixedWheel => quote!(#rt::AxleCase::NoFixedWheel),
+        AxleCase::OnAxle => quote!(#rt::AxleCase::OnAxle),
+        AxleCase::OffAxle => quote!(#rt::AxleCase::OffAxle),
     }
 }
 
-fn kind_tokens(k: WheelKind) -> (TokenStream, TokenStream) {
-    match k {
-        WheelKind::Fixed => (quote!(::wmr::WheelKind::Fixed), quote!(Fixed)),
-        WheelKind::Orientable => (quote!(::wmr::WheelKind::Orientable), quote!(Orientable)),
-        WheelKind::Castor => (quote!(::wmr::WheelKind::Castor), quote!(Castor)),
-        WheelKind::Swedish => (quote!(::wmr::WheelKind::Swedish), quote!(Swedish)),
-    }
+fn kind_variant(k: WheelKind) -> Ident {
+    format_ident!(
+        "{}",
+        match k {
+            WheelKind::Fixed => "Fixed",
+            WheelKind::Orientable => "Orientable",
+            WheelKind::Castor => "Castor",
+            WheelKind::Swedish => "Swedish",
+        }
+    )
 }
 
-fn command_type(k: WheelKind, f: &TokenStream) -> TokenStream {
-    match k {
-        WheelKind::Fixed => quote!(::wmr::FixedCommand<#f>),
-        WheelKind::Orientable => quote!(::wmr::OrientableCommand<#f>),
-        WheelKind::Castor => quote!(::wmr::CastorCommand<#f>),
-        WheelKind::Swedish => quote!(::wmr::SwedishCommand<#f>),
-    }
+fn command_type(g: &Gen, k: WheelKind) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let ty = format_ident!("{}Command", kind_variant(k));
+    quote!(#rt::#ty<#f>)
 }
 
-fn equations_text(eqs: &[&str]) -> String {
-    eqs.iter().map(|e| format!("({e})")).collect::<Vec<_>>().join(", ")
+fn equation_tokens(g: &Gen, eqs: &[Equation]) -> TokenStream {
+    let rt = &g.rt;
+    let items = eqs.iter().map(|e| {
+        let v = format_ident!("{}", format!("{e:?}"));
+        quote!(#rt::Equation::#v)
+    });
+    quote!(&[#(#items),*])
+}
+
+fn tracking_tokens(g: &Gen, plan: &Plan) -> TokenStream {
+    let rt = &g.rt;
+    let t = plan.tracking;
+    let refs = t.references;
+    let condition = format_ident!(
+        "{}",
+        match t.condition {
+            Condition::PostureC0 => "PostureC0",
+            Condition::PositionC0 => "PositionC0",
+            Condition::ChiC0 => "ChiC0",
+            Condition::KappaC0 => "KappaC0",
+            Condition::PostureC1 => "PostureC1",
+            Condition::HeadingAndChiC0 => "HeadingAndChiC0",
+        }
+    );
+    let manoeuvre = format_ident!(
+        "{}",
+        match t.manoeuvre {
+            Manoeuvre::ReorientRobot => "ReorientRobot",
+            Manoeuvre::ReorientWheels => "ReorientWheels",
+            Manoeuvre::Connect => "Connect",
+        }
+    );
+    quote!(#rt::Tracking {
+        references: #refs,
+        condition: #rt::Condition::#condition,
+        manoeuvre: #rt::Manoeuvre::#manoeuvre,
+    })
+}
+
+/// The names of the generated types and the wheels' field names.
+struct Names {
+    ident: Ident,
+    cmd: Ident,
+    sensed: Ident,
+    wheels: Vec<Ident>,
 }
 
 /// The items generated for a robot: its command and sensed types, `Commands` and
@@ -162,693 +219,633 @@ pub fn expand_model(
     model: &Model,
     float: FloatType,
     path: &str,
+    krate: &TokenStream,
 ) -> TokenStream {
-    let g = Gen::new(float);
-    let f = &g.f;
-    let d = &model.description;
-    let c = &model.class;
-    let cmd = format_ident!("{}Command", ident);
-    let sensed = format_ident!("{}Sensed", ident);
-    let names: Vec<Ident> = d.wheels.iter().map(|w| format_ident!("{}", w.name)).collect();
-
-    // ---- The command type and its generic access.
-    let cmd_fields = d.wheels.iter().zip(&names).zip(&c.wheel_equations).map(|((w, n), eqs)| {
-        let ty = command_type(w.kind(), f);
-        let doc =
-            format!(" Wheel `{}` ({}): eqs. {}.", w.name, w.kind().as_str(), equations_text(eqs));
-        quote!(#[doc = #doc] pub #n: #ty)
-    });
-    let infos = d.wheels.iter().zip(&c.wheel_equations).map(|(w, eqs)| {
-        let name = &w.name;
-        let (kind, _) = kind_tokens(w.kind());
-        let (driven, steered) = (w.driven, w.steering_actuated());
-        let range = match w.params {
-            KindParams::Orientable { steering_range: Some((lo, hi)) } => {
-                let (lo, hi) = (Literal::f64_suffixed(lo), Literal::f64_suffixed(hi));
-                quote!(::core::option::Option::Some((#lo, #hi)))
-            }
-            _ => quote!(::core::option::Option::None),
-        };
-        let initial = Literal::f64_suffixed(w.beta);
-        quote!(::wmr::WheelInfo {
-            name: #name,
-            kind: #kind,
-            equations: &[#(#eqs),*],
-            driven: #driven,
-            steered: #steered,
-            steering_range: #range,
-            initial_angle: #initial,
-        })
-    });
-    let arms = names.iter().zip(&d.wheels).enumerate().map(|(i, (n, w))| {
-        let (_, variant) = kind_tokens(w.kind());
-        quote!(#i => ::core::option::Option::Some(::wmr::WheelCommand::#variant(self.#n)))
-    });
-    let set_wheel_arms = names.iter().zip(&d.wheels).enumerate().map(|(i, (n, w))| {
-        let (_, variant) = kind_tokens(w.kind());
-        quote!((#i, ::wmr::WheelCommand::#variant(c)) => { self.#n = c; true })
-    });
-
-    // ---- The sensed type: one angle per orientable or castor wheel.
-    let steerable: Vec<(&Wheel, &Ident)> = d
-        .wheels
-        .iter()
-        .zip(&names)
-        .filter(|(w, _)| matches!(w.kind(), WheelKind::Orientable | WheelKind::Castor))
-        .collect();
-    let sensed_fields = steerable.iter().map(|(w, n)| {
-        let doc = match w.kind() {
-            WheelKind::Castor => format!(" Sensed steering angle of castor `{}` (rad).", w.name),
-            _ => format!(" Previous steering angle of `{}` (rad), held at standstill.", w.name),
-        };
-        quote!(#[doc = #doc] pub #n: #f)
-    });
-    let sensed_defaults = steerable.iter().map(|(w, n)| {
-        let l = g.lit(w.beta);
-        quote!(#n: #l)
-    });
-    let remember = steerable
-        .iter()
-        .filter(|(w, _)| w.kind() == WheelKind::Orientable)
-        .map(|(_, n)| quote!(sensed.#n = command.#n.beta;));
-    let set_arms = d
-        .wheels
-        .iter()
-        .zip(&names)
-        .enumerate()
-        .filter(|(_, (w, _))| matches!(w.kind(), WheelKind::Orientable | WheelKind::Castor))
-        .map(|(i, (_, n))| quote!(#i => { sensed.#n = angle; true }));
-    // Finiteness is tested on sums: NaN and infinities propagate through them.
-    let sensed_terms: Vec<TokenStream> =
-        steerable.iter().map(|(_, n)| quote!(+ sensed.#n)).collect();
-    let zero_lit = g.lit(0.0);
-    let sensed_check = g.call("is_finite", quote!(#zero_lit #(#sensed_terms)*));
-
-    // ---- Inverse kinematics.
-    let (omega, omega_code) = omega_code(&g, model);
-    // Wheels that call libm (steered: atan, sin_cos) first, the linear ones after, so
-    // that fewer values live across the calls.
-    let mut order: Vec<usize> = (0..d.wheels.len()).collect();
-    order
-        .sort_by_key(|&i| !matches!(d.wheels[i].kind(), WheelKind::Orientable | WheelKind::Castor));
-    let temps: Vec<Ident> = (0..d.wheels.len()).map(|i| format_ident!("wheel_{}", i)).collect();
-    let wheel_lets = order.iter().map(|&i| {
-        let body = wheel_code(&g, &d.wheels[i], &names[i], &omega);
-        let t = &temps[i];
-        quote!(let #t = #body;)
-    });
-    let commands = names.iter().zip(&temps).map(|(n, t)| quote!(#n: #t));
-    let finite_checks = d.wheels.iter().zip(&names).map(|(w, n)| {
-        let fields: &[&str] = match w.kind() {
-            WheelKind::Fixed => &["phi_dot"],
-            WheelKind::Orientable => &["phi_dot", "beta"],
-            WheelKind::Castor => &["phi_dot", "beta_dot"],
-            WheelKind::Swedish => &["phi_dot", "roller_phi_dot"],
-        };
-        let terms = fields.iter().map(|fl| {
-            let fl = format_ident!("{}", fl);
-            quote!(+ command.#n.#fl)
-        });
-        quote!(#(#terms)*)
-    });
-    // One finiteness test for every input and output: NaN and infinities propagate
-    // through the sum. u covers theta, vx and vy (a non-finite one makes u NaN or
-    // infinite, whatever the heading), w a given omega (one the fixed wheels complete
-    // comes from u); x, y and the sensed angles may reach no output, so they are added.
-    let w_term = if omega.substitute.is_some() { quote!() } else { quote!(+ w) };
-    let output_check_with_inputs = g.call(
-        "is_finite",
-        quote!(posture.x + posture.y + u #w_term #(#sensed_terms)* #(#finite_checks)*),
-    );
-    let sin_cos_t = g.call("sin_cos", quote!(posture.theta));
-
-    // ---- Forward kinematics.
-    let forward = forward_code(&g, model, &names);
-
-    // ---- Metadata and docs.
-    let rt = c.robot_type;
-    let type_tokens = robot_type_tokens(rt);
-    let axle = axle_tokens(c.axle);
-    let name = &d.name;
-    let refs = c.references;
-    let condition = c.reference_condition;
-    let doc = robot_doc(model);
-    let rolling = match model.rolling_direction() {
-        Some(a) => {
-            let a = Literal::f64_suffixed(a);
-            quote!(::core::option::Option::Some(#a))
-        }
-        None => quote!(::core::option::Option::None),
+    let g = Gen::new(float, krate);
+    let plan = &model.plan;
+    let names = Names {
+        ident: ident.clone(),
+        cmd: format_ident!("{}Command", ident),
+        sensed: format_ident!("{}Sensed", ident),
+        wheels: plan.wheels().iter().map(|w| format_ident!("{}", w.name.as_str())).collect(),
     };
-    let scale = Literal::f64_suffixed(c.scale);
-    let limits = {
-        let l = &d.limits;
-        let o = |x: Option<f64>| match x {
-            Some(v) => {
-                let v = Literal::f64_suffixed(v);
-                quote!(::core::option::Option::Some(#v))
-            }
-            None => quote!(::core::option::Option::None),
-        };
-        let (a, b, c2, d2, e) = (
-            o(l.wheel_speed),
-            o(l.wheel_acceleration),
-            o(l.steering_rate),
-            o(l.linear_speed),
-            o(l.angular_speed),
-        );
-        let (f2, g2, j1, j2, h) = (
-            o(l.linear_acceleration),
-            o(l.angular_acceleration),
-            o(l.linear_jerk),
-            o(l.angular_jerk),
-            o(l.timeout),
-        );
-        quote!(::wmr::Limits {
-            wheel_speed: #a,
-            wheel_acceleration: #b,
-            steering_rate: #c2,
-            linear_speed: #d2,
-            angular_speed: #e,
-            linear_acceleration: #f2,
-            angular_acceleration: #g2,
-            linear_jerk: #j1,
-            angular_jerk: #j2,
-            timeout: #h,
-        })
-    };
-    let cmd_doc = format!(
-        " Wheel commands of `{}`, one field per wheel of `{path}`, named as in the file.",
-        ident
-    );
-    let sensed_doc = format!(
-        " Sensed castor angles and previous steering angles of `{}`; `Default` is the file's initial angles.",
-        ident
-    );
+    let command = command_struct(&g, plan, &names, vis, path);
+    let sensed = sensed_struct(&g, plan, &names, vis);
+    let sensed_default = sensed_default(&g, plan, &names);
+    let commands = commands_impl(&g, plan, &names);
+    let robot = robot_impl(&g, model, &names);
     let include = quote!(::core::concat!(::core::env!("CARGO_MANIFEST_DIR"), "/", #path));
-
     quote! {
-        #[doc = #cmd_doc]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        #vis struct #cmd {
-            #(#cmd_fields,)*
-        }
-
-        #[doc = #sensed_doc]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        #vis struct #sensed {
-            #(#sensed_fields,)*
-        }
-
+        #command
+        #sensed
         // Folded constants (pi/2, 1/sqrt 2, ...) and straight-line code trip style lints
         // that are no concern of the user's crate.
         #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
             // Editing the description rebuilds the crate.
             const _: &str = ::core::include_str!(#include);
-
-            impl ::core::default::Default for #sensed {
-                #[inline]
-                fn default() -> Self {
-                    Self { #(#sensed_defaults,)* }
-                }
-            }
-
-            #[automatically_derived]
-            impl ::wmr::Commands<#f> for #cmd {
-                const WHEELS: &'static [::wmr::WheelInfo] = &[#(#infos),*];
-                #[inline]
-                fn wheel(&self, index: usize) -> ::core::option::Option<::wmr::WheelCommand<#f>> {
-                    match index {
-                        #(#arms,)*
-                        _ => ::core::option::Option::None,
-                    }
-                }
-                #[inline]
-                fn set_wheel(&mut self, index: usize, command: ::wmr::WheelCommand<#f>) -> bool {
-                    match (index, command) {
-                        #(#set_wheel_arms)*
-                        _ => false,
-                    }
-                }
-            }
-
-            #[doc = #doc]
-            #[automatically_derived]
-            impl ::wmr::Robot for #ident {
-                type Float = #f;
-                type Command = #cmd;
-                type Sensed = #sensed;
-                const INFO: ::wmr::RobotInfo = ::wmr::RobotInfo {
-                    name: #name,
-                    robot_type: #type_tokens,
-                    axle: #axle,
-                    references: &[#(#refs),*],
-                    reference_condition: #condition,
-                    wheels: <#cmd as ::wmr::Commands<#f>>::WHEELS,
-                    rolling_direction: #rolling,
-                    scale: #scale,
-                    limits: #limits,
-                };
-
-                #[inline]
-                fn inverse(
-                    posture: &::wmr::Posture<#f>,
-                    velocity: &::wmr::Velocity<#f>,
-                    sensed: &#sensed,
-                ) -> ::core::result::Result<::wmr::Solution<#cmd, #f>, ::wmr::IkError<'static>> {
-                    let (s, c) = #sin_cos_t;
-                    // Velocity in R (eq. 4).
-                    let u = velocity.vx * c + velocity.vy * s;
-                    let v = velocity.vy * c - velocity.vx * s;
-                    #omega_code
-                    #(#wheel_lets)*
-                    let command = #cmd { #(#commands,)* };
-                    // The slow path names the culprit.
-                    if !#output_check_with_inputs {
-                        return ::core::result::Result::Err(::wmr::kinematics::non_finite(
-                            posture,
-                            velocity,
-                            #sensed_check,
-                        ));
-                    }
-                    ::core::result::Result::Ok(::wmr::Solution {
-                        velocity: ::wmr::Rates { vx: velocity.vx, vy: velocity.vy, omega: w },
-                        command,
-                    })
-                }
-
-                #[inline]
-                fn forward(
-                    theta: #f,
-                    readings: &#cmd,
-                ) -> ::core::result::Result<::wmr::Odometry<#f>, ::wmr::FkError> {
-                    #forward
-                }
-
-                #[inline]
-                #[allow(unused_variables)]
-                fn remember(sensed: &mut #sensed, command: &#cmd) {
-                    #(#remember)*
-                }
-
-                #[inline]
-                #[allow(unused_variables)]
-                fn set_angle(sensed: &mut #sensed, index: usize, angle: #f) -> bool {
-                    match index {
-                        #(#set_arms)*
-                        _ => false,
-                    }
-                }
-            }
+            #sensed_default
+            #commands
+            #robot
         };
     }
 }
 
-/// The code that binds `w`: completed from the fixed wheels off axle (eq. 12), checked
-/// against the axle on it (eq. 11), or given (full maneuverability).
-fn omega_code(g: &Gen, model: &Model) -> (Omega, TokenStream) {
-    let c = &model.class;
-    let rt = robot_type_tokens(c.robot_type);
-    let axle = axle_tokens(c.axle);
+/// `<Name>Command`: one field per wheel, typed by kind, documented with its equations.
+fn command_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility, path: &str) -> TokenStream {
+    let fields = plan.wheels().iter().zip(&n.wheels).map(|(w, f)| {
+        let ty = command_type(g, w.spec.kind);
+        let doc = format!(
+            " Wheel `{}` ({}): eqs. {}.",
+            w.name,
+            w.spec.kind.as_str(),
+            Equations(w.equations)
+        );
+        quote!(#[doc = #doc] pub #f: #ty)
+    });
+    let doc = format!(
+        " Wheel commands of `{}`, one field per wheel of `{path}`, named as in the file.",
+        n.ident
+    );
+    let cmd = &n.cmd;
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #vis struct #cmd {
+            #(#fields,)*
+        }
+    }
+}
+
+/// The wheels with a steering angle (orientable and castor), in file order.
+fn steerable<'a>(
+    plan: &'a Plan,
+    n: &'a Names,
+) -> impl Iterator<Item = (usize, &'a WheelPlan, &'a Ident)> {
+    plan.wheels()
+        .iter()
+        .zip(&n.wheels)
+        .enumerate()
+        .filter(|(_, (w, _))| matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor))
+        .map(|(i, (w, f))| (i, w, f))
+}
+
+/// `<Name>Sensed`: one angle per orientable or castor wheel.
+fn sensed_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility) -> TokenStream {
+    let f = &g.f;
+    let fields = steerable(plan, n).map(|(_, w, field)| {
+        let doc = match w.spec.kind {
+            WheelKind::Castor => format!(" Sensed steering angle of castor `{}` (rad).", w.name),
+            _ => format!(" Previous steering angle of `{}` (rad), held at standstill.", w.name),
+        };
+        quote!(#[doc = #doc] pub #field: #f)
+    });
+    let doc = format!(
+        " Sensed castor angles and previous steering angles of `{}`; `Default` is the file's initial angles.",
+        n.ident
+    );
+    let sensed = &n.sensed;
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #vis struct #sensed {
+            #(#fields,)*
+        }
+    }
+}
+
+fn sensed_default(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let values = steerable(plan, n).map(|(_, w, field)| {
+        let l = g.lit(w.spec.initial_angle);
+        quote!(#field: #l)
+    });
+    let sensed = &n.sensed;
+    quote! {
+        impl ::core::default::Default for #sensed {
+            #[inline]
+            fn default() -> Self {
+                Self { #(#values,)* }
+            }
+        }
+    }
+}
+
+/// `impl Commands`: the wheel table and access by index.
+fn commands_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let infos = plan.wheels().iter().map(|w| {
+        let name = w.name.as_str();
+        let kind = kind_variant(w.spec.kind);
+        let (driven, steered) = (w.spec.driven, w.spec.steered);
+        let range = g.option(w.spec.steering_range.map(|(lo, hi)| {
+            let (lo, hi) = (Gen::lit64(lo), Gen::lit64(hi));
+            quote!((#lo, #hi))
+        }));
+        let initial = Gen::lit64(w.spec.initial_angle);
+        let (x, y) = (Gen::lit64(w.spec.position.0), Gen::lit64(w.spec.position.1));
+        let eqs = equation_tokens(g, w.equations);
+        quote!(#rt::WheelInfo {
+            name: #name,
+            kind: #rt::WheelKind::#kind,
+            equations: #eqs,
+            driven: #driven,
+            steered: #steered,
+            steering_range: #range,
+            initial_angle: #initial,
+            position: (#x, #y),
+        })
+    });
+    let get = n.wheels.iter().zip(plan.wheels()).enumerate().map(|(i, (field, w))| {
+        let variant = kind_variant(w.spec.kind);
+        quote!(#i => #rt::core::option::Option::Some(#rt::WheelCommand::#variant(self.#field)))
+    });
+    let set = n.wheels.iter().zip(plan.wheels()).enumerate().map(|(i, (field, w))| {
+        let variant = kind_variant(w.spec.kind);
+        quote!((#i, #rt::WheelCommand::#variant(c)) => { self.#field = c; true })
+    });
+    let cmd = &n.cmd;
+    quote! {
+        #[automatically_derived]
+        impl #rt::Commands<#f> for #cmd {
+            const WHEELS: &'static [#rt::WheelInfo] = &[#(#infos),*];
+            #[inline]
+            fn wheel(&self, index: usize) -> #rt::core::option::Option<#rt::WheelCommand<#f>> {
+                match index {
+                    #(#get,)*
+                    _ => #rt::core::option::Option::None,
+                }
+            }
+            #[inline]
+            fn set_wheel(&mut self, index: usize, command: #rt::WheelCommand<#f>) -> bool {
+                match (index, command) {
+                    #(#set)*
+                    _ => false,
+                }
+            }
+        }
+    }
+}
+
+/// `impl Robot`: the robot's constants, inverse and forward kinematics.
+fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let plan = &model.plan;
+    let (ident, cmd, sensed) = (&n.ident, &n.cmd, &n.sensed);
+    let doc = robot_doc(model);
+    let name = &model.description.name;
+    let type_tokens = robot_type_tokens(g, plan.robot_type);
+    let axle = axle_tokens(g, plan.axle);
+    let tracking = tracking_tokens(g, plan);
+    let rolling = g.option(plan.rolling_direction.map(Gen::lit64));
+    let scale = Gen::lit64(plan.scale);
+    let limits = limits_tokens(g, plan);
+    let inverse = inverse_body(g, plan, n);
+    let inverse_doc = inverse_doc(plan);
+    let forward = forward_body(g, &plan.forward, plan, n);
+    let remember = steerable(plan, n)
+        .filter(|(_, w, _)| w.spec.kind == WheelKind::Orientable)
+        .map(|(_, _, field)| quote!(sensed.#field = command.#field.beta;));
+    let set_arms =
+        steerable(plan, n).map(|(i, _, field)| quote!(#i => { sensed.#field = angle; true }));
+    quote! {
+        #[doc = #doc]
+        #[automatically_derived]
+        impl #rt::Robot for #ident {
+            type Float = #f;
+            type Command = #cmd;
+            type Sensed = #sensed;
+            const INFO: #rt::RobotInfo = #rt::RobotInfo {
+                name: #name,
+                robot_type: #type_tokens,
+                axle: #axle,
+                tracking: #tracking,
+                wheels: <#cmd as #rt::Commands<#f>>::WHEELS,
+                rolling_direction: #rolling,
+                scale: #scale,
+                limits: #limits,
+            };
+
+            #[doc = #inverse_doc]
+            #[inline]
+            fn inverse(
+                posture: &#rt::Posture<#f>,
+                velocity: &#rt::Velocity<#f>,
+                sensed: &#sensed,
+            ) -> #rt::core::result::Result<#rt::Solution<#cmd, #f>, #rt::IkError> {
+                #inverse
+            }
+
+            /// Odometry: least squares over every read no-slip row (eqs. 1-3), inside
+            /// the velocities the fixed wheels allow, folded to constants where the
+            /// geometry allows it.
+            #[inline]
+            fn forward(
+                theta: #f,
+                readings: &#cmd,
+            ) -> #rt::core::result::Result<#rt::Odometry<#f>, #rt::FkError> {
+                #forward
+            }
+
+            #[inline]
+            #[allow(unused_variables)]
+            fn remember(sensed: &mut #sensed, command: &#cmd) {
+                #(#remember)*
+            }
+
+            #[inline]
+            #[allow(unused_variables)]
+            fn set_angle(sensed: &mut #sensed, index: usize, angle: #f) -> bool {
+                match index {
+                    #(#set_arms)*
+                    _ => false,
+                }
+            }
+        }
+    }
+}
+
+/// The limits, one field per key of the runtime's table.
+fn limits_tokens(g: &Gen, plan: &Plan) -> TokenStream {
+    let rt = &g.rt;
+    let fields = LimitKey::ALL.iter().map(|&k| {
+        let field = format_ident!("{}", k.name());
+        let value = g.option(plan.limits.get(k).map(Gen::lit64));
+        quote!(#field: #value)
+    });
+    quote!(#rt::Limits { #(#fields,)* })
+}
+
+/// The docs of `inverse`: which equation gives what, in order.
+fn inverse_doc(plan: &Plan) -> String {
+    let mut s = String::from(" Inverse kinematics: the velocity in R (eq. 4)");
+    match plan.omega {
+        Omega::Completed { wheel, .. } => {
+            s.push_str(&format!(", omega from fixed wheel `{wheel}` (eq. 12)"))
+        }
+        Omega::OnAxle { wheel, .. } => {
+            s.push_str(&format!(", no velocity along the axle of `{wheel}` (eq. 11)"))
+        }
+        Omega::Given => {}
+    }
+    s.push_str(", then per wheel:");
+    for w in plan.wheels() {
+        s.push_str(&format!(" `{}` {};", w.name, Equations(w.equations)));
+    }
+    s.pop();
+    s.push('.');
+    s
+}
+
+/// The code that binds `w` (eqs. 11, 12, or given).
+fn omega_code(g: &Gen, plan: &Plan) -> TokenStream {
+    let rt = &g.rt;
+    let t = robot_type_tokens(g, plan.robot_type);
+    let axle = axle_tokens(g, plan.axle);
     let given = quote! {
         let w = match velocity.omega {
-            ::core::option::Option::Some(w) => w,
-            ::core::option::Option::None => {
-                return ::core::result::Result::Err(::wmr::IkError::MissingOmega(
-                    ::wmr::kinematics::missing_omega_message(#rt, #axle),
+            #rt::core::option::Option::Some(w) => w,
+            #rt::core::option::Option::None => {
+                return #rt::core::result::Result::Err(#rt::IkError::MissingOmega(
+                    #rt::missing_omega_message(#t, #axle),
                 ));
             }
         };
     };
-    let abs_u = g.call("abs", quote!(u));
-    let abs_v = g.call("abs", quote!(v));
-    match (c.axle, c.constraint_wheel) {
-        (AxleCase::OffAxle, Some(i)) => {
-            let w = &model.description.wheels[i];
-            let row = sliding(w.x, w.y, w.beta);
-            let (ku, kv) = (-row[0] / row[2], -row[1] / row[2]);
-            let required = g.lin([ku, kv, 0.0]);
-            let name = &w.name;
-            let inv_scale = g.lit(1.0 / c.scale);
-            let code = quote! {
+    let abs_uv = {
+        let (au, av) = (g.call("abs", quote!(u)), g.call("abs", quote!(v)));
+        quote!((#au + #av))
+    };
+    match plan.omega {
+        Omega::Completed { wheel, form, inv_scale } => {
+            let required = g.lin(&form);
+            let name = wheel.as_str();
+            let inv_scale = g.lit(inv_scale);
+            quote! {
                 // Eq. (12): the fixed wheels fix omega; a given one must agree.
                 let w = #required;
-                if let ::core::option::Option::Some(given) = velocity.omega {
-                    ::wmr::kinematics::check_omega(#name, ::core::option::Option::Some(given), w, (#abs_u + #abs_v) * #inv_scale)?;
+                if let #rt::core::option::Option::Some(given) = velocity.omega {
+                    const WHEEL: #rt::WheelName = #rt::WheelName::new(#name);
+                    #rt::check_omega(WHEEL, #rt::core::option::Option::Some(given), w, #abs_uv * #inv_scale)?;
                 }
-            };
-            (Omega { substitute: Some((ku, kv)) }, code)
+            }
         }
-        (AxleCase::OnAxle, Some(i)) => {
-            let w = &model.description.wheels[i];
-            let row = sliding(w.x, w.y, w.beta);
-            let lateral = g.lin([row[0], row[1], 0.0]);
-            let name = &w.name;
-            let code = quote! {
+        Omega::OnAxle { wheel, lateral } => {
+            let lateral = g.lin(&lateral);
+            let name = wheel.as_str();
+            quote! {
                 // Eq. (11): no velocity along the fixed axle at the origin.
-                ::wmr::kinematics::check_lateral(#name, #lateral, #abs_u + #abs_v)?;
+                const WHEEL: #rt::WheelName = #rt::WheelName::new(#name);
+                #rt::check_lateral(WHEEL, #lateral, #abs_uv)?;
                 #given
-            };
-            (Omega { substitute: None }, code)
+            }
         }
-        _ => (Omega { substitute: None }, given),
+        Omega::Given => given,
     }
 }
 
 /// One wheel's command expression.
-fn wheel_code(g: &Gen, w: &Wheel, n: &Ident, omega: &Omega) -> TokenStream {
-    let (x, y, r) = (w.x, w.y, w.radius);
-    match w.params {
-        KindParams::Fixed => {
-            // Eq. (10) with beta constant; (14)/(16) after omega is fixed.
-            let phi = g.lin(omega.apply(scale3(rolling(x, y, w.beta), -1.0 / r)));
-            quote!(::wmr::FixedCommand { phi_dot: #phi })
+fn motion_code(g: &Gen, w: &WheelPlan, field: &Ident) -> TokenStream {
+    let rt = &g.rt;
+    match &w.motion {
+        Motion::Fixed { phi } => {
+            let phi = g.lin(phi);
+            quote!(#rt::FixedCommand { phi_dot: #phi })
         }
-        KindParams::Swedish { gamma, roller_radius } => {
-            let sg = gamma.sin();
-            let phi = g.lin(omega.apply(scale3(sliding(x, y, w.beta + gamma), -1.0 / (r * sg)))); // (19)
-            let roller =
-                g.lin(omega.apply(scale3(sliding(x, y, w.beta), 1.0 / (roller_radius * sg)))); // (20)
-            quote!(::wmr::SwedishCommand { phi_dot: #phi, roller_phi_dot: #roller })
+        Motion::Swedish { phi, roller } => {
+            let (phi, roller) = (g.lin(phi), g.lin(roller));
+            quote!(#rt::SwedishCommand { phi_dot: #phi, roller_phi_dot: #roller })
         }
-        KindParams::Orientable { steering_range } => {
-            // Eq. (7): the contact point moves at (-a, b) in R.
-            let (ca, cb) = (omega.apply([-1.0, 0.0, y]), omega.apply([0.0, 1.0, x]));
-            // A range narrower than a half turn reaches at most one branch, the one within
-            // a quarter turn of its middle: (a, b) is rotated by -mid here, at expansion.
-            let narrow = steering_range.filter(|&(lo, hi)| hi - lo < std::f64::consts::PI - 1e-9);
-            let mid = narrow.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi));
-            let (sm, cm) = mid.sin_cos();
-            let rot = |p: f64, q: f64| [0, 1, 2].map(|i| p * ca[i] + q * cb[i]);
-            let (a, b) = match narrow {
-                Some(_) => (g.lin(rot(cm, -sm)), g.lin(rot(sm, cm))),
-                None => (g.lin(ca), g.lin(cb)),
-            };
-            let inv_r = g.lit(1.0 / r);
-            let standstill = g.lit(wmr_runtime::STANDSTILL_SPEED);
-            let zero = g.lit(0.0);
-            // a, b are bounded by the finite inputs; an overflow shows in the output check.
-            let n_expr = g.call("sqrt", quote!(a * a + b * b));
-            let hold = quote!(::wmr::OrientableCommand { beta: sensed.#n, phi_dot: #zero, reorient: false });
-            let choose = match steering_range {
-                None => {
-                    // Eqs. (8), (10): four quadrants, phi_dot <= 0.
-                    let atan2 = g.call("atan2", quote!(a, b));
-                    quote! {
-                        let n = #n_expr;
-                        if n <= #standstill {
-                            #hold
-                        } else {
-                            ::wmr::OrientableCommand { beta: #atan2, phi_dot: -(n * #inv_r), reorient: false }
-                        }
-                    }
-                }
-                Some(range) if two_quadrant(range) => {
-                    // Eq. (43): two quadrants, phi_dot signed by b. At b = 0 both
-                    // +/-pi/2 are reachable: the branch choice takes the nearer.
-                    let atan = g.call("atan", quote!(a / b));
-                    let (lo, hi) = (g.lit(range.0), g.lit(range.1));
-                    quote! {
-                        let n = #n_expr;
-                        if n <= #standstill {
-                            #hold
-                        } else if b > #zero {
-                            ::wmr::OrientableCommand { beta: #atan, phi_dot: -(n * #inv_r), reorient: false }
-                        } else if b < #zero {
-                            ::wmr::OrientableCommand { beta: #atan, phi_dot: n * #inv_r, reorient: false }
-                        } else {
-                            // b = 0: both +/-pi/2 are reachable (no reorientation).
-                            let (beta, phi_dot) = ::wmr::kinematics::steer_rare(a, b, #inv_r, (#lo, #hi), sensed.#n);
-                            ::wmr::OrientableCommand { beta, phi_dot, reorient: false }
-                        }
-                    }
-                }
-                Some((lo, hi)) if narrow.is_some() => {
+        Motion::Orientable { a, b, inv_radius, branch } => {
+            let (a, b, inv_r) = (g.lin(a), g.lin(b), g.lit(*inv_radius));
+            let prev = quote!(sensed.#field);
+            let choose = match *branch {
+                Branch::Free => quote!(#rt::steer_free(a, b, #inv_r, #prev)),
+                Branch::TwoQuadrant => quote!(#rt::steer_two_quadrant(a, b, #inv_r, #prev)),
+                Branch::Narrow { lo, hi, mid, sin_mid, cos_mid } => {
                     let (lo, hi, mid, sm, cm) =
-                        (g.lit(lo), g.lit(hi), g.lit(mid), g.lit(sm), g.lit(cm));
-                    quote!(::wmr::kinematics::steer_narrow(a, b, #inv_r, #mid, (#sm, #cm), #lo, #hi, sensed.#n))
+                        (g.lit(lo), g.lit(hi), g.lit(mid), g.lit(sin_mid), g.lit(cos_mid));
+                    quote!(#rt::steer_narrow(a, b, #inv_r, #mid, (#sm, #cm), #lo, #hi, #prev))
                 }
-                Some((lo, hi)) => {
+                Branch::Wide { lo, hi } => {
                     let (lo, hi) = (g.lit(lo), g.lit(hi));
-                    quote!(::wmr::kinematics::steer(a, b, #inv_r, ::core::option::Option::Some((#lo, #hi)), sensed.#n))
+                    quote!(#rt::steer_wide(a, b, #inv_r, (#lo, #hi), #prev))
                 }
             };
             quote!({
+                // Eq. (7): the contact point moves at (-a, b) in R.
                 let a = #a;
                 let b = #b;
                 #choose
             })
         }
-        KindParams::Castor { offset: d, delta, .. } => {
-            // Eqs. (17), (18) at the sensed angle.
-            let (sd, cd) = delta.sin_cos();
-            let sin_cos_b = g.call("sin_cos", quote!(beta));
-            let shifted = if delta == 0.0 {
-                quote!(let sbd = sb; let cbd = cb;)
-            } else {
-                let sbd = g.sum(&[(cd, Some(quote!(sb))), (sd, Some(quote!(cb)))]);
-                let cbd = g.sum(&[(cd, Some(quote!(cb))), (-sd, Some(quote!(sb)))]);
-                quote!(let sbd = #sbd; let cbd = #cbd;)
-            };
-            let dc = d * cd;
-            let w_coef_17 = g.sum(&[(x, Some(quote!(sbd))), (-y, Some(quote!(cbd))), (-dc, None)]);
-            let w_coef_18 = g.sum(&[(x, Some(quote!(cb))), (y, Some(quote!(sb)))]);
-            let inv_dc = g.lit(1.0 / dc);
-            let inv_rc = g.lit(-1.0 / (r * cd));
+        Motion::Castor { beta_dot, phi } => {
+            let (s, c) = (format_ident!("sb"), format_ident!("cb"));
+            let sin_cos = g.call("sin_cos", quote!(beta));
+            let (beta_dot, phi) = (g.trig_lin(beta_dot, &s, &c), g.trig_lin(phi, &s, &c));
             quote!({
-                let beta = sensed.#n;
-                let (sb, cb) = #sin_cos_b;
-                #shifted
-                ::wmr::CastorCommand {
-                    beta,
-                    beta_dot: (cbd * u + sbd * v + (#w_coef_17) * w) * #inv_dc,
-                    phi_dot: (cb * v - sb * u + (#w_coef_18) * w) * #inv_rc,
-                }
+                let beta = sensed.#field;
+                let (sb, cb) = #sin_cos;
+                #rt::CastorCommand { beta, beta_dot: #beta_dot, phi_dot: #phi }
             })
         }
     }
 }
 
-/// Forward kinematics: the known no-slip rows of every wheel (as the model's
-/// `known_rows`), solved by the runtime's least squares with omega scaled by the size.
-fn forward_code(g: &Gen, model: &Model, names: &[Ident]) -> TokenStream {
-    let l = model.class.scale;
-    let mut prelude = TokenStream::new();
-    let mut rows: Vec<TokenStream> = Vec::new();
-    let mut rhs: Vec<TokenStream> = Vec::new();
-    let mut checks: Vec<TokenStream> = Vec::new();
-    // Rows whose entries are all constants, with their right-hand side as one
-    // coefficient times one reading term (or zero); a driven orientable wheel's pair
-    // counts, rotated back to beta = 0. Where every row is, the least squares folds to
-    // a constant pseudo-inverse at expansion time.
-    let mut constant: Vec<Option<ConstantRow>> = Vec::new();
-    let mut push = |row: [TokenStream; 3], b: TokenStream, numeric: Option<ConstantRow>| {
-        rows.push(quote!([#(#row),*]));
-        rhs.push(b);
-        constant.push(numeric);
+/// The body of `inverse`.
+fn inverse_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let cmd = &n.cmd;
+    let omega = omega_code(g, plan);
+    // Wheels that call libm (steered: atan, sin_cos) first, the linear ones after, so
+    // that fewer values live across the calls: a struct literal evaluates its fields in
+    // the order written.
+    let mut order: Vec<usize> = (0..plan.wheels().len()).collect();
+    order.sort_by_key(|&i| {
+        !matches!(plan.wheels()[i].spec.kind, WheelKind::Orientable | WheelKind::Castor)
+    });
+    let fields = order.iter().map(|&i| {
+        let field = &n.wheels[i];
+        let body = motion_code(g, &plan.wheels()[i], field);
+        quote!(#field: #body)
+    });
+    // One finiteness test for every input and output: NaN and infinities propagate
+    // through the sum. u covers theta, vx and vy (a non-finite one makes u NaN or
+    // infinite, whatever the heading), w a given omega (one the fixed wheels complete
+    // comes from u); x, y and the sensed angles may reach no output, so they are added.
+    let sensed_terms: Vec<TokenStream> =
+        steerable(plan, n).map(|(_, _, field)| quote!(sensed.#field)).collect();
+    let outputs = plan.wheels().iter().zip(&n.wheels).flat_map(|(w, field)| {
+        let parts: &[&str] = match w.spec.kind {
+            WheelKind::Fixed => &["phi_dot"],
+            WheelKind::Orientable => &["phi_dot", "beta"],
+            WheelKind::Castor => &["phi_dot", "beta_dot"],
+            WheelKind::Swedish => &["phi_dot", "roller_phi_dot"],
+        };
+        parts.iter().map(move |p| {
+            let p = format_ident!("{}", p);
+            quote!(command.#field.#p)
+        })
+    });
+    let w_term = match plan.omega {
+        Omega::Completed { .. } => None,
+        _ => Some(quote!(w)),
     };
-    let konst = |r: [f64; 3]| [g.lit(r[0]), g.lit(r[1]), g.lit(r[2] / l)];
-    let scaled = |r: [f64; 3]| [r[0], r[1], r[2] / l];
-    for (w, n) in model.description.wheels.iter().zip(names) {
-        let (x, y, r) = (w.x, w.y, w.radius);
-        let phi = quote!(readings.#n.phi_dot);
-        if w.driven {
-            checks.push(phi.clone());
+    let all: Vec<TokenStream> = [quote!(posture.x), quote!(posture.y), quote!(u)]
+        .into_iter()
+        .chain(w_term)
+        .chain(sensed_terms.iter().cloned())
+        .chain(outputs)
+        .collect();
+    let all_finite = g.call("is_finite", quote!(#(#all)+*));
+    let sensed_finite = if sensed_terms.is_empty() {
+        quote!(true)
+    } else {
+        g.call("is_finite", quote!(#(#sensed_terms)+*))
+    };
+    let sin_cos = g.call("sin_cos", quote!(posture.theta));
+    quote! {
+        // Eq. (4): the velocity in R.
+        let (u, v) = #rt::to_robot(#sin_cos, velocity.vx, velocity.vy);
+        #omega
+        let command = #cmd { #(#fields,)* };
+        // The slow path names the culprit.
+        if !#all_finite {
+            return #rt::core::result::Result::Err(#rt::non_finite(posture, velocity, #sensed_finite));
         }
-        match w.params {
-            KindParams::Fixed => {
-                let sl = sliding(x, y, w.beta);
-                push(konst(sl), g.lit(0.0), Some((scaled(sl), None)));
-                if w.driven {
-                    let ro = rolling(x, y, w.beta);
-                    push(
-                        konst(ro),
-                        g.sum(&[(-r, Some(phi.clone()))]),
-                        Some((scaled(ro), Some((-r, phi)))),
-                    );
-                }
-            }
-            KindParams::Orientable { .. } => {
-                let (sb, cb) = (format_ident!("s_{}", n), format_ident!("c_{}", n));
-                let beta = quote!(readings.#n.beta);
-                checks.push(beta.clone());
-                let sin_cos_b = g.call("sin_cos", beta);
-                prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
-                let lever = g.sum(&[(x / l, Some(quote!(#sb))), (-y / l, Some(quote!(#cb)))]);
-                if w.driven {
-                    // Both rows are R(beta) times the rows at beta = 0, and R is a rotation:
-                    // the least squares is that of the beta = 0 rows (constant) with the
-                    // readings rotated back, R^T (0, -r phi_dot) = (r s phi_dot, -r c phi_dot),
-                    // and the residual norm is the same.
-                    let arm = g.sum(&[(x / l, Some(quote!(#cb))), (y / l, Some(quote!(#sb)))]);
-                    let (sl, ro) = (sliding(x, y, 0.0), rolling(x, y, 0.0));
-                    push(
-                        [quote!(#cb), quote!(#sb), lever],
-                        g.lit(0.0),
-                        Some((scaled(sl), Some((r, quote!(#sb * #phi))))),
-                    );
-                    push(
-                        [quote!(-#sb), quote!(#cb), arm],
-                        g.sum(&[(-r, Some(phi.clone()))]),
-                        Some((scaled(ro), Some((-r, quote!(#cb * #phi))))),
-                    );
-                } else {
-                    push([quote!(#cb), quote!(#sb), lever], g.lit(0.0), None);
-                }
-            }
-            KindParams::Castor { offset: d, delta, steered } => {
-                let (sd, cd) = delta.sin_cos();
-                let (sb, cb) = (format_ident!("s_{}", n), format_ident!("c_{}", n));
-                let (sbd, cbd) = (format_ident!("sd_{}", n), format_ident!("cd_{}", n));
-                let beta = quote!(readings.#n.beta);
-                let beta_dot = quote!(readings.#n.beta_dot);
-                checks.push(beta.clone());
-                let sin_cos_b = g.call("sin_cos", beta);
-                prelude.extend(quote!(let (#sb, #cb) = #sin_cos_b;));
-                if steered {
-                    checks.push(beta_dot.clone());
-                    let s_shift = g.sum(&[(cd, Some(quote!(#sb))), (sd, Some(quote!(#cb)))]);
-                    let c_shift = g.sum(&[(cd, Some(quote!(#cb))), (-sd, Some(quote!(#sb)))]);
-                    prelude.extend(quote!(let #sbd = #s_shift; let #cbd = #c_shift;));
-                    let lever = g.sum(&[
-                        (x / l, Some(quote!(#sbd))),
-                        (-y / l, Some(quote!(#cbd))),
-                        (-d * cd / l, None),
-                    ]);
-                    push(
-                        [quote!(#cbd), quote!(#sbd), lever],
-                        g.sum(&[(d * cd, Some(beta_dot.clone()))]),
-                        None,
-                    );
-                    if w.driven {
-                        let arm = g.sum(&[
-                            (x / l, Some(quote!(#cbd))),
-                            (y / l, Some(quote!(#sbd))),
-                            (d * sd / l, None),
-                        ]);
-                        let b = g.sum(&[(-d * sd, Some(beta_dot)), (-r, Some(phi))]);
-                        push([quote!(-#sbd), quote!(#cbd), arm], b, None);
-                    }
-                } else if w.driven {
-                    let arm = g.sum(&[(x / l, Some(quote!(#cb))), (y / l, Some(quote!(#sb)))]);
-                    push([quote!(-#sb), quote!(#cb), arm], g.sum(&[(-r * cd, Some(phi))]), None);
-                }
-            }
-            KindParams::Swedish { gamma, .. } => {
-                if w.driven {
-                    let sl = sliding(x, y, w.beta + gamma);
-                    let k = -r * gamma.sin();
-                    push(
-                        konst(sl),
-                        g.sum(&[(k, Some(phi.clone()))]),
-                        Some((scaled(sl), Some((k, phi)))),
-                    );
-                }
-            }
+        #rt::core::result::Result::Ok(#rt::Solution {
+            velocity: #rt::Rates { vx: velocity.vx, vy: velocity.vy, omega: w },
+            command,
+        })
+    }
+}
+
+/// The body of `forward`: the plan's folded least squares, or its rows solved by the
+/// runtime's least squares.
+fn forward_body(g: &Gen, fw: &ForwardPlan, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let wheels = plan.wheels();
+    // What every robot reads: driven wheels' rates, steering angles, steered castors'
+    // rates.
+    let mut checks: Vec<TokenStream> = Vec::new();
+    for (w, field) in wheels.iter().zip(&n.wheels) {
+        if w.spec.driven {
+            checks.push(quote!(readings.#field.phi_dot));
+        }
+        if matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor) {
+            checks.push(quote!(readings.#field.beta));
+        }
+        if w.spec.kind == WheelKind::Castor && w.spec.steered {
+            checks.push(quote!(readings.#field.beta_dot));
         }
     }
-    let k = rows.len();
-    let f = &g.f;
-    let inv_l = g.lit(1.0 / l);
-    let sin_cos_t = g.call("sin_cos", quote!(theta));
     let theta_ok = g.call("is_finite", quote!(theta));
     let inputs_ok = g.call("is_finite", quote!(theta #(+ #checks)*));
     let each_ok: Vec<TokenStream> = checks.iter().map(|x| g.call("is_finite", x.clone())).collect();
-    let odometry_ok = g.call("is_finite", quote!(velocity.vx + velocity.vy + w + residual));
-    let all_constant: Option<Vec<ConstantRow>> = constant.into_iter().collect();
-    let solve = match all_constant {
-        Some(c) => folded_least_squares(g, &c),
-        None => quote! {
-            let mut rows: [[#f; 3]; #k] = [#(#rows),*];
-            let mut rhs: [#f; #k] = [#(#rhs),*];
-            let ([eu, ev, ew], residual) = ::wmr::kinematics::least_squares(&mut rows, &mut rhs)?;
-        },
+    let readings_check = if each_ok.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            if !(#(#each_ok)&&*) {
+                return #rt::core::result::Result::Err(#rt::FkError::NonFinite("a wheel reading"));
+            }
+        }
     };
+    let angle = |i: usize| (format_ident!("s_{}", n.wheels[i]), format_ident!("c_{}", n.wheels[i]));
+    let mut uses_angle = vec![false; wheels.len()];
+    let solve = match &fw.folded {
+        Some(folded) => {
+            for t in &folded.terms[..usize::from(folded.n_terms)] {
+                if matches!(t, Term::SinPhi(_) | Term::CosPhi(_)) {
+                    uses_angle[t.wheel()] = true;
+                }
+            }
+            folded_code(g, folded, n)
+        }
+        None => rows_code(g, fw, plan, n, &mut uses_angle),
+    };
+    let prelude = uses_angle.iter().enumerate().filter(|(_, u)| **u).map(|(i, _)| {
+        let (s, c) = angle(i);
+        let field = &n.wheels[i];
+        let sin_cos = g.call("sin_cos", quote!(readings.#field.beta));
+        quote!(let (#s, #c) = #sin_cos;)
+    });
+    let sin_cos_t = g.call("sin_cos", quote!(theta));
+    let odometry_ok = g.call("is_finite", quote!(vx + vy + w + residual));
     quote! {
         // One finiteness test on a sum (NaN and infinities propagate); only where it
         // fails (or huge finite readings overflowed it) is each one tested.
         if !#inputs_ok {
             if !#theta_ok {
-                return ::core::result::Result::Err(::wmr::FkError::NonFinite("heading theta"));
+                return #rt::core::result::Result::Err(#rt::FkError::NonFinite("heading theta"));
             }
-            if !(true #(&& #each_ok)*) {
-                return ::core::result::Result::Err(::wmr::FkError::NonFinite("a wheel reading"));
-            }
+            #readings_check
         }
-        #prelude
+        #(#prelude)*
         #solve
-        let w = ew * #inv_l;
-        let (s, c) = #sin_cos_t;
-        let velocity = ::wmr::Rates { vx: eu * c - ev * s, vy: eu * s + ev * c, omega: w };
+        let (vx, vy) = #rt::to_global(#sin_cos_t, u, v);
         // Finite readings can still overflow the sums (the model tests the same).
         if !#odometry_ok {
-            return ::core::result::Result::Err(::wmr::FkError::NonFinite(::wmr::kinematics::READINGS_TOO_LARGE));
+            return #rt::core::result::Result::Err(#rt::FkError::NonFinite(#rt::READINGS_TOO_LARGE));
         }
-        ::core::result::Result::Ok(::wmr::Odometry { velocity, residual })
+        #rt::core::result::Result::Ok(#rt::Odometry {
+            velocity: #rt::Rates { vx, vy, omega: w },
+            residual,
+        })
     }
 }
 
-/// Least squares with constant rows, folded at expansion time: (u, v, w scale) is the
-/// pseudo-inverse times the reading terms, computed here by the runtime's own least
-/// squares on each unit right-hand side, and the residual is (M P - I) b written out.
-fn folded_least_squares(g: &Gen, rows: &[ConstantRow]) -> TokenStream {
-    let k = rows.len();
-    // Column i of the pseudo-inverse: the solution for rhs = e_i.
-    let mut pinv: Vec<[f64; 3]> = Vec::with_capacity(k);
-    for i in 0..k {
-        let mut m: Vec<[f64; 3]> = rows.iter().map(|r| r.0).collect();
-        let mut b: Vec<f64> = (0..k).map(|j| if i == j { 1.0 } else { 0.0 }).collect();
-        match wmr_runtime::kinematics::least_squares(&mut m, &mut b) {
-            Ok((x, _)) => pinv.push(x),
-            Err(wmr_runtime::FkError::Singular { rank }) => {
-                return quote!(return ::core::result::Result::Err(::wmr::FkError::Singular { rank: #rank }););
-            }
-            Err(_) => {
-                return quote!(return ::core::result::Result::Err(::wmr::FkError::Singular { rank: 0 }););
-            }
-        }
+/// A reading term as an expression.
+fn term_expr(t: Term, n: &Names) -> TokenStream {
+    let field = &n.wheels[t.wheel()];
+    let (s, c) = (format_ident!("s_{}", field), format_ident!("c_{}", field));
+    match t {
+        Term::Phi(_) => quote!(readings.#field.phi_dot),
+        Term::SinPhi(_) => quote!(#s * readings.#field.phi_dot),
+        Term::CosPhi(_) => quote!(#c * readings.#field.phi_dot),
     }
-    // eta_j = sum_i P[j][i] c_i x_i over the rows with a reading.
-    let eta = |j: usize| {
-        let terms: Vec<(f64, Option<TokenStream>)> = rows
-            .iter()
-            .enumerate()
-            .filter_map(|(i, r)| r.1.as_ref().map(|(c, x)| (pinv[i][j] * c, Some(x.clone()))))
-            .collect();
-        g.sum(&terms)
+}
+
+/// (u, v, w) and the residual as constant combinations of the reading terms.
+fn folded_code(g: &Gen, folded: &Folded, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let nt = usize::from(folded.n_terms);
+    let terms: Vec<TokenStream> = folded.terms[..nt].iter().map(|&t| term_expr(t, n)).collect();
+    let combine = |row: &[f64]| {
+        let parts: Vec<Term2> =
+            row[..nt].iter().zip(&terms).map(|(c, t)| (*c, Some(t.clone()))).collect();
+        g.sum(&parts)
     };
-    let (eu, ev, ew) = (eta(0), eta(1), eta(2));
-    // Residual row k: (M P)_{k i} c_i x_i - c_k x_k.
-    let residuals = rows.iter().enumerate().map(|(kk, rk)| {
-        let terms: Vec<(f64, Option<TokenStream>)> = rows
+    let (u, v, w) =
+        (combine(&folded.velocity[0]), combine(&folded.velocity[1]), combine(&folded.velocity[2]));
+    let nr = usize::from(folded.n_residual);
+    let names: Vec<Ident> = (0..nr).map(|i| format_ident!("r_{}", i)).collect();
+    let residuals = folded.residual[..nr].iter().map(|row| combine(row));
+    let residual = if nr == 0 {
+        g.lit(0.0)
+    } else {
+        // The runtime's norm rescales where the squares overflow (huge finite readings).
+        quote!(#rt::norm(&[#(#names),*]))
+    };
+    quote! {
+        // The folded least squares: (u, v, w) and an orthonormal projection of the
+        // no-slip residual, constant combinations of the readings.
+        let u = #u;
+        let v = #v;
+        let w = #w;
+        #(let #names = #residuals;)*
+        let residual = #residual;
+    }
+}
+
+/// The rows the usual readings select, solved by the runtime's least squares.
+fn rows_code(
+    g: &Gen,
+    fw: &ForwardPlan,
+    plan: &Plan,
+    n: &Names,
+    uses_angle: &mut [bool],
+) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let wheels = plan.wheels();
+    let dof = usize::from(fw.dof);
+    let mut rows: Vec<TokenStream> = Vec::new();
+    let mut rhs: Vec<TokenStream> = Vec::new();
+    for row in &fw.rows[..usize::from(fw.n_rows)] {
+        let i = usize::from(row.wheel);
+        let w = &wheels[i];
+        let beta_dot = w.spec.kind == WheelKind::Castor && w.spec.steered;
+        if !row.needs.met(w.spec.driven, beta_dot) {
+            continue;
+        }
+        let field = &n.wheels[i];
+        let (s, c) = (format_ident!("s_{}", field), format_ident!("c_{}", field));
+        if row.coef.iter().any(|t| !t.is_constant()) {
+            uses_angle[i] = true;
+        }
+        let coefs = row.coef.iter().map(|t| g.sum(&g.trig(t, &s, &c)));
+        rows.push(quote!([#(#coefs),*]));
+        rhs.push(g.sum(&[
+            (row.phi, Some(quote!(readings.#field.phi_dot))),
+            (row.beta_dot, Some(quote!(readings.#field.beta_dot))),
+        ]));
+    }
+    let k = rows.len();
+    let unknowns = (0..3).map(|j| {
+        if j < dof {
+            let z = format_ident!("z{}", j);
+            quote!(#z)
+        } else {
+            quote!(_)
+        }
+    });
+    let basis = |part: fn(&Lin) -> f64| {
+        let terms: Vec<Term2> = fw.basis[..dof]
             .iter()
             .enumerate()
-            .filter_map(|(i, r)| {
-                let (c, x) = r.1.as_ref()?;
-                let mp: f64 = (0..3).map(|j| rk.0[j] * pinv[i][j]).sum();
-                let delta = if i == kk { 1.0 } else { 0.0 };
-                Some(((mp - delta) * c, Some(x.clone())))
+            .map(|(j, b)| {
+                let z = format_ident!("z{}", j);
+                (part(b), Some(quote!(#z)))
             })
             .collect();
         g.sum(&terms)
-    });
-    let names: Vec<Ident> = (0..k).map(|i| format_ident!("r_{}", i)).collect();
+    };
+    let (u, v, w) = (basis(|b| b.u), basis(|b| b.v), basis(|b| b.w));
     quote! {
-        #(let #names = #residuals;)*
-        let eu = #eu;
-        let ev = #ev;
-        let ew = #ew;
-        // The runtime's norm rescales where the squares overflow (huge finite readings).
-        let residual = ::wmr::kinematics::norm(&[#(#names),*]);
+        // Least squares over the unknowns z of the velocities the robot can have.
+        let mut rows: [[#f; 3]; #k] = [#(#rows),*];
+        let mut rhs: [#f; #k] = [#(#rhs),*];
+        let ([#(#unknowns),*], residual) = #rt::least_squares_in(&mut rows, &mut rhs, #dof)?;
+        let u = #u;
+        let v = #v;
+        let w = #w;
     }
 }
 
 /// The rustdoc of the `Robot` impl: the classification and the wheels.
 fn robot_doc(model: &Model) -> String {
     let d = &model.description;
-    let c = &model.class;
-    let t = c.robot_type;
+    let plan = &model.plan;
+    let t = plan.robot_type;
     let mut s = format!(" Controller for `{}`", d.name);
     if let Some(text) = &d.description {
         s.push_str(&format!(": {}", text.trim().replace('\n', " ")));
@@ -860,26 +857,26 @@ fn robot_doc(model: &Model) -> String {
         t.steerability(),
         t.maneuverability()
     ));
-    s.push_str(match c.axle {
+    s.push_str(match plan.axle {
         AxleCase::NoFixedWheel => "no fixed wheel.",
         AxleCase::OnAxle => "origin of R on the fixed wheels' axle (omega must be given, eq. 11).",
         AxleCase::OffAxle => "origin of R off the fixed wheels' axle (omega completed by eq. 12).",
     });
     s.push_str(&format!(
         "\n The planner gives {}; Table 4: {}.\n\n | wheel | kind | x (m) | y (m) | driven | steered | equations |\n |---|---|---|---|---|---|---|\n",
-        c.references.join(", "),
-        c.reference_condition
+        plan.tracking.references().join(", "),
+        plan.tracking
     ));
-    for (w, eqs) in d.wheels.iter().zip(&c.wheel_equations) {
+    for w in plan.wheels() {
         s.push_str(&format!(
             " | `{}` | {} | {} | {} | {} | {} | {} |\n",
             w.name,
-            w.kind().as_str(),
-            short(w.x),
-            short(w.y),
-            w.driven,
-            w.steering_actuated(),
-            equations_text(eqs)
+            w.spec.kind.as_str(),
+            short(w.spec.position.0),
+            short(w.spec.position.1),
+            w.spec.driven,
+            w.spec.steered,
+            Equations(w.equations)
         ));
     }
     s
@@ -892,12 +889,16 @@ fn short(x: f64) -> String {
 }
 
 /// What a rejected description still generates, so that its errors do not cascade.
-pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStream {
-    let g = Gen::new(float);
-    let f = &g.f;
+pub fn skeleton(
+    ident: &Ident,
+    vis: &Visibility,
+    float: FloatType,
+    krate: &TokenStream,
+) -> TokenStream {
+    let g = Gen::new(float, krate);
+    let (f, rt) = (&g.f, &g.rt);
     let cmd = format_ident!("{}Command", ident);
     let sensed = format_ident!("{}Sensed", ident);
-    let msg = "the robot description was rejected at compile time";
     quote! {
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #cmd {}
@@ -905,39 +906,42 @@ pub fn skeleton(ident: &Ident, vis: &Visibility, float: FloatType) -> TokenStrea
         #vis struct #sensed {}
         #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
-            impl ::wmr::Commands<#f> for #cmd {
-                const WHEELS: &'static [::wmr::WheelInfo] = &[];
-                fn wheel(&self, _: usize) -> ::core::option::Option<::wmr::WheelCommand<#f>> {
-                    ::core::option::Option::None
+            impl #rt::Commands<#f> for #cmd {
+                const WHEELS: &'static [#rt::WheelInfo] = &[];
+                fn wheel(&self, _: usize) -> #rt::core::option::Option<#rt::WheelCommand<#f>> {
+                    #rt::core::option::Option::None
                 }
-                fn set_wheel(&mut self, _: usize, _: ::wmr::WheelCommand<#f>) -> bool {
+                fn set_wheel(&mut self, _: usize, _: #rt::WheelCommand<#f>) -> bool {
                     false
                 }
             }
-            impl ::wmr::Robot for #ident {
+            impl #rt::Robot for #ident {
                 type Float = #f;
                 type Command = #cmd;
                 type Sensed = #sensed;
-                const INFO: ::wmr::RobotInfo = ::wmr::RobotInfo {
+                const INFO: #rt::RobotInfo = #rt::RobotInfo {
                     name: "",
-                    robot_type: ::wmr::RobotType::Type1,
-                    axle: ::wmr::AxleCase::NoFixedWheel,
-                    references: &[],
-                    reference_condition: "",
+                    robot_type: #rt::RobotType::Type1,
+                    axle: #rt::AxleCase::NoFixedWheel,
+                    tracking: #rt::Tracking {
+                        references: 3,
+                        condition: #rt::Condition::PostureC0,
+                        manoeuvre: #rt::Manoeuvre::Connect,
+                    },
                     wheels: &[],
-                    rolling_direction: ::core::option::Option::None,
+                    rolling_direction: #rt::core::option::Option::None,
                     scale: 1.0,
-                    limits: ::wmr::Limits::NONE,
+                    limits: #rt::Limits::NONE,
                 };
                 fn inverse(
-                    _: &::wmr::Posture<#f>,
-                    _: &::wmr::Velocity<#f>,
+                    _: &#rt::Posture<#f>,
+                    _: &#rt::Velocity<#f>,
                     _: &#sensed,
-                ) -> ::core::result::Result<::wmr::Solution<#cmd, #f>, ::wmr::IkError<'static>> {
-                    ::core::result::Result::Err(::wmr::IkError::NonFinite(#msg))
+                ) -> #rt::core::result::Result<#rt::Solution<#cmd, #f>, #rt::IkError> {
+                    #rt::core::result::Result::Err(#rt::IkError::Rejected)
                 }
-                fn forward(_: #f, _: &#cmd) -> ::core::result::Result<::wmr::Odometry<#f>, ::wmr::FkError> {
-                    ::core::result::Result::Err(::wmr::FkError::NonFinite(#msg))
+                fn forward(_: #f, _: &#cmd) -> #rt::core::result::Result<#rt::Odometry<#f>, #rt::FkError> {
+                    #rt::core::result::Result::Err(#rt::FkError::Rejected)
                 }
                 fn remember(_: &mut #sensed, _: &#cmd) {}
                 fn set_angle(_: &mut #sensed, _: usize, _: #f) -> bool {

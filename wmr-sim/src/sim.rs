@@ -6,12 +6,12 @@
 // Wheels are indexed across parallel fixed arrays (specs, actual, commands, states).
 #![allow(clippy::needless_range_loop)]
 
-use crate::control::{ControlError, Controller, DeadReckoning, arc_step, body_velocity};
-use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
-use crate::kinematics::{FkError, WheelCommand};
-use crate::reference::{Reference, Sample, wrap};
-use crate::types::{Posture, Velocity, WheelKind};
-use std::vec::Vec;
+use wmr_runtime::control::{arc_step, body_velocity};
+use wmr_runtime::reference::wrap;
+use wmr_runtime::{
+    ControlError, Controller, DeadReckoning, FkError, Kinematics, MAX_WHEELS, Posture, Reference,
+    Sample, Velocity, WheelCommand, WheelKind,
+};
 
 /// Steering actuator dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -139,10 +139,10 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
     /// A robot at rest at `posture`, wheels at their initial angles.
     pub fn new(kin: K, actuators: Actuators, posture: Posture) -> Self {
         let n = kin.wheel_count().min(MAX_WHEELS);
-        let mut actual = [rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
+        let mut actual = [WheelCommand::rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
         for (i, a) in actual.iter_mut().enumerate().take(n) {
             let w = kin.wheel(i);
-            *a = rest(w.kind, w.initial_angle);
+            *a = WheelCommand::rest(w.kind, w.initial_angle);
         }
         let seed = actuators.noise.map_or(0, |n| n.seed);
         let rng = Rng::new(seed);
@@ -175,7 +175,7 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         let (rate, angle) = self.actuators.noise.map_or((0.0, 0.0), |n| (n.encoder, n.angle));
         for (o, actual) in out.iter_mut().zip(&self.actual[..self.n]) {
             let mut draw = |sigma: f64| if sigma > 0.0 { sigma * self.rng.normal() } else { 0.0 };
-            *o = with_phi(*actual, actual.phi_dot() + draw(rate));
+            *o = actual.with_phi_dot(actual.phi_dot() + draw(rate));
             match o {
                 WheelCommand::Orientable(c) => c.beta += draw(angle),
                 WheelCommand::Castor(c) => {
@@ -280,7 +280,7 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
                         c.beta += c.beta_dot * dt;
                         WheelCommand::Castor(c)
                     }
-                    (w, p) if !spec.driven => with_phi(w, p.phi_dot()),
+                    (w, p) if !spec.driven => w.with_phi_dot(p.phi_dot()),
                     (w, _) => w,
                 };
             }
@@ -296,27 +296,6 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
             }
         }
         Ok(())
-    }
-}
-
-fn with_phi(w: WheelCommand, phi: f64) -> WheelCommand {
-    match w {
-        WheelCommand::Fixed(mut c) => {
-            c.phi_dot = phi;
-            WheelCommand::Fixed(c)
-        }
-        WheelCommand::Orientable(mut c) => {
-            c.phi_dot = phi;
-            WheelCommand::Orientable(c)
-        }
-        WheelCommand::Castor(mut c) => {
-            c.phi_dot = phi;
-            WheelCommand::Castor(c)
-        }
-        WheelCommand::Swedish(mut c) => {
-            c.phi_dot = phi;
-            WheelCommand::Swedish(c)
-        }
     }
 }
 
@@ -475,7 +454,7 @@ pub fn run<K, P, R>(
     duration: f64,
     record_every: usize,
     mut progress: impl FnMut(f64),
-) -> Result<Trace, ControlError<'static>>
+) -> Result<Trace, ControlError>
 where
     K: Kinematics<Float = f64>,
     P: Kinematics<Float = f64>,

@@ -1,6 +1,7 @@
 //! The `wmr` command line: JSON shapes, the values against the no-slip equations, and
 //! exit status 2 with the diagnostic on stderr for every bad description or argument.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use serde_json::Value;
@@ -9,7 +10,7 @@ use std::process::{Command, Output};
 fn wmr(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_wmr"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .output()
         .expect("wmr runs")
 }
@@ -187,7 +188,7 @@ fn fk_errors_name_the_problem() {
     let cases: [(&[&str], &str); 4] = [
         (
             &["fk", "robots/forklift.yaml"],
-            "error: the readings determine only 2 of the 3 velocity components at this steering configuration\n",
+            "error: the readings determine only 1 of the 2 velocity components the fixed wheels leave free at this steering configuration\n",
         ),
         (
             &["fk", "robots/forklift.yaml", "--phi-dot", "lef=1"],
@@ -405,8 +406,16 @@ fn references_and_sweep_report_the_paper_results() {
         ),
         "{text}"
     );
+    // A type 1 robot: theta_ref = chi turns by a quarter turn at the corner (p_ref C0
+    // breaks); a circle is tracked with no error.
     let out =
         wmr(&["references", "robots/mecanum.yaml", "--reference", "polyline:0.5;0,-1;4,-1;4,3"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("t = 8.000 s: theta_ref jumps by 1.5708 rad: stop and reorient the robot"),
+        "{text}"
+    );
+    let out = wmr(&["references", "robots/mecanum.yaml", "--reference", "circle:2,0.5"]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("no break"));
     let out = wmr(&[
         "sweep",

@@ -5,17 +5,18 @@
 // Wheels are indexed across parallel fixed arrays (specs, angles, commands).
 #![allow(clippy::needless_range_loop)]
 
-use crate::dynamic::{Kinematics, MAX_WHEELS, rest};
-use crate::kinematics::WheelCommand;
-use crate::reference::{Reference, Sample, wrap};
-use crate::types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
-use std::vec::Vec;
+use wmr_runtime::reference::wrap;
+use wmr_runtime::{
+    AxleCase, Kinematics, MAX_WHEELS, Posture, Reference, Sample, Velocity, WheelCommand, WheelKind,
+};
 
 /// What breaks at an event.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Break {
-    /// The posture reference jumps (C0 fails).
+    /// The position reference jumps (C0 fails).
     Posture,
+    /// theta_ref jumps (full maneuverability: C0 fails).
+    Heading,
     /// The tangent angle chi jumps.
     TangentAngle,
     /// The curvature kappa jumps.
@@ -29,24 +30,7 @@ pub enum Break {
     },
 }
 
-/// What the robot must do there to track with no error (Table 4's footnotes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Manoeuvre {
-    /// Stop and reorient the robot (type 2 on axle).
-    ReorientRobot,
-    /// Stop and reorient the orientable wheels.
-    ReorientWheels,
-}
-
-impl Manoeuvre {
-    /// A short description.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Manoeuvre::ReorientRobot => "stop and reorient the robot",
-            Manoeuvre::ReorientWheels => "stop and reorient the orientable wheels",
-        }
-    }
-}
+pub use wmr_runtime::plan::Manoeuvre;
 
 /// One place where the reference breaks the robot's condition.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,51 +52,6 @@ const CURVATURE_JUMP: f64 = 0.01;
 const VELOCITY_JUMP: f64 = 0.02;
 /// Sampling step of the analysis (s).
 pub const ANALYSIS_STEP: f64 = 1e-3;
-
-/// Which conditions of Table 4 apply to a robot.
-fn conditions<K: Kinematics<Float = f64>>(kin: &K) -> (bool, bool, bool, bool, bool, Manoeuvre) {
-    // (posture C0, chi C0, kappa C0, derivative C1, theta_ref C0), manoeuvre
-    use Manoeuvre::*;
-    let orientable_off_origin =
-        (0..kin.wheel_count()).filter(|&i| kin.wheel(i).kind == WheelKind::Orientable).count() > 1
-            || !single_orientable_at_origin(kin);
-    match (kin.robot_type(), kin.axle()) {
-        (RobotType::Type1, _) => (true, false, false, false, false, ReorientWheels),
-        (RobotType::Type2, AxleCase::OnAxle) => (true, true, false, false, false, ReorientRobot),
-        (RobotType::Type2, _) => (true, false, false, false, false, ReorientRobot),
-        (RobotType::Type4, AxleCase::OnAxle) => (true, false, true, false, false, ReorientWheels),
-        (RobotType::Type4, _) => (true, true, false, false, false, ReorientWheels),
-        (RobotType::Type3 | RobotType::Type5, _) if orientable_off_origin => {
-            (true, false, false, true, false, ReorientWheels)
-        }
-        (RobotType::Type3 | RobotType::Type5, _) => {
-            (true, true, false, false, true, ReorientWheels)
-        }
-    }
-}
-
-/// Whether the robot's single orientable wheel sits at the origin of R: found by the
-/// inverse kinematics (its contact point does not move under a pure rotation).
-fn single_orientable_at_origin<K: Kinematics<Float = f64>>(kin: &K) -> bool {
-    let n = kin.wheel_count().min(MAX_WHEELS);
-    let mut angles = [0.0; MAX_WHEELS];
-    let mut out = [rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
-    for i in 0..n {
-        angles[i] = kin.wheel(i).initial_angle;
-    }
-    if kin
-        .inverse_into(
-            &Posture::new(0.0, 0.0, 0.0),
-            &Velocity::new(0.0, 0.0, 1.0),
-            &angles[..n],
-            &mut out[..n],
-        )
-        .is_err()
-    {
-        return false;
-    }
-    (0..n).any(|i| matches!(out[i], WheelCommand::Orientable(c) if c.phi_dot == 0.0))
-}
 
 /// The heading the robot has when it tracks the reference sample exactly, given its
 /// heading a step before (restricted robots turn as their constraint dictates).
@@ -140,7 +79,7 @@ fn ideal_heading<K: Kinematics<Float = f64>>(
         return previous;
     }
     let n = kin.wheel_count().min(MAX_WHEELS);
-    let mut out = [rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
+    let mut out = [WheelCommand::rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
     match kin.inverse_into(
         &Posture::new(s.x, s.y, previous),
         &Velocity::linear(s.vx, s.vy),
@@ -160,13 +99,17 @@ where
     K: Kinematics<Float = f64>,
     R: Reference<f64> + ?Sized,
 {
-    let (c0, chi_c0, kappa_c0, c1, theta_c0, manoeuvre) = conditions(kin);
+    // Table 4's row for this robot, as the plan decided it.
+    let tracking = kin.tracking();
+    let (chi_c0, kappa_c0, c1, theta_c0) =
+        (tracking.chi_c0(), tracking.kappa_c0(), tracking.derivative_c1(), tracking.theta_c0());
+    let manoeuvre = tracking.manoeuvre;
     let n = kin.wheel_count().min(MAX_WHEELS);
     let mut angles = [0.0; MAX_WHEELS];
     for i in 0..n {
         angles[i] = kin.wheel(i).initial_angle;
     }
-    let mut out = [rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
+    let mut out = [WheelCommand::rest(WheelKind::Fixed, 0.0); MAX_WHEELS];
     let mut events = Vec::new();
     let steps = (duration / ANALYSIS_STEP).ceil() as usize;
     let mut prev = reference.sample(0.0);
@@ -181,8 +124,9 @@ where
         if k > 0 {
             let mut push = |what, jump: f64, m| events.push(Event { t, what, jump, manoeuvre: m });
             let dp = (s.x - prev.x).hypot(s.y - prev.y);
-            if c0 && dp > POSITION_JUMP {
-                push(Break::Posture, dp, manoeuvre);
+            // No stop removes a jump of the position: the planner must connect the ends.
+            if dp > POSITION_JUMP {
+                push(Break::Posture, dp, Manoeuvre::Connect);
             }
             let moving = s.v_t > 1e-9 && prev.v_t > 1e-9;
             let dchi = wrap(s.chi - prev.chi).abs();
@@ -203,9 +147,10 @@ where
             if c1 && dv > VELOCITY_JUMP {
                 push(Break::Derivative, dv, manoeuvre);
             }
+            // A jump of theta_ref: the robot stops and turns to it.
             let dth = wrap(s.theta - prev.theta).abs();
             if theta_c0 && dth > ANGLE_JUMP {
-                push(Break::Posture, dth, manoeuvre);
+                push(Break::Heading, dth, Manoeuvre::ReorientRobot);
             }
         }
         theta = ideal_heading(kin, &s, theta, ANALYSIS_STEP, &angles[..n]);

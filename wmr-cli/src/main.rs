@@ -1,0 +1,186 @@
+//! The `wmr` command line: inspect, solve and simulate robot descriptions at run time.
+//! One module per group of subcommands; what they print is `render`'s.
+
+mod args;
+mod kinematics;
+mod render;
+mod simulate;
+
+use args::{
+    PoleRange, Poles, RunArgs, parse_named, parse_poles, parse_posture, parse_range, parse_velocity,
+};
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+use wmr::model::Model;
+use wmr::{Posture, Velocity};
+
+#[derive(Parser)]
+#[command(name = "wmr", version, about = "Inspect and solve wheeled mobile robot descriptions")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Classify a description and show the equations each wheel uses.
+    Inspect {
+        /// The robot description (YAML).
+        file: String,
+        /// Print JSON instead of a report.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Inverse kinematics: every wheel's motion for a robot velocity at a posture.
+    Ik {
+        /// The robot description (YAML).
+        file: String,
+        /// Posture X,Y,THETA in G (metres, radians); default 0,0,0, where G and R
+        /// coincide and the velocity is the robot's own.
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_posture, default_value = "0,0,0")]
+        posture: Posture,
+        /// Velocity VX,VY[,OMEGA] in G (m/s, rad/s). Omega is completed where the robot
+        /// fixes it (types 2 and 4 off axle).
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_velocity)]
+        velocity: Velocity,
+        /// Sensed castor angle or previous steering angle, WHEEL=ANGLE (radians).
+        #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
+        betas: Vec<(String, f64)>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics (odometry): the robot velocity from wheel readings, by least
+    /// squares over every no-slip row whose motions are read, with the residual.
+    Fk {
+        /// The robot description (YAML).
+        file: String,
+        /// Heading THETA in G (radians); default 0, where the velocity is the robot's own.
+        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+        theta: f64,
+        /// A wheel's measured rotation rate, WHEEL=RATE (rad/s); wheels without one are
+        /// not read.
+        #[arg(long = "phi-dot", allow_hyphen_values = true, value_parser = parse_named)]
+        rates: Vec<(String, f64)>,
+        /// Sensed steering angle of an orientable or castor wheel, WHEEL=ANGLE (radians;
+        /// default: the file's initial angle).
+        #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
+        betas: Vec<(String, f64)>,
+        /// Measured steering rate of a castor, WHEEL=RATE (rad/s).
+        #[arg(long = "beta-dot", allow_hyphen_values = true, value_parser = parse_named)]
+        beta_dots: Vec<(String, f64)>,
+        /// Print JSON instead of a line.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Closed-loop simulation: position control (5), inverse kinematics, and a plant
+    /// with optional low-level dynamics.
+    Simulate {
+        /// The robot description (YAML).
+        file: String,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Poles A[,A[,A]] (1/s): one per referenced coordinate, or one for all.
+        #[arg(long, default_value = "1", value_parser = parse_poles)]
+        poles: Poles,
+        /// Insert the stops Table 4 asks for (hold, reorient, continue).
+        #[arg(long)]
+        plan_stops: bool,
+        /// Write the time series here (CSV).
+        #[arg(long)]
+        csv: Option<String>,
+        /// Write plots here (SVG).
+        #[arg(long)]
+        svg: Option<String>,
+    },
+    /// The stability study: for each pole, whether the errors converge.
+    Sweep {
+        /// The robot description (YAML).
+        file: String,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Poles FROM:TO:STEP (1/s).
+        #[arg(long, value_parser = parse_range)]
+        poles: PoleRange,
+        /// Convergence is judged on the peak error of the last WINDOW seconds against
+        /// the WINDOW before.
+        #[arg(long, default_value_t = 10.0)]
+        window: f64,
+    },
+    /// Table 4: where a reference breaks the robot type's tracking condition.
+    References {
+        /// The robot description (YAML).
+        file: String,
+        /// The reference (see `simulate --help`).
+        #[arg(long)]
+        reference: String,
+        /// Length of the analysis (s); default: the reference's own.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Initial heading of a restricted robot (rad).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        theta0: f64,
+    },
+}
+
+/// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
+const INVALID: u8 = 2;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli.command) {
+        Ok(out) => {
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err(msg) => {
+            eprintln!("{msg}");
+            ExitCode::from(INVALID)
+        }
+    }
+}
+
+/// Loads a description; every diagnostic on its own line, with the offending line.
+fn load(file: &str) -> Result<Model, String> {
+    Model::load(file).map_err(|errors| {
+        let shown: Vec<String> = errors
+            .0
+            .iter()
+            .map(|d| {
+                if d.line == 0 {
+                    format!("error: {d}")
+                } else {
+                    format!("error: {}", d.with_source())
+                }
+            })
+            .collect();
+        shown.join("\n")
+    })
+}
+
+/// Runs one subcommand; its output, or the message of an exit with status 2.
+fn execute(command: Command) -> Result<String, String> {
+    match command {
+        Command::Inspect { file, json } => kinematics::inspect(&load(&file)?, json),
+        Command::Ik { file, posture, velocity, betas, json } => {
+            kinematics::ik(&load(&file)?, &posture, &velocity, &betas, json)
+        }
+        Command::Fk { file, theta, rates, betas, beta_dots, json } => {
+            kinematics::fk(&load(&file)?, theta, &rates, &betas, &beta_dots, json)
+        }
+        Command::Simulate { file, run, poles, plan_stops, csv, svg } => simulate::simulate(
+            &load(&file)?,
+            &run,
+            poles,
+            plan_stops,
+            csv.as_deref(),
+            svg.as_deref(),
+        ),
+        Command::Sweep { file, run, poles, window } => {
+            simulate::sweep(&load(&file)?, &run, &poles, window)
+        }
+        Command::References { file, reference, duration, theta0 } => {
+            simulate::references(&load(&file)?, &reference, duration, theta0)
+        }
+    }
+}

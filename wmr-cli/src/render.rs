@@ -1,0 +1,184 @@
+//! What the command line prints: reports for people, JSON for programs.
+
+use serde::Serialize;
+use wmr::model::{Model, Solution};
+use wmr::{AxleCase, Odometry};
+
+/// Pretty JSON and a newline.
+pub fn to_json<T: Serialize>(value: &T) -> String {
+    match serde_json::to_string_pretty(value) {
+        Ok(s) => s + "\n",
+        Err(e) => format!("{{\"error\": \"{e}\"}}\n"),
+    }
+}
+
+#[derive(Serialize)]
+pub struct InspectJson<'a> {
+    name: &'a str,
+    #[serde(rename = "type")]
+    robot_type: u8,
+    mobility: u8,
+    steerability: u8,
+    maneuverability: u8,
+    on_axle: bool,
+    references: &'a [&'a str],
+    reference_condition: String,
+    wheels: Vec<WheelJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct WheelJson<'a> {
+    name: &'a str,
+    kind: &'a str,
+    equations: Vec<&'static str>,
+    driven: bool,
+    steered: bool,
+}
+
+impl<'a> InspectJson<'a> {
+    pub fn new(model: &'a Model) -> Self {
+        let p = &model.plan;
+        let t = p.robot_type;
+        InspectJson {
+            name: &model.description.name,
+            robot_type: t.number(),
+            mobility: t.mobility(),
+            steerability: t.steerability(),
+            maneuverability: t.maneuverability(),
+            on_axle: p.axle == AxleCase::OnAxle,
+            references: p.tracking.references(),
+            reference_condition: p.tracking.to_string(),
+            wheels: p
+                .wheels()
+                .iter()
+                .map(|w| WheelJson {
+                    name: w.name.as_str(),
+                    kind: w.spec.kind.as_str(),
+                    equations: w.equations.iter().map(|e| e.number()).collect(),
+                    driven: w.spec.driven,
+                    steered: w.spec.steered,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// `wmr inspect`'s report.
+pub fn inspect(model: &Model) -> String {
+    use std::fmt::Write;
+    let d = &model.description;
+    let p = &model.plan;
+    let t = p.robot_type;
+    let mut out = String::new();
+    let _ = writeln!(out, "{} ({})", d.name, d.file);
+    if let Some(text) = &d.description {
+        let _ = writeln!(out, "  {}", text.trim());
+    }
+    let g = if t.full_maneuverability() { "full" } else { "restricted" };
+    let _ = writeln!(
+        out,
+        "type {}: mobility m = {}, steerability s = {}, maneuverability g = {} ({g})",
+        t.number(),
+        t.mobility(),
+        t.steerability(),
+        t.maneuverability()
+    );
+    let axle = match p.axle {
+        AxleCase::NoFixedWheel => "no fixed wheel".to_string(),
+        AxleCase::OnAxle => {
+            "origin of R on the fixed wheels' axle (omega must be given: eq. 11)".to_string()
+        }
+        AxleCase::OffAxle => {
+            "origin of R off the fixed wheels' axle (omega completed by eq. 12)".to_string()
+        }
+    };
+    let _ = writeln!(out, "axle: {axle}");
+    let _ = writeln!(out, "references: {}", p.tracking.references().join(", "));
+    let _ = writeln!(out, "reference condition (Table 4): {}", p.tracking);
+    let velocity = p.velocity_equations();
+    if !velocity.is_empty() {
+        let numbers: Vec<&str> = velocity.iter().map(|e| e.number()).collect();
+        let _ = writeln!(out, "robot velocity: eqs. {}", numbers.join(", "));
+    }
+    let _ = writeln!(
+        out,
+        "\n{:<14} {:<10} {:>8} {:>8} {:>8} {:>7} {:<7} {:<7} equations",
+        "wheel", "kind", "x [m]", "y [m]", "beta", "r [m]", "driven", "steered"
+    );
+    for (w, plan) in d.wheels.iter().zip(p.wheels()) {
+        let yes = |b: bool| if b { "yes" } else { "no" };
+        let _ = writeln!(
+            out,
+            "{:<14} {:<10} {:>8.4} {:>8.4} {:>8.4} {:>7.4} {:<7} {:<7} {}",
+            w.name,
+            w.kind().as_str(),
+            w.x,
+            w.y,
+            w.beta,
+            w.radius,
+            yes(w.driven),
+            yes(w.steering_actuated()),
+            plan.equations.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(" ")
+        );
+    }
+    out
+}
+
+/// `wmr ik`'s table.
+pub fn ik(model: &Model, s: &Solution, completed: bool) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let v = s.velocity;
+    let how = if completed { " (omega completed by eq. 12)" } else { "" };
+    let _ = writeln!(
+        out,
+        "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s{how}",
+        v.vx, v.vy, v.omega
+    );
+    let _ = writeln!(
+        out,
+        "\n{:<14} {:<10} {:>12} {:>12} {:>12} {:>14}",
+        "wheel", "kind", "phi_dot", "beta", "beta_dot", "roller_phi_dot"
+    );
+    let opt = |o: Option<f64>| o.map_or("-".to_string(), |x| format!("{x:.6}"));
+    for w in &s.wheels {
+        let c = &w.command;
+        let _ = writeln!(
+            out,
+            "{:<14} {:<10} {:>12.6} {:>12} {:>12} {:>14}",
+            w.name,
+            c.kind().as_str(),
+            c.phi_dot(),
+            opt(c.beta()),
+            opt(c.beta_dot()),
+            opt(c.roller_phi_dot())
+        );
+    }
+    for w in s.wheels.iter().filter(|w| w.command.reorient()) {
+        let range =
+            model.description.wheels.iter().find(|d| d.name == w.name).and_then(|d| {
+                match d.params {
+                    wmr::model::KindParams::Orientable { steering_range } => steering_range,
+                    _ => None,
+                }
+            });
+        if let Some((lo, hi)) = range {
+            let _ = writeln!(
+                out,
+                "\nwheel \"{}\" must stop and reorient: this velocity needs beta = {:.6} rad, outside its steering range [{lo:.6}, {hi:.6}]",
+                w.name,
+                w.command.beta().unwrap_or(0.0)
+            );
+        }
+    }
+    out
+}
+
+/// `wmr fk`'s line.
+pub fn fk(odometry: &Odometry) -> String {
+    let v = odometry.velocity;
+    format!(
+        "velocity: vx = {:.6} m/s, vy = {:.6} m/s, omega = {:.6} rad/s\nno-slip residual: {:.3e} m/s\n",
+        v.vx, v.vy, v.omega, odometry.residual
+    )
+}

@@ -1,0 +1,200 @@
+//! `wmr simulate`, `wmr sweep` and `wmr references`: the closed loop on the model, the
+//! stability study and Table 4's breaks.
+
+use crate::args::{PoleRange, Poles, RunArgs, actuators, hold_time};
+use wmr::model::Model;
+use wmr::{Controller, Posture, Reference};
+use wmr_sim::analysis::{Break, Planned, analyse};
+use wmr_sim::sim::practical_pole_limit;
+use wmr_sim::spec::parse_reference;
+use wmr_sim::{Plant, Trace, run};
+
+/// `wmr simulate`: one closed loop, its summary, and optionally CSV and SVG.
+pub fn simulate(
+    model: &Model,
+    run: &RunArgs,
+    poles: Poles,
+    plan_stops: bool,
+    csv: Option<&str>,
+    svg: Option<&str>,
+) -> Result<String, String> {
+    let plain = parse_reference(&run.reference, run.duration.unwrap_or(60.0))
+        .map_err(|e| format!("error: {e}"))?;
+    let mut duration = duration_of(run, plain.as_ref())?;
+    let theta0 = run.start.map_or(0.0, |p| p.theta);
+    let (reference, stops): (Box<dyn Reference<f64>>, Vec<f64>) = if plan_stops {
+        let events = analyse(model, plain.as_ref(), duration, theta0);
+        let hold = hold_time(run);
+        let planned = Planned::new(plain, &events, hold);
+        duration += hold * planned.stops.len() as f64;
+        let stops = planned.stops.clone();
+        (Box::new(planned), stops)
+    } else {
+        (plain, Vec::new())
+    };
+    let trace = closed_loop(model, run, reference.as_ref(), &poles.0[..poles.1], duration, true)?;
+    if let Some(path) = csv {
+        std::fs::write(path, wmr_sim::report::csv(model, &trace))
+            .map_err(|e| format!("error: cannot write {path}: {e}"))?;
+    }
+    if let Some(path) = svg {
+        let title = format!("{}: {}", model.description.name, run.reference);
+        wmr_sim::report::svg(model, &trace, &title, path).map_err(|e| format!("error: {e}"))?;
+    }
+    Ok(wmr_sim::report::summary(model, &model.description.name, &trace, poles.0, &stops))
+}
+
+/// `wmr sweep`: whether the errors converge, pole by pole.
+pub fn sweep(
+    model: &Model,
+    run: &RunArgs,
+    poles: &PoleRange,
+    window: f64,
+) -> Result<String, String> {
+    let reference = parse_reference(&run.reference, run.duration.unwrap_or(60.0))
+        .map_err(|e| format!("error: {e}"))?;
+    let duration = duration_of(run, reference.as_ref())?;
+    if !(window.is_finite() && window > 0.0 && 2.0 * window < duration) {
+        return Err(format!(
+            "error: --window must be positive and less than half the duration ({duration} s)"
+        ));
+    }
+    actuators(run)?;
+    let full = model.class.robot_type.full_maneuverability();
+    let mut failure = None;
+    let (points, threshold) = wmr_sim::sweep(&poles.0, window, full, |a| {
+        match closed_loop(model, run, reference.as_ref(), &[a], duration, false) {
+            Ok(t) => Some(t),
+            Err(e) => {
+                failure.get_or_insert(e);
+                None
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    use std::fmt::Write as _;
+    let mut out = format!(
+        "{}: {} over {duration} s\n{:>8} {:>10} {:>16}\n",
+        model.description.name, run.reference, "pole", "converges", "late peak [m]"
+    );
+    for p in &points {
+        let yes = if p.converges { "yes" } else { "no" };
+        let _ = writeln!(out, "{:>8.3} {:>10} {:>16.3e}", p.pole, yes, p.late_peak);
+    }
+    let _ = match threshold {
+        Some(t) => writeln!(out, "threshold: the errors stop converging at a = {t:.3} 1/s"),
+        None => writeln!(out, "threshold: every pole converged"),
+    };
+    let settlings: Vec<f64> =
+        [run.steer_settling, run.drive_settling].into_iter().flatten().collect();
+    if !settlings.is_empty() {
+        let _ = writeln!(
+            out,
+            "practical criterion (paper V.C): a <= 5 / (2 x {:.3} s) = {:.3} 1/s",
+            settlings.iter().copied().fold(0.0, f64::max),
+            practical_pole_limit(&settlings)
+        );
+    }
+    Ok(out)
+}
+
+/// `wmr references`: where a reference breaks the robot's Table 4 condition.
+pub fn references(
+    model: &Model,
+    reference: &str,
+    duration: Option<f64>,
+    theta0: f64,
+) -> Result<String, String> {
+    let r =
+        parse_reference(reference, duration.unwrap_or(60.0)).map_err(|e| format!("error: {e}"))?;
+    let d = duration.unwrap_or_else(|| r.duration());
+    if !(d.is_finite() && d > 0.0 && d <= 1.0e5) {
+        return Err(format!("error: duration must be in (0, 1e5] s, found {d}"));
+    }
+    let events = analyse(model, r.as_ref(), d, theta0);
+    use std::fmt::Write as _;
+    let mut out = format!(
+        "{} (type {}): Table 4 condition: {}\n",
+        model.description.name,
+        model.class.robot_type.number(),
+        model.plan.tracking
+    );
+    if events.is_empty() {
+        let _ = writeln!(out, "{reference}: no break over {d} s: tracked with no error");
+    }
+    for e in &events {
+        let what = match e.what {
+            Break::Posture => format!("the position reference jumps by {:.4} m", e.jump),
+            Break::Heading => format!("theta_ref jumps by {:.4} rad", e.jump),
+            Break::TangentAngle => format!("chi jumps by {:.4} rad", e.jump),
+            Break::Curvature => format!("kappa jumps by {:.4} 1/m", e.jump),
+            Break::Derivative => format!("the derivative jumps by {:.4}", e.jump),
+            Break::SteeringRange { wheel } => format!(
+                "wheel \"{}\" needs an angle outside its steering range",
+                model.description.wheels[wheel].name
+            ),
+        };
+        let _ = writeln!(out, "t = {:.3} s: {what}: {}", e.t, e.manoeuvre.as_str());
+    }
+    Ok(out)
+}
+
+/// Runs one closed loop on the model.
+fn closed_loop(
+    model: &Model,
+    r: &RunArgs,
+    reference: &dyn Reference<f64>,
+    poles: &[f64],
+    duration: f64,
+    show_progress: bool,
+) -> Result<Trace, String> {
+    let act = actuators(r)?;
+    if !(r.dt.is_finite() && r.dt > 0.0 && r.dt <= 1.0) {
+        return Err(format!("error: --dt must be in (0, 1] s, found {}", r.dt));
+    }
+    if duration / r.dt > 1.0e8 {
+        return Err(format!(
+            "error: {duration} s at --dt {:e} s is {:.0e} steps: at most 1e8",
+            r.dt,
+            duration / r.dt
+        ));
+    }
+    let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
+    let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
+    let mut plant = Plant::new(model, act, start);
+    if r.odometry {
+        plant = plant.with_odometry();
+    }
+    let steps = (duration / r.dt) as u64;
+    let bar = if show_progress && steps > 200_000 {
+        let b = indicatif::ProgressBar::new(steps);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent}% simulated, {eta} left")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let every = ((0.01 / r.dt).round() as usize).max(1);
+    let trace = run(&mut ctrl, &mut plant, reference, duration, every, |t| {
+        if let Some(b) = &bar {
+            b.set_position((t / r.dt) as u64);
+        }
+    })
+    .map_err(|e| format!("error: {e}"))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(trace)
+}
+
+fn duration_of(r: &RunArgs, reference: &dyn Reference<f64>) -> Result<f64, String> {
+    let d = r.duration.unwrap_or_else(|| reference.duration());
+    if !(d.is_finite() && d > 0.0 && d <= 1.0e5) {
+        return Err(format!("error: duration must be in (0, 1e5] s, found {d}"));
+    }
+    Ok(d)
+}

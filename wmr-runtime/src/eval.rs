@@ -1,0 +1,242 @@
+//! The plan evaluator: a robot's kinematics from its [`Plan`] at run time, `no_std` and
+//! without allocation. What the derive prints as straight-line code, this computes by
+//! walking the same plan; the two are tested against each other and against the
+//! no-slip rows on every catalogue robot.
+
+use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
+use crate::error::{FkError, IkError, READINGS_TOO_LARGE, TOO_LARGE, check_inputs};
+use crate::error::{check_lateral, check_omega, missing_omega_message};
+use crate::kinematics::MAX_WHEELS;
+use crate::lsq::{least_squares_in, norm};
+use crate::math::Float;
+use crate::plan::{Folded, ForwardPlan, MAX_ROWS, Motion, Omega, Plan, Term};
+use crate::steer::steer;
+use crate::types::{Posture, Velocity, WheelKind, to_global, to_robot};
+
+/// Omega by the plan's rule (eqs. 11, 12), from the body velocity's (u, v).
+#[inline]
+pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F, IkError> {
+    match plan.omega {
+        Omega::Completed { wheel, form, inv_scale } => {
+            let required = form.eval(u, v, F::ZERO);
+            check_omega(wheel, given, required, (u.abs() + v.abs()) * inv_scale)
+        }
+        Omega::OnAxle { wheel, lateral } => {
+            check_lateral(wheel, lateral.eval(u, v, F::ZERO), u.abs() + v.abs())?;
+            given.ok_or(IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle)))
+        }
+        Omega::Given => {
+            given.ok_or(IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle)))
+        }
+    }
+}
+
+/// One wheel's command for the body velocity (u, v, w); `angle` is its previous
+/// (orientable) or sensed (castor) steering angle.
+#[inline]
+pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelCommand<F> {
+    match motion {
+        Motion::Fixed { phi } => WheelCommand::Fixed(FixedCommand { phi_dot: phi.eval(u, v, w) }),
+        Motion::Swedish { phi, roller } => WheelCommand::Swedish(SwedishCommand {
+            phi_dot: phi.eval(u, v, w),
+            roller_phi_dot: roller.eval(u, v, w),
+        }),
+        Motion::Orientable { a, b, inv_radius, branch } => WheelCommand::Orientable(steer(
+            branch,
+            a.eval(u, v, w),
+            b.eval(u, v, w),
+            *inv_radius,
+            angle,
+        )),
+        Motion::Castor { beta_dot, phi } => {
+            let sc = angle.sin_cos();
+            WheelCommand::Castor(CastorCommand {
+                beta: angle,
+                beta_dot: beta_dot.eval(sc, u, v, w),
+                phi_dot: phi.eval(sc, u, v, w),
+            })
+        }
+    }
+}
+
+/// Inverse kinematics: every wheel's command for a robot velocity at a posture, into
+/// `out` (one entry per wheel); `angles` holds per wheel the previous steering angle
+/// (orientable) or the sensed one (castor); other entries are ignored.
+pub fn inverse_into<F: Float>(
+    plan: &Plan<F>,
+    posture: &Posture<F>,
+    velocity: &Velocity<F>,
+    angles: &[F],
+    out: &mut [WheelCommand<F>],
+) -> Result<Rates<F>, IkError> {
+    let wheels = plan.wheels();
+    let n = wheels.len();
+    if angles.len() < n || out.len() < n {
+        return Err(IkError::AngleCount { expected: n, found: angles.len().min(out.len()) });
+    }
+    check_inputs(posture, velocity)?;
+    let (u, v) = to_robot(posture.theta.sin_cos(), velocity.vx, velocity.vy); // eq. (4)
+    let w = omega(plan, u, v, velocity.omega)?;
+    let mut finite = true;
+    for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
+        let steered = matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor);
+        if steered && !angle.is_finite() {
+            return Err(IkError::NonFinite("a sensed steering angle"));
+        }
+        let c = wheel(&wp.motion, u, v, w, angle);
+        finite &= c.is_finite();
+        *slot = c;
+    }
+    if !finite {
+        return Err(IkError::NonFinite(TOO_LARGE));
+    }
+    Ok(Rates { vx: velocity.vx, vy: velocity.vy, omega: w })
+}
+
+/// What is read of one wheel, for the forward kinematics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WheelReading<F = f64> {
+    /// Measured rotation rate, where the wheel has an encoder (driven wheels do).
+    pub phi_dot: Option<F>,
+    /// Sensed steering angle (orientable, castor); ignored for fixed and Swedish wheels.
+    pub beta: F,
+    /// Measured steering rate of a castor, where sensed.
+    pub beta_dot: Option<F>,
+}
+
+/// What a robot's sensors read of a wheel's motion: the rotation rate if driven, the
+/// steering angle, the steering rate of a steered castor.
+#[inline]
+pub fn reading<F: Float>(
+    spec: &crate::kinematics::WheelSpec<F>,
+    c: &WheelCommand<F>,
+) -> WheelReading<F> {
+    WheelReading {
+        phi_dot: spec.driven.then_some(c.phi_dot()),
+        beta: c.beta().unwrap_or(spec.initial_angle),
+        beta_dot: c.beta_dot().filter(|_| spec.steered),
+    }
+}
+
+/// Forward kinematics from wheel motions given as commands, read as every robot reads
+/// them (see [`reading`]): the folded plan where there is one.
+pub fn forward_from<F: Float>(
+    plan: &Plan<F>,
+    theta: F,
+    wheels: &[WheelCommand<F>],
+) -> Result<Odometry<F>, FkError> {
+    let specs = plan.wheels();
+    let n = specs.len();
+    if wheels.len() < n {
+        return Err(FkError::ReadingCount { expected: n, found: wheels.len() });
+    }
+    let mut readings = [WheelReading { phi_dot: None, beta: F::ZERO, beta_dot: None }; MAX_WHEELS];
+    for (i, ((wp, c), r)) in specs.iter().zip(wheels).zip(readings.iter_mut()).enumerate() {
+        if c.kind() != wp.spec.kind {
+            return Err(FkError::WrongKind { wheel: i });
+        }
+        *r = reading(&wp.spec, c);
+    }
+    match &plan.forward.folded {
+        Some(folded) => {
+            check_readings(theta, &readings[..n])?;
+            let eta = folded_velocity(folded, &readings[..n]);
+            finish(theta, eta)
+        }
+        None => forward(plan, theta, &readings[..n]),
+    }
+}
+
+/// Forward kinematics (odometry) from any readings at heading `theta`: least squares
+/// over every no-slip row whose motions are read, inside the velocities the robot can
+/// have (its fixed wheels' sliding constraint holds exactly), with the residual's norm.
+pub fn forward<F: Float>(
+    plan: &Plan<F>,
+    theta: F,
+    readings: &[WheelReading<F>],
+) -> Result<Odometry<F>, FkError> {
+    let n = plan.wheels().len();
+    if readings.len() != n {
+        return Err(FkError::ReadingCount { expected: n, found: readings.len() });
+    }
+    check_readings(theta, readings)?;
+    let fw: &ForwardPlan<F> = &plan.forward;
+    let mut rows = [[F::ZERO; 3]; MAX_ROWS];
+    let mut rhs = [F::ZERO; MAX_ROWS];
+    let mut k = 0;
+    for row in &fw.rows[..usize::from(fw.n_rows).min(MAX_ROWS)] {
+        let r = &readings[usize::from(row.wheel).min(n - 1)];
+        if !row.needs.met(r.phi_dot.is_some(), r.beta_dot.is_some()) {
+            continue;
+        }
+        let (s, c) = r.beta.sin_cos();
+        rows[k] = [row.coef[0].eval(s, c), row.coef[1].eval(s, c), row.coef[2].eval(s, c)];
+        rhs[k] =
+            row.phi * r.phi_dot.unwrap_or(F::ZERO) + row.beta_dot * r.beta_dot.unwrap_or(F::ZERO);
+        k += 1;
+    }
+    let dof = usize::from(fw.dof);
+    let (z, residual) = least_squares_in(&mut rows[..k], &mut rhs[..k], dof)?;
+    let b = &fw.basis;
+    let mut eta = [F::ZERO; 4];
+    for (j, e) in eta.iter_mut().take(3).enumerate() {
+        let part = |l: &crate::plan::Lin<F>| match j {
+            0 => l.u,
+            1 => l.v,
+            _ => l.w,
+        };
+        *e = part(&b[0]) * z[0] + part(&b[1]) * z[1] + part(&b[2]) * z[2];
+    }
+    eta[3] = residual;
+    finish(theta, eta)
+}
+
+/// The NaN and infinity check of the readings, naming the culprit.
+fn check_readings<F: Float>(theta: F, readings: &[WheelReading<F>]) -> Result<(), FkError> {
+    if !theta.is_finite() {
+        return Err(FkError::NonFinite("heading theta"));
+    }
+    let finite = |o: Option<F>| o.is_none_or(F::is_finite);
+    if readings.iter().any(|r| !r.beta.is_finite() || !finite(r.phi_dot) || !finite(r.beta_dot)) {
+        return Err(FkError::NonFinite("a wheel reading"));
+    }
+    Ok(())
+}
+
+/// (u, v, w, residual) of a folded plan.
+fn folded_velocity<F: Float>(folded: &Folded<F>, readings: &[WheelReading<F>]) -> [F; 4] {
+    let nt = usize::from(folded.n_terms).min(MAX_ROWS);
+    let mut t = [F::ZERO; MAX_ROWS];
+    for (x, term) in t.iter_mut().zip(&folded.terms[..nt]) {
+        let r = &readings[term.wheel().min(readings.len().saturating_sub(1))];
+        let phi = r.phi_dot.unwrap_or(F::ZERO);
+        *x = match term {
+            Term::Phi(_) => phi,
+            Term::SinPhi(_) => r.beta.sin() * phi,
+            Term::CosPhi(_) => r.beta.cos() * phi,
+        };
+    }
+    let dot = |row: &[F; MAX_ROWS]| {
+        let mut s = F::ZERO;
+        for (a, b) in row[..nt].iter().zip(&t[..nt]) {
+            s = s + *a * *b;
+        }
+        s
+    };
+    let nr = usize::from(folded.n_residual).min(MAX_ROWS);
+    let mut r = [F::ZERO; MAX_ROWS];
+    for (x, row) in r.iter_mut().zip(&folded.residual[..nr]) {
+        *x = dot(row);
+    }
+    [dot(&folded.velocity[0]), dot(&folded.velocity[1]), dot(&folded.velocity[2]), norm(&r[..nr])]
+}
+
+/// The velocity in G from (u, v, w) at `theta`, refused where finite readings overflowed.
+fn finish<F: Float>(theta: F, [u, v, w, residual]: [F; 4]) -> Result<Odometry<F>, FkError> {
+    let (vx, vy) = to_global(theta.sin_cos(), u, v);
+    let velocity = Rates { vx, vy, omega: w };
+    if !(vx + vy + w + residual).is_finite() {
+        return Err(FkError::NonFinite(READINGS_TOO_LARGE));
+    }
+    Ok(Odometry { velocity, residual })
+}

@@ -1,0 +1,768 @@
+//! The kinematic plan: every decision about how a robot's wheel motions follow from its
+//! velocity, made once (by `wmr-model`, from the classified description) and then only
+//! consumed: evaluated here at run time ([`crate::eval`]), printed as Rust by the
+//! derive, as C by `wmr generate`, and shown by reports through `Display`.
+//!
+//! A plan is plain data, `no_std` and without heap: fixed arrays of
+//! [`MAX_WHEELS`]. Its linear forms carry their constants already folded (omega
+//! substituted where the fixed wheels fix it, eq. 12), so that a consumer never goes
+//! back to the constraint rows.
+
+use crate::error::WheelName;
+use crate::kinematics::{MAX_WHEELS, WheelSpec};
+use crate::limits::Limits;
+use crate::math::Float;
+use crate::types::{AxleCase, RobotType, WheelKind};
+use core::fmt;
+
+/// Rows of the forward kinematics: at most two no-slip equations per wheel.
+pub const MAX_ROWS: usize = 2 * MAX_WHEELS;
+
+/// An equation of the paper that a part of the plan implements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Equation {
+    /// Velocity of R in R (the rotation G to R).
+    E4,
+    /// Contact-point velocity of a centred orientable wheel.
+    E7,
+    /// Four-quadrant steering angle of an orientable wheel.
+    E8,
+    /// Rotation rate of a wheel from its rolling equation.
+    E10,
+    /// Origin on the fixed axle: no velocity along it.
+    E11,
+    /// Omega from the fixed wheels' sliding constraint.
+    E12,
+    /// Steering angle, origin on the fixed axle (type 4).
+    E13,
+    /// Rotation rate, origin on the fixed axle.
+    E14,
+    /// Steering angle, origin off the fixed axle (type 4).
+    E15,
+    /// Rotation rate, origin off the fixed axle.
+    E16,
+    /// Castor steering rate.
+    E17,
+    /// Castor rotation rate.
+    E18,
+    /// Swedish wheel rotation rate.
+    E19,
+    /// Swedish roller rotation rate.
+    E20,
+    /// Omega of a type 2 robot on its axle: the path's turning rate.
+    E28,
+    /// Rotation rates of a type 2 robot on its axle.
+    E29,
+    /// Omega of a type 4 robot on its axle: curvature times speed.
+    E33,
+    /// Steering angle of a type 4 robot on its axle.
+    E34,
+    /// Rotation rate of the orientable wheel of a type 4 robot on its axle.
+    E35,
+    /// Steering angle of a single orientable wheel at the origin (type 3).
+    E36,
+    /// Its rotation rate.
+    E37,
+    /// Two-quadrant steering (a range of [-pi/2, pi/2]).
+    E43,
+    /// Not the paper's: the instantaneous-centre-of-rotation model of a skid-steer base
+    /// (Mandow et al., IROS 2007).
+    Icr,
+}
+
+impl Equation {
+    /// The paper's number, as written in its text.
+    pub const fn number(self) -> &'static str {
+        match self {
+            Equation::E4 => "4",
+            Equation::E7 => "7",
+            Equation::E8 => "8",
+            Equation::E10 => "10",
+            Equation::E11 => "11",
+            Equation::E12 => "12",
+            Equation::E13 => "13",
+            Equation::E14 => "14",
+            Equation::E15 => "15",
+            Equation::E16 => "16",
+            Equation::E17 => "17",
+            Equation::E18 => "18",
+            Equation::E19 => "19",
+            Equation::E20 => "20",
+            Equation::E28 => "28",
+            Equation::E29 => "29",
+            Equation::E33 => "33",
+            Equation::E34 => "34",
+            Equation::E35 => "35",
+            Equation::E36 => "36",
+            Equation::E37 => "37",
+            Equation::E43 => "43",
+            Equation::Icr => "ICR",
+        }
+    }
+}
+
+impl fmt::Display for Equation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({})", self.number())
+    }
+}
+
+/// A list of equations shown as `(8), (10)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Equations(pub &'static [Equation]);
+
+impl fmt::Display for Equations {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, e) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A linear form `u c_u + v c_v + w c_w` of the body velocity (u, v, w) of eq. (4).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lin<F = f64> {
+    /// Coefficient of u.
+    pub u: F,
+    /// Coefficient of v.
+    pub v: F,
+    /// Coefficient of w (zero where omega was substituted by eq. 12).
+    pub w: F,
+}
+
+impl<F: Float> Lin<F> {
+    /// The form at (u, v, w).
+    #[inline(always)]
+    pub fn eval(&self, u: F, v: F, w: F) -> F {
+        self.u * u + self.v * v + self.w * w
+    }
+
+    /// The form in another float type.
+    pub fn cast<G: Float>(&self) -> Lin<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        Lin { u: c(self.u), v: c(self.v), w: c(self.w) }
+    }
+}
+
+/// A coefficient `k + s sin(beta) + c cos(beta)` in a wheel's steering angle beta.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Trig<F = f64> {
+    /// Constant part.
+    pub k: F,
+    /// Coefficient of sin(beta).
+    pub s: F,
+    /// Coefficient of cos(beta).
+    pub c: F,
+}
+
+impl<F: Float> Trig<F> {
+    /// A constant coefficient.
+    pub const fn constant(k: F) -> Self
+    where
+        F: Float,
+    {
+        Trig { k, s: F::ZERO, c: F::ZERO }
+    }
+
+    /// The coefficient at (sin beta, cos beta).
+    #[inline(always)]
+    pub fn eval(&self, sin: F, cos: F) -> F {
+        self.k + self.s * sin + self.c * cos
+    }
+
+    /// Its derivative with respect to beta: s cos(beta) - c sin(beta).
+    pub fn derivative(&self) -> Trig<F> {
+        Trig { k: F::ZERO, s: -self.c, c: self.s }
+    }
+
+    /// Whether it does not depend on beta.
+    pub fn is_constant(&self) -> bool {
+        self.s == F::ZERO && self.c == F::ZERO
+    }
+
+    /// The coefficient in another float type.
+    pub fn cast<G: Float>(&self) -> Trig<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        Trig { k: c(self.k), s: c(self.s), c: c(self.c) }
+    }
+}
+
+/// A linear form of (u, v, w) whose coefficients depend on a wheel's steering angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrigLin<F = f64> {
+    /// Coefficient of u.
+    pub u: Trig<F>,
+    /// Coefficient of v.
+    pub v: Trig<F>,
+    /// Coefficient of w.
+    pub w: Trig<F>,
+}
+
+impl<F: Float> TrigLin<F> {
+    /// The form at (sin beta, cos beta) and (u, v, w).
+    #[inline(always)]
+    pub fn eval(&self, (sin, cos): (F, F), u: F, v: F, w: F) -> F {
+        self.u.eval(sin, cos) * u + self.v.eval(sin, cos) * v + self.w.eval(sin, cos) * w
+    }
+
+    /// Its derivative with respect to beta.
+    pub fn derivative(&self) -> TrigLin<F> {
+        TrigLin { u: self.u.derivative(), v: self.v.derivative(), w: self.w.derivative() }
+    }
+
+    /// The form in another float type.
+    pub fn cast<G: Float>(&self) -> TrigLin<G> {
+        TrigLin { u: self.u.cast(), v: self.v.cast(), w: self.w.cast() }
+    }
+}
+
+/// Where omega comes from (paper section III.D).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Omega<F = f64> {
+    /// Full maneuverability (types 1, 3, 5): omega is an input.
+    Given,
+    /// Origin off the fixed axle (types 2, 4): omega = `form`(u, v) by eq. (12) from the
+    /// sliding constraint of fixed wheel `wheel`; a given omega must agree with it.
+    /// `inv_scale` is 1 / the robot's length scale, for the agreement's tolerance.
+    Completed {
+        /// The fixed wheel whose sliding row fixes omega.
+        wheel: WheelName,
+        /// omega as a form of (u, v) (its w coefficient is zero).
+        form: Lin<F>,
+        /// 1 / length scale (1/m).
+        inv_scale: F,
+    },
+    /// Origin on the fixed axle: the velocity has no component `lateral`(u, v) along the
+    /// axle (eq. 11), and omega is an input (eqs. 28, 33).
+    OnAxle {
+        /// The fixed wheel whose axle it is.
+        wheel: WheelName,
+        /// The component along the axle, as a form of (u, v).
+        lateral: Lin<F>,
+    },
+}
+
+impl<F: Float> Omega<F> {
+    /// The equation that applies.
+    pub fn equation(&self) -> Option<Equation> {
+        match self {
+            Omega::Given => None,
+            Omega::Completed { .. } => Some(Equation::E12),
+            Omega::OnAxle { .. } => Some(Equation::E11),
+        }
+    }
+
+    fn cast<G: Float>(&self) -> Omega<G> {
+        match *self {
+            Omega::Given => Omega::Given,
+            Omega::Completed { wheel, form, inv_scale } => Omega::Completed {
+                wheel,
+                form: form.cast(),
+                inv_scale: G::from_f64(inv_scale.to_f64()),
+            },
+            Omega::OnAxle { wheel, lateral } => Omega::OnAxle { wheel, lateral: lateral.cast() },
+        }
+    }
+}
+
+/// How a centred orientable wheel picks among the angles beta + k pi that all satisfy
+/// its no-slip rows (the rotation rate flips sign with odd k).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Branch<F = f64> {
+    /// No steering range (eqs. 8, 10): the branch nearest the previous angle, so the
+    /// angle is continuous and a wheel never turns more than a quarter turn to follow a
+    /// reversal (it rolls the other way instead).
+    Free,
+    /// The range [-pi/2, pi/2]: the paper's two-quadrant form (eq. 43),
+    /// beta = atan(a / b), phi_dot signed by b.
+    TwoQuadrant,
+    /// A range narrower than a half turn: at most one branch is reachable,
+    /// `mid + atan(a' / b')`, with the forms (a', b') already rotated by -mid.
+    Narrow {
+        /// Lower end (rad).
+        lo: F,
+        /// Upper end (rad).
+        hi: F,
+        /// Middle of the range (rad).
+        mid: F,
+        /// sin(mid).
+        sin_mid: F,
+        /// cos(mid).
+        cos_mid: F,
+    },
+    /// A range of a half turn or more: the reachable branch nearest the previous angle.
+    Wide {
+        /// Lower end (rad).
+        lo: F,
+        /// Upper end (rad).
+        hi: F,
+    },
+}
+
+impl<F: Float> Branch<F> {
+    /// The steering range the branch keeps to, if any.
+    pub fn range(&self) -> Option<(F, F)> {
+        match *self {
+            Branch::Free => None,
+            Branch::TwoQuadrant => Some((-F::PI / F::from_f64(2.0), F::PI / F::from_f64(2.0))),
+            Branch::Narrow { lo, hi, .. } | Branch::Wide { lo, hi } => Some((lo, hi)),
+        }
+    }
+
+    fn cast<G: Float>(&self) -> Branch<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        match *self {
+            Branch::Free => Branch::Free,
+            Branch::TwoQuadrant => Branch::TwoQuadrant,
+            Branch::Narrow { lo, hi, mid, sin_mid, cos_mid } => Branch::Narrow {
+                lo: c(lo),
+                hi: c(hi),
+                mid: c(mid),
+                sin_mid: c(sin_mid),
+                cos_mid: c(cos_mid),
+            },
+            Branch::Wide { lo, hi } => Branch::Wide { lo: c(lo), hi: c(hi) },
+        }
+    }
+}
+
+/// How one wheel's motion follows from the body velocity (u, v, w).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Motion<F = f64> {
+    /// Fixed wheel: phi_dot = `phi`(u, v, w) (eq. 10 with beta constant; 14 or 16).
+    Fixed {
+        /// The rotation rate's form.
+        phi: Lin<F>,
+    },
+    /// Swedish wheel: eqs. (19), (20).
+    Swedish {
+        /// Rotation rate.
+        phi: Lin<F>,
+        /// Roller rotation rate.
+        roller: Lin<F>,
+    },
+    /// Centred orientable wheel: its contact point moves at (-a, b) in R (eq. 7); the
+    /// branch rule picks beta, and phi_dot = -/+ sqrt(a^2 + b^2) / r (eqs. 8, 10, 43).
+    Orientable {
+        /// The form a (for a narrow range: rotated by -mid).
+        a: Lin<F>,
+        /// The form b (likewise).
+        b: Lin<F>,
+        /// 1 / r.
+        inv_radius: F,
+        /// The branch rule.
+        branch: Branch<F>,
+    },
+    /// Castor at its sensed angle: eqs. (17), (18), coefficients in that angle.
+    Castor {
+        /// Steering rate.
+        beta_dot: TrigLin<F>,
+        /// Rotation rate.
+        phi: TrigLin<F>,
+    },
+}
+
+impl<F: Float> Motion<F> {
+    /// The wheel kind this motion belongs to.
+    pub fn kind(&self) -> WheelKind {
+        match self {
+            Motion::Fixed { .. } => WheelKind::Fixed,
+            Motion::Swedish { .. } => WheelKind::Swedish,
+            Motion::Orientable { .. } => WheelKind::Orientable,
+            Motion::Castor { .. } => WheelKind::Castor,
+        }
+    }
+
+    fn cast<G: Float>(&self) -> Motion<G> {
+        match *self {
+            Motion::Fixed { phi } => Motion::Fixed { phi: phi.cast() },
+            Motion::Swedish { phi, roller } => {
+                Motion::Swedish { phi: phi.cast(), roller: roller.cast() }
+            }
+            Motion::Orientable { a, b, inv_radius, branch } => Motion::Orientable {
+                a: a.cast(),
+                b: b.cast(),
+                inv_radius: G::from_f64(inv_radius.to_f64()),
+                branch: branch.cast(),
+            },
+            Motion::Castor { beta_dot, phi } => {
+                Motion::Castor { beta_dot: beta_dot.cast(), phi: phi.cast() }
+            }
+        }
+    }
+}
+
+/// One wheel of a plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelPlan<F = f64> {
+    /// Its name.
+    pub name: WheelName,
+    /// What the control loop needs to know of it.
+    pub spec: WheelSpec<F>,
+    /// How its motion follows from the robot's.
+    pub motion: Motion<F>,
+    /// The paper's equations that give it.
+    pub equations: &'static [Equation],
+}
+
+impl<F: Float> WheelPlan<F> {
+    /// A placeholder for the unused entries of a plan's fixed array.
+    pub const UNUSED: WheelPlan<F> = WheelPlan {
+        name: WheelName::EMPTY,
+        spec: WheelSpec {
+            kind: WheelKind::Fixed,
+            driven: false,
+            steered: false,
+            steering_range: None,
+            initial_angle: F::ZERO,
+            position: (F::ZERO, F::ZERO),
+        },
+        motion: Motion::Fixed { phi: Lin { u: F::ZERO, v: F::ZERO, w: F::ZERO } },
+        equations: &[],
+    };
+}
+
+/// What a forward-kinematics row reads, besides the wheel's steering angle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Needs {
+    /// Nothing: a sliding row with zero right-hand side.
+    Nothing,
+    /// The wheel's rotation rate.
+    Phi,
+    /// A castor's steering rate.
+    BetaDot,
+    /// Both.
+    PhiAndBetaDot,
+    /// The rotation rate of a castor whose steering rate is not read (eq. 18).
+    PhiWithoutBetaDot,
+}
+
+impl Needs {
+    /// Whether readings with these motions known take this row.
+    #[inline]
+    pub fn met(self, phi: bool, beta_dot: bool) -> bool {
+        match self {
+            Needs::Nothing => true,
+            Needs::Phi => phi,
+            Needs::BetaDot => beta_dot,
+            Needs::PhiAndBetaDot => phi && beta_dot,
+            Needs::PhiWithoutBetaDot => phi && !beta_dot,
+        }
+    }
+}
+
+/// One no-slip row of the forward kinematics, `coef . z = phi phi_dot + beta_dot
+/// beta_dot`, over the plan's unknowns z (see [`ForwardPlan::basis`]), its coefficients
+/// functions of the wheel's sensed angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FkRow<F = f64> {
+    /// The wheel (file order).
+    pub wheel: u8,
+    /// The readings it takes.
+    pub needs: Needs,
+    /// Coefficients of the unknowns (entries past the plan's `dof` are zero).
+    pub coef: [Trig<F>; 3],
+    /// Factor of the rotation-rate reading in the right-hand side.
+    pub phi: F,
+    /// Factor of the steering-rate reading.
+    pub beta_dot: F,
+}
+
+impl<F: Float> FkRow<F> {
+    const UNUSED: FkRow<F> = FkRow {
+        wheel: 0,
+        needs: Needs::Nothing,
+        coef: [Trig { k: F::ZERO, s: F::ZERO, c: F::ZERO }; 3],
+        phi: F::ZERO,
+        beta_dot: F::ZERO,
+    };
+}
+
+/// A product of readings that a folded forward kinematics weighs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Term {
+    /// phi_dot of the wheel.
+    Phi(u8),
+    /// sin(beta) phi_dot of a driven orientable wheel (its rows rotated back to beta = 0).
+    SinPhi(u8),
+    /// cos(beta) phi_dot likewise.
+    CosPhi(u8),
+}
+
+impl Term {
+    /// The wheel it reads.
+    pub fn wheel(self) -> usize {
+        match self {
+            Term::Phi(i) | Term::SinPhi(i) | Term::CosPhi(i) => usize::from(i),
+        }
+    }
+}
+
+/// The forward kinematics folded to constants where every row is constant, or a
+/// rotation of a constant one (a driven orientable wheel's pair is R(beta) times its
+/// pair at beta = 0, with the same least squares): the body velocity is a constant
+/// matrix times reading terms, and so is the residual.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Folded<F = f64> {
+    /// The reading terms.
+    pub terms: [Term; MAX_ROWS],
+    /// How many terms.
+    pub n_terms: u8,
+    /// (u, v, w) = `velocity[j] . terms`.
+    pub velocity: [[F; MAX_ROWS]; 3],
+    /// An orthonormal projection of the residual: its norm is the no-slip residual's
+    /// (rows that measure the same disagreement are merged).
+    pub residual: [[F; MAX_ROWS]; MAX_ROWS],
+    /// How many residual components.
+    pub n_residual: u8,
+}
+
+/// The forward kinematics (odometry): a least squares over every read no-slip row, in
+/// the velocities the robot can have: with fixed wheels, their sliding constraint holds
+/// exactly (the unknowns z span its null space, `dof` = 2), else all three (`dof` = 3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardPlan<F = f64> {
+    /// Unknowns: 2 with fixed wheels, else 3.
+    pub dof: u8,
+    /// (u, v, w) = sum of z_k `basis[k]`: orthonormal in (u, v, w times the length
+    /// scale), so that the columns of the least squares are commensurate.
+    pub basis: [Lin<F>; 3],
+    /// The rows.
+    pub rows: [FkRow<F>; MAX_ROWS],
+    /// How many rows.
+    pub n_rows: u8,
+    /// The same least squares folded, for the readings every robot reads (driven
+    /// wheels' rates, steering angles, steered castors' rates), where the geometry
+    /// allows it.
+    pub folded: Option<Folded<F>>,
+}
+
+/// Table 4's condition on the reference (for tracking with no error).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Condition {
+    /// Type 1: p_ref continuous (x, y and theta).
+    PostureC0,
+    /// Type 2 off axle: x_ref, y_ref continuous.
+    PositionC0,
+    /// Type 2 on axle, type 4 off axle: the tangent angle chi continuous.
+    ChiC0,
+    /// Type 4 on axle: the curvature kappa continuous.
+    KappaC0,
+    /// Types 3, 5 with an orientable wheel off the origin: p_ref continuously
+    /// differentiable.
+    PostureC1,
+    /// Type 3 with its orientable wheel at the origin: theta_ref and chi continuous.
+    HeadingAndChiC0,
+}
+
+/// What the robot must do where the reference breaks its condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Manoeuvre {
+    /// Stop and reorient the robot (type 2 on axle).
+    ReorientRobot,
+    /// Stop and reorient the orientable wheels.
+    ReorientWheels,
+    /// Nothing stops a position jump: the planner must connect the two ends with a
+    /// segment the robot can follow (types 1 and 2 off axle).
+    Connect,
+}
+
+impl Manoeuvre {
+    /// A short description.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Manoeuvre::ReorientRobot => "stop and reorient the robot",
+            Manoeuvre::ReorientWheels => "stop and reorient the orientable wheels",
+            Manoeuvre::Connect => "connect the two ends with a segment the robot can follow",
+        }
+    }
+}
+
+/// Table 4, as data: the references the planner gives and the condition under which
+/// the robot tracks them with no error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Tracking {
+    /// 3 (x, y, theta) for full maneuverability, else 2 (x, y).
+    pub references: u8,
+    /// The condition.
+    pub condition: Condition,
+    /// What to do where the reference breaks it.
+    pub manoeuvre: Manoeuvre,
+}
+
+impl Tracking {
+    /// The coordinates the planner gives.
+    pub fn references(&self) -> &'static [&'static str] {
+        if self.references == 3 { &["x", "y", "theta"] } else { &["x", "y"] }
+    }
+    /// Whether the position (x, y) must be continuous (every type).
+    pub fn position_c0(&self) -> bool {
+        true
+    }
+    /// Whether theta_ref must be continuous.
+    pub fn theta_c0(&self) -> bool {
+        matches!(
+            self.condition,
+            Condition::PostureC0 | Condition::PostureC1 | Condition::HeadingAndChiC0
+        )
+    }
+    /// Whether the tangent angle must be continuous.
+    pub fn chi_c0(&self) -> bool {
+        matches!(self.condition, Condition::ChiC0 | Condition::HeadingAndChiC0)
+    }
+    /// Whether the curvature must be continuous.
+    pub fn kappa_c0(&self) -> bool {
+        self.condition == Condition::KappaC0
+    }
+    /// Whether the reference's derivative must be continuous.
+    pub fn derivative_c1(&self) -> bool {
+        self.condition == Condition::PostureC1
+    }
+}
+
+impl fmt::Display for Tracking {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self.condition {
+            Condition::PostureC0 => "p_ref C0",
+            Condition::PositionC0 => "x_ref, y_ref C0",
+            Condition::ChiC0 if self.manoeuvre == Manoeuvre::ReorientRobot => {
+                "chi C0 (stop and reorient the robot at chi jumps)"
+            }
+            Condition::ChiC0 => "chi C0 (stop and reorient the orientable wheel at chi jumps)",
+            Condition::KappaC0 => {
+                "kappa C0 (stop and reorient the orientable wheel at kappa jumps)"
+            }
+            Condition::PostureC1 => {
+                "p_ref C1 (stop and reorient the orientable wheels at derivative jumps)"
+            }
+            Condition::HeadingAndChiC0 => {
+                "theta_ref C0, chi C0 (stop and reorient the orientable wheel at chi jumps)"
+            }
+        })
+    }
+}
+
+/// A robot's whole kinematic plan (large: share it by reference).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan<F = f64> {
+    /// Campion type.
+    pub robot_type: RobotType,
+    /// Axle case.
+    pub axle: AxleCase,
+    /// Where omega comes from.
+    pub omega: Omega<F>,
+    /// The wheels (the first `wheel_count`), in file order.
+    pub wheels: [WheelPlan<F>; MAX_WHEELS],
+    /// How many wheels.
+    pub wheel_count: u8,
+    /// The odometry.
+    pub forward: ForwardPlan<F>,
+    /// Table 4.
+    pub tracking: Tracking,
+    /// Length scale of the geometry (m).
+    pub scale: F,
+    /// With the origin on the fixed axle: the angle in R of the direction it moves along.
+    pub rolling_direction: Option<F>,
+    /// The limits.
+    pub limits: Limits<F>,
+    /// Whether the fixed wheels skid by design (the ICR model of a skid-steer base).
+    pub skid_steer: bool,
+}
+
+impl<F: Float> Plan<F> {
+    /// The wheels in use.
+    pub fn wheels(&self) -> &[WheelPlan<F>] {
+        &self.wheels[..usize::from(self.wheel_count).min(MAX_WHEELS)]
+    }
+
+    /// The equations that complete or constrain the robot velocity.
+    pub fn velocity_equations(&self) -> &'static [Equation] {
+        match (self.omega, self.robot_type) {
+            (Omega::Completed { .. }, _) => &[Equation::E12],
+            (Omega::OnAxle { .. }, RobotType::Type2) => &[Equation::E11, Equation::E28],
+            (Omega::OnAxle { .. }, _) => &[Equation::E11, Equation::E33],
+            (Omega::Given, _) => &[],
+        }
+    }
+
+    /// The same plan in another float type (a single-precision controller loaded at
+    /// run time).
+    pub fn cast<G: Float>(&self) -> Plan<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        let mut wheels = [WheelPlan::<G>::UNUSED; MAX_WHEELS];
+        for (out, w) in wheels.iter_mut().zip(self.wheels.iter()) {
+            *out = WheelPlan {
+                name: w.name,
+                spec: w.spec.cast(),
+                motion: w.motion.cast(),
+                equations: w.equations,
+            };
+        }
+        let fw = &self.forward;
+        let mut rows = [FkRow::<G>::UNUSED; MAX_ROWS];
+        for (out, r) in rows.iter_mut().zip(fw.rows.iter()) {
+            *out = FkRow {
+                wheel: r.wheel,
+                needs: r.needs,
+                coef: [r.coef[0].cast(), r.coef[1].cast(), r.coef[2].cast()],
+                phi: c(r.phi),
+                beta_dot: c(r.beta_dot),
+            };
+        }
+        let folded = fw.folded.map(|f| Folded {
+            terms: f.terms,
+            n_terms: f.n_terms,
+            velocity: f.velocity.map(|row| row.map(c)),
+            residual: f.residual.map(|row| row.map(c)),
+            n_residual: f.n_residual,
+        });
+        Plan {
+            robot_type: self.robot_type,
+            axle: self.axle,
+            omega: self.omega.cast(),
+            wheels,
+            wheel_count: self.wheel_count,
+            forward: ForwardPlan {
+                dof: fw.dof,
+                basis: fw.basis.map(|b| b.cast()),
+                rows,
+                n_rows: fw.n_rows,
+                folded,
+            },
+            tracking: self.tracking,
+            scale: c(self.scale),
+            rolling_direction: self.rolling_direction.map(c),
+            limits: self.limits.cast(),
+            skid_steer: self.skid_steer,
+        }
+    }
+
+    /// An empty plan to fill (every array unused).
+    pub const EMPTY: Plan<F> = Plan {
+        robot_type: RobotType::Type1,
+        axle: AxleCase::NoFixedWheel,
+        omega: Omega::Given,
+        wheels: [WheelPlan::UNUSED; MAX_WHEELS],
+        wheel_count: 0,
+        forward: ForwardPlan {
+            dof: 3,
+            basis: [Lin { u: F::ZERO, v: F::ZERO, w: F::ZERO }; 3],
+            rows: [FkRow::UNUSED; MAX_ROWS],
+            n_rows: 0,
+            folded: None,
+        },
+        tracking: Tracking {
+            references: 3,
+            condition: Condition::PostureC0,
+            manoeuvre: Manoeuvre::Connect,
+        },
+        scale: F::ONE,
+        rolling_direction: None,
+        limits: Limits::NONE,
+        skid_steer: false,
+    };
+}

@@ -1,0 +1,38 @@
+//! The trait every derived controller implements.
+
+use crate::command::{Commands, Odometry, Solution};
+use crate::error::{FkError, IkError};
+use crate::info::RobotInfo;
+use crate::math::Float;
+use crate::types::{Posture, Velocity};
+
+/// A robot whose controller `#[derive(WmrController)]` generated.
+pub trait Robot {
+    /// The scalar type (`f64` by default, `f32` with `float = "f32"`).
+    type Float: Float;
+    /// Per-wheel commands; also the readings of the forward kinematics.
+    type Command: Commands<Self::Float> + Copy + Default + core::fmt::Debug;
+    /// Sensed castor angles and previous steering angles, one field per steerable wheel.
+    type Sensed: Default + Copy + core::fmt::Debug;
+    /// The classification and wheels.
+    const INFO: RobotInfo;
+    /// Inverse kinematics: every wheel's motion for a robot velocity at a posture,
+    /// with the same inputs and meaning as the model's generic solver and `wmr ik`.
+    fn inverse(
+        posture: &Posture<Self::Float>,
+        velocity: &Velocity<Self::Float>,
+        sensed: &Self::Sensed,
+    ) -> Result<Solution<Self::Command, Self::Float>, IkError>;
+    /// Forward kinematics (odometry) at heading `theta` from wheel readings given as a
+    /// command: the rotation rate of driven wheels, the angle of orientable and castor
+    /// wheels and the steering rate of steered castors are read; the rest is ignored.
+    fn forward(
+        theta: Self::Float,
+        readings: &Self::Command,
+    ) -> Result<Odometry<Self::Float>, FkError>;
+    /// Updates the previous steering angles from the last command (orientable wheels).
+    fn remember(sensed: &mut Self::Sensed, command: &Self::Command);
+    /// Sets the sensed (castor) or previous (orientable) angle of wheel `index`, in file
+    /// order; `false` if that wheel has no steering angle.
+    fn set_angle(sensed: &mut Self::Sensed, index: usize, angle: Self::Float) -> bool;
+}

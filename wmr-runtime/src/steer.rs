@@ -1,0 +1,324 @@
+//! The steering branch choice of a centred orientable wheel: one function per
+//! [`Branch`] rule, called by generated code and by the plan evaluator alike.
+//!
+//! The wheel's contact point must move at (-a, b) in R (eq. 7). Every angle
+//! beta = atan2(a, b) + k pi satisfies both no-slip rows, with phi_dot = -sqrt(a^2 + b^2)
+//! / r for even k and its opposite for odd k (eqs. 8, 10). The rules pick k.
+
+use crate::command::OrientableCommand;
+use crate::math::Float;
+use crate::plan::Branch;
+
+/// The command that holds the previous angle and rolls nothing: at standstill the angle
+/// is undefined ([`Float::STANDSTILL`]).
+#[inline(always)]
+fn hold<F: Float>(previous: F) -> OrientableCommand<F> {
+    OrientableCommand { beta: previous, phi_dot: F::ZERO, reorient: false }
+}
+
+/// The contact point's speed, sqrt(a^2 + b^2) (rather than hypot: a, b come from finite
+/// bounded inputs, and an overflow shows as a non-finite command, which every caller
+/// rejects).
+#[inline(always)]
+fn speed<F: Float>(a: F, b: F) -> F {
+    (a * a + b * b).sqrt()
+}
+
+/// Any rule, for the evaluator.
+#[inline]
+pub fn steer<F: Float>(
+    branch: &Branch<F>,
+    a: F,
+    b: F,
+    inv_radius: F,
+    previous: F,
+) -> OrientableCommand<F> {
+    match *branch {
+        Branch::Free => steer_free(a, b, inv_radius, previous),
+        Branch::TwoQuadrant => steer_two_quadrant(a, b, inv_radius, previous),
+        Branch::Narrow { lo, hi, mid, sin_mid, cos_mid } => {
+            steer_narrow(a, b, inv_radius, mid, (sin_mid, cos_mid), lo, hi, previous)
+        }
+        Branch::Wide { lo, hi } => steer_wide(a, b, inv_radius, (lo, hi), previous),
+    }
+}
+
+/// [`Branch::Free`] (no range): the branch nearest the previous angle, so that the angle
+/// is continuous and a reversal rolls the wheel backwards instead of turning it by half
+/// a turn (what WPILib calls optimizing a module state).
+#[inline]
+pub fn steer_free<F: Float>(a: F, b: F, inv_radius: F, previous: F) -> OrientableCommand<F> {
+    let n = speed(a, b);
+    if n <= F::STANDSTILL {
+        return hold(previous);
+    }
+    let (beta, phi_dot) = nearest(a.atan2(b), -n * inv_radius, None, previous);
+    OrientableCommand { beta, phi_dot, reorient: false }
+}
+
+/// [`Branch::TwoQuadrant`], eq. (43): beta = atan(a / b), phi_dot = -sign(b) n / r.
+/// Where b is so small that atan(a / b) is within the angle tolerance of +/-pi/2, both
+/// ends of the range are reachable, and the sign of b is rounding noise: the branch
+/// nearer the previous angle is taken (out of line, rare), as [`steer_wide`] does, so
+/// that a motion along the wheel's axle never flips the wheel by half a turn.
+#[inline(always)]
+pub fn steer_two_quadrant<F: Float>(
+    a: F,
+    b: F,
+    inv_radius: F,
+    previous: F,
+) -> OrientableCommand<F> {
+    let n = speed(a, b);
+    // |b| above this: atan(a / b) is the one reachable branch, and the wheel is moving
+    // (|b| <= n, so n > STANDSTILL): one test for both on the common path.
+    let tiny = F::ANGLE_TOLERANCE * n;
+    let tiny = if tiny > F::STANDSTILL { tiny } else { F::STANDSTILL };
+    if b > tiny {
+        OrientableCommand { beta: (a / b).atan(), phi_dot: -(n * inv_radius), reorient: false }
+    } else if b < -tiny {
+        OrientableCommand { beta: (a / b).atan(), phi_dot: n * inv_radius, reorient: false }
+    } else if n <= F::STANDSTILL {
+        hold(previous)
+    } else {
+        let half = F::PI / F::from_f64(2.0);
+        let (beta, phi_dot) = steer_rare(a, b, inv_radius, (-half, half), previous);
+        OrientableCommand { beta, phi_dot, reorient: false }
+    }
+}
+
+/// [`Branch::Narrow`], a range narrower than a half turn, where at most one branch
+/// beta + k pi is reachable: the one in the half turn around the range's middle `mid`,
+/// `mid + atan(a' / b')`, with phi_dot signed by b' as in eq. (43) (which is this for
+/// mid = 0). `(a', b')` is (a, b) rotated by -mid, `(a cos mid - b sin mid, a sin mid +
+/// b cos mid)`, already folded into the forms by the plan; `(sin_mid, cos_mid)` undoes
+/// it on the rare path. One atan, no atan2 and no rounding; out of the range (or not
+/// finite), the same answer as [`steer_wide`].
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn steer_narrow<F: Float>(
+    a: F,
+    b: F,
+    inv_radius: F,
+    mid: F,
+    (sin_mid, cos_mid): (F, F),
+    lo: F,
+    hi: F,
+    previous: F,
+) -> OrientableCommand<F> {
+    let n = speed(a, b);
+    if n <= F::STANDSTILL {
+        return hold(previous);
+    }
+    // b' = 0 gives mid +/- pi/2, outside a range narrower than a half turn.
+    let x = mid + (a / b).atan();
+    if within((lo, hi), x) {
+        let phi_dot = n * inv_radius;
+        return OrientableCommand {
+            beta: x,
+            phi_dot: if b > F::ZERO { -phi_dot } else { phi_dot },
+            reorient: false,
+        };
+    }
+    let (beta, phi_dot) = steer_rare(
+        a * cos_mid + b * sin_mid,
+        b * cos_mid - a * sin_mid,
+        inv_radius,
+        (lo, hi),
+        previous,
+    );
+    OrientableCommand { beta, phi_dot, reorient: !within((lo, hi), beta) }
+}
+
+/// [`Branch::Wide`], a range of a half turn or more: the reachable branch nearest the
+/// previous angle (eq. 43 is this for the range [-pi/2, pi/2]); if none is reachable,
+/// the one nearest the range, flagged `reorient` (the wheel must stop and reorient).
+#[inline]
+pub fn steer_wide<F: Float>(
+    a: F,
+    b: F,
+    inv_radius: F,
+    range: (F, F),
+    previous: F,
+) -> OrientableCommand<F> {
+    let n = speed(a, b);
+    if n <= F::STANDSTILL {
+        return hold(previous);
+    }
+    let (beta, phi_dot) = nearest(a.atan2(b), -n * inv_radius, Some(range), previous);
+    OrientableCommand { beta, phi_dot, reorient: !within(range, beta) }
+}
+
+/// [`steer_wide`] out of line and as (beta, phi_dot), returned in registers: for the
+/// rare branches of the other rules (b = 0 in eq. 43, an angle out of a narrow range),
+/// so that their hot branches keep the command in registers. `reorient` is
+/// `!within(range, beta)`.
+#[inline(never)]
+pub fn steer_rare<F: Float>(a: F, b: F, inv_radius: F, range: (F, F), previous: F) -> (F, F) {
+    let c = steer_wide(a, b, inv_radius, range, previous);
+    (c.beta, c.phi_dot)
+}
+
+/// Whether `beta` is in `range`, to the type's [`Float::ANGLE_TOLERANCE`].
+#[inline]
+pub fn within<F: Float>((lo, hi): (F, F), beta: F) -> bool {
+    let eps = F::ANGLE_TOLERANCE;
+    beta >= lo - eps && beta <= hi + eps
+}
+
+/// Of beta + k pi (phi_dot flipped for odd k): without a range, the one nearest the
+/// previous angle; with one, the reachable one nearest it, else the one nearest the
+/// range.
+#[inline]
+fn nearest<F: Float>(beta: F, phi_dot: F, range: Option<(F, F)>, previous: F) -> (F, F) {
+    let pi = F::PI;
+    // Branch indices as integers (no libm rounding).
+    let idx = |x: F| floor_index(x.to_f64());
+    let near = idx((previous - beta) / pi + F::from_f64(0.5));
+    let angle = |k: i64| beta + F::from_f64(k as f64) * pi;
+    let signed = |k: i64| if k & 1 == 1 { -phi_dot } else { phi_dot };
+    let Some((lo, hi)) = range else {
+        return (angle(near), signed(near));
+    };
+    // The nearest and its neighbours, and the first and last inside the range.
+    let first_in = -idx((beta - lo) / pi); // ceil((lo - beta) / pi)
+    let last_in = idx((hi - beta) / pi);
+    let candidates = [near - 1, near, near + 1, first_in, last_in];
+    let mut best: Option<(i64, F)> = None; // (k, distance)
+    for &k in &candidates {
+        let x = angle(k);
+        if within((lo, hi), x) {
+            let d = (x - previous).abs();
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((k, d));
+            }
+        }
+    }
+    if let Some((k, _)) = best {
+        return (angle(k), signed(k));
+    }
+    let mut nearest = (0i64, F::from_f64(f64::INFINITY));
+    for &k in &candidates {
+        let x = angle(k);
+        let out = if lo - x > x - hi { lo - x } else { x - hi };
+        if out < nearest.1 {
+            nearest = (k, out);
+        }
+    }
+    (angle(nearest.0), signed(nearest.0))
+}
+
+/// floor(x) as an integer, saturated to +/-1e6 (branch indices of any real range).
+#[inline]
+fn floor_index(x: f64) -> i64 {
+    let x = x.clamp(-1.0e6, 1.0e6);
+    let t = x as i64; // truncates toward zero; NaN gives 0
+    if (t as f64) > x { t - 1 } else { t }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::{FRAC_PI_2, PI};
+
+    /// Both no-slip rows of an orientable wheel hold for (beta, phi_dot) when its contact
+    /// point moves at (-a, b) with r = 1/inv: -a cos(beta) + b sin(beta) = 0 (sliding)
+    /// and a sin(beta) + b cos(beta) + r phi_dot = 0 (rolling).
+    fn no_slip(a: f64, b: f64, inv: f64, c: OrientableCommand<f64>) -> bool {
+        let (s, co) = c.beta.sin_cos();
+        let sliding = -a * co + b * s;
+        let rolling = a * s + b * co + c.phi_dot / inv;
+        sliding.abs() < 1e-12 && rolling.abs() < 1e-12
+    }
+
+    #[test]
+    fn narrow_is_wide() {
+        let ranges = [(0.96, 2.18), (-0.5, 0.5), (2.0, 4.5), (-7.0, -5.0), (0.52, 2.61)];
+        let (mut checked, mut reachable) = (0, 0);
+        for i in 0..40 {
+            for j in 0..40 {
+                let (a, b) = ((i as f64 - 20.0) * 0.13, (j as f64 - 20.0) * 0.11);
+                for &(lo, hi) in &ranges {
+                    let mid: f64 = 0.5 * (lo + hi);
+                    let (sm, cm) = mid.sin_cos();
+                    let (ar, br) = (a * cm - b * sm, a * sm + b * cm);
+                    for prev in [lo, mid, hi] {
+                        let x = steer_narrow(ar, br, 2.0, mid, (sm, cm), lo, hi, prev);
+                        let y = steer_wide(a, b, 2.0, (lo, hi), prev);
+                        let same = (x.beta - y.beta).abs() < 1e-14
+                            && (x.phi_dot - y.phi_dot).abs() < 1e-14
+                            && x.reorient == y.reorient;
+                        assert!(same, "a {a} b {b} range ({lo}, {hi}) prev {prev}: {x:?} {y:?}");
+                        reachable += usize::from(!y.reorient);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 40 * 40 * 5 * 3);
+        // Both outcomes are exercised: the direct branch and the flagged fallback.
+        assert!(reachable > checked / 4 && reachable < checked * 3 / 4, "{reachable} of {checked}");
+    }
+
+    #[test]
+    fn two_quadrant_is_wide_on_its_range() {
+        // A grid through b = 0, and b at rounding level of either sign (a motion along
+        // the axle computed with cos(pi/2) = 6e-17).
+        let bs: Vec<f64> = (0..41)
+            .map(|j| (j as f64 - 20.0) * 0.11)
+            .chain([6e-17, -6e-17, 1e-13, -1e-13])
+            .collect();
+        for i in 0..41 {
+            for &b in &bs {
+                let a = (i as f64 - 20.0) * 0.13;
+                for prev in [-1.5, 0.0, 1.2] {
+                    let x = steer_two_quadrant(a, b, 2.0, prev);
+                    let y = steer_wide(a, b, 2.0, (-FRAC_PI_2, FRAC_PI_2), prev);
+                    assert!(
+                        (x.beta - y.beta).abs() < 1e-14 && (x.phi_dot - y.phi_dot).abs() < 1e-14,
+                        "a {a} b {b} prev {prev}: {x:?} {y:?}"
+                    );
+                    assert!(!x.reorient);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rules_pick_branches() {
+        // Range [-pi/2, pi/2]: the branch beta - pi, phi_dot flipped (eq. 43).
+        let c = steer_wide(1.0, -1.0, 2.0, (-FRAC_PI_2, FRAC_PI_2), 0.0);
+        assert!(
+            (c.beta - -PI / 4.0).abs() < 1e-15 && (c.phi_dot - 2.0 * 2f64.sqrt()).abs() < 1e-14
+        );
+        // Unreachable: flagged, with the branch nearest the range.
+        let c = steer_wide(1.0, 0.0, 1.0, (-0.1, 0.1), 0.0);
+        assert!(c.reorient && (c.beta.abs() - FRAC_PI_2).abs() < 1e-15);
+        // Standstill: hold.
+        let c = steer_free(0.0, 0.0, 1.0, 0.7);
+        assert_eq!((c.beta, c.phi_dot, c.reorient), (0.7, 0.0, false));
+    }
+
+    #[test]
+    fn free_wheels_turn_no_more_than_a_quarter_turn() {
+        // A swerve module at 135 degrees asked to roll toward -45 degrees keeps its angle
+        // and rolls the other way (issue: unlimited wheels took the phi_dot <= 0 branch).
+        let prev = 0.75 * PI;
+        // Contact velocity along -45 degrees of the wheel plane: atan2(a, b) = -pi/4.
+        let (a, b) = ((-PI / 4.0).sin(), (-PI / 4.0).cos());
+        let c = steer_free(a, b, 1.0, prev);
+        assert!((c.beta - prev).abs() < 1e-15 && c.phi_dot > 0.0, "{c:?}");
+        assert!(no_slip(a, b, 1.0, c));
+        // Over random inputs: no-slip holds, and the angle moves at most pi/2.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let (a, b, prev) = (3.0 * next(), 3.0 * next(), 20.0 * next());
+            let c = steer_free(a, b, 1.7, prev);
+            assert!(no_slip(a, b, 1.7, c), "{a} {b} {prev}: {c:?}");
+            assert!((c.beta - prev).abs() <= FRAC_PI_2 + 1e-12, "{a} {b} {prev}: {c:?}");
+        }
+    }
+}

@@ -1,0 +1,283 @@
+//! A closed-loop run as a person reads it: the summary (peak, final, RMS error and the
+//! fitted decay rate of each referenced coordinate), the time series as CSV, and SVG
+//! plots. Generic over the robot's [`Kinematics`].
+
+use crate::sim::Trace;
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use wmr_runtime::{AxleCase, Kinematics, WheelCommand, WheelKind};
+
+/// How many coordinates the planner gives (x, y, and theta for full maneuverability).
+pub fn referenced<K: Kinematics>(robot: &K) -> usize {
+    usize::from(robot.tracking().references)
+}
+
+/// The run summary: peak, final and RMS error, and the fitted decay rate of each
+/// referenced coordinate.
+pub fn summary<K: Kinematics>(
+    robot: &K,
+    name: &str,
+    trace: &Trace,
+    poles: [f64; 3],
+    stops: &[f64],
+) -> String {
+    let names = ["x", "y", "theta"];
+    let mut out = String::new();
+    let k = referenced(robot);
+    let end = trace.records.last().map_or(0.0, |r| r.t);
+    let _ = writeln!(out, "{name}: type {}, {:.3} s simulated", robot.robot_type().number(), end);
+    if robot.axle() == AxleCase::OnAxle {
+        let _ = writeln!(
+            out,
+            "origin on the fixed axle: heading loop toward the control velocity (eq. 5 projected)"
+        );
+    }
+    if !stops.is_empty() {
+        let times: Vec<String> = stops.iter().map(|t| format!("{t:.3}")).collect();
+        let _ = writeln!(
+            out,
+            "stops inserted: {} (reference times {} s)",
+            stops.len(),
+            times.join(", ")
+        );
+    }
+    if trace.failed_steps > 0 {
+        let _ = writeln!(out, "steps whose inverse kinematics failed: {}", trace.failed_steps);
+    }
+    let _ = writeln!(
+        out,
+        "{:<8} {:>8} {:>12} {:>12} {:>12} {:>12}",
+        "error", "pole", "peak", "final", "rms", "decay rate"
+    );
+    for c in 0..k {
+        let peak = trace.peak(c, 0.0);
+        let rate = trace.fitted_decay(c, 1e-3).map_or("-".to_string(), |r| format!("{r:.4}"));
+        let _ = writeln!(
+            out,
+            "{:<8} {:>8.3} {:>12.3e} {:>12.3e} {:>12.3e} {:>12}",
+            names[c],
+            poles[c],
+            peak,
+            trace.last(c),
+            trace.rms(c),
+            rate
+        );
+    }
+    if let Some(d) = trace.drift {
+        let _ = writeln!(
+            out,
+            "localized by odometry: the errors are the true ones; the estimate drifted {d:.3e} m"
+        );
+    }
+    out
+}
+
+fn steering(c: &WheelCommand) -> Option<f64> {
+    c.beta()
+}
+
+/// The time series as CSV. Columns: `t`, `x_ref`, `y_ref`, `theta_ref`, `x`, `y`,
+/// `theta`, `e_x`, `e_y`, `e_theta`, then per wheel `NAME_phi_dot_cmd`,
+/// `NAME_phi_dot` (actual), and for steerable wheels `NAME_beta_cmd`, `NAME_beta`.
+pub fn csv<K: Kinematics>(robot: &K, trace: &Trace) -> String {
+    let mut out = String::from("t,x_ref,y_ref,theta_ref,x,y,theta,e_x,e_y,e_theta");
+    let n = robot.wheel_count();
+    let steered =
+        |i: usize| matches!(robot.wheel(i).kind, WheelKind::Orientable | WheelKind::Castor);
+    for i in 0..n {
+        let name = robot.wheel_name(i);
+        let _ = write!(out, ",{name}_phi_dot_cmd,{name}_phi_dot");
+        if steered(i) {
+            let _ = write!(out, ",{name}_beta_cmd,{name}_beta");
+        }
+    }
+    out.push('\n');
+    for r in &trace.records {
+        let s = &r.reference;
+        let p = &r.posture;
+        let _ = write!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{}",
+            r.t, s.x, s.y, s.theta, p.x, p.y, p.theta, r.errors[0], r.errors[1], r.errors[2]
+        );
+        for i in 0..n {
+            let (c, a) = (r.commands.get(i), r.actual.get(i));
+            let _ = write!(
+                out,
+                ",{},{}",
+                c.map_or(0.0, |c| c.phi_dot()),
+                a.map_or(0.0, |a| a.phi_dot())
+            );
+            if steered(i) {
+                let cb = c.and_then(steering).unwrap_or(0.0);
+                let ab = a.and_then(steering).unwrap_or(0.0);
+                let _ = write!(out, ",{cb},{ab}");
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The midpoint of the fixed wheels in G, where a robot has fixed wheels.
+fn fixed_midpoint<K: Kinematics<Float = f64>>(
+    robot: &K,
+    p: &wmr_runtime::Posture,
+) -> Option<(f64, f64)> {
+    let fixed: Vec<(f64, f64)> = (0..robot.wheel_count())
+        .map(|i| robot.wheel(i))
+        .filter(|w| w.kind == WheelKind::Fixed)
+        .map(|w| w.position)
+        .collect();
+    if fixed.is_empty() {
+        return None;
+    }
+    let n = fixed.len() as f64;
+    let (x, y) =
+        (fixed.iter().map(|w| w.0).sum::<f64>() / n, fixed.iter().map(|w| w.1).sum::<f64>() / n);
+    let (s, c) = p.theta.sin_cos();
+    Some((p.x + x * c - y * s, p.y + x * s + y * c))
+}
+
+const COLORS: [RGBColor; 6] = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK];
+
+fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-6);
+    (lo - pad, hi + pad)
+}
+
+/// Plots a person would look at: the path (reference, tracked point, midpoint of the
+/// fixed wheels), the errors, the steering angles and the wheel speeds over time.
+pub fn svg<K: Kinematics<Float = f64>>(
+    robot: &K,
+    trace: &Trace,
+    title: &str,
+    path: &str,
+) -> Result<(), String> {
+    draw(robot, trace, title, path).map_err(|e| format!("cannot write {path}: {e}"))
+}
+
+fn draw<K: Kinematics<Float = f64>>(
+    robot: &K,
+    trace: &Trace,
+    title: &str,
+    path: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (1200, 900)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 22))?;
+    let panels = root.split_evenly((2, 2));
+    let recs = &trace.records;
+    let t_end = recs.last().map_or(1.0, |r| r.t).max(1e-3);
+    let n = robot.wheel_count();
+
+    // Path.
+    {
+        let mids: Vec<(f64, f64)> =
+            recs.iter().filter_map(|r| fixed_midpoint(robot, &r.posture)).collect();
+        let xs =
+            recs.iter().flat_map(|r| [r.reference.x, r.posture.x]).chain(mids.iter().map(|m| m.0));
+        let ys =
+            recs.iter().flat_map(|r| [r.reference.y, r.posture.y]).chain(mids.iter().map(|m| m.1));
+        let (x0, x1) = bounds(xs);
+        let (y0, y1) = bounds(ys);
+        // Equal scales on both axes.
+        let span = (x1 - x0).max(y1 - y0);
+        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let mut ch = ChartBuilder::on(&panels[0])
+            .caption("path in G", ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(
+                cx - span / 2.0..cx + span / 2.0,
+                cy - span / 2.0..cy + span / 2.0,
+            )?;
+        ch.configure_mesh().x_desc("x [m]").y_desc("y [m]").draw()?;
+        ch.draw_series(LineSeries::new(
+            recs.iter().map(|r| (r.reference.x, r.reference.y)),
+            &BLACK,
+        ))?
+        .label("reference")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        ch.draw_series(LineSeries::new(recs.iter().map(|r| (r.posture.x, r.posture.y)), &RED))?
+            .label("origin of R")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        if !mids.is_empty() {
+            ch.draw_series(LineSeries::new(mids.iter().copied(), &BLUE))?
+                .label("fixed wheels' midpoint")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        }
+        ch.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    }
+    // Errors.
+    {
+        let k = referenced(robot);
+        let (lo, hi) = bounds(recs.iter().flat_map(|r| r.errors[..k].to_vec()));
+        let mut ch = ChartBuilder::on(&panels[1])
+            .caption("tracking errors p_ref - p", ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+        ch.configure_mesh().x_desc("t [s]").y_desc("m, rad").draw()?;
+        for (c, name) in ["e_x", "e_y", "e_theta"].iter().enumerate().take(k) {
+            let color = COLORS[c];
+            ch.draw_series(LineSeries::new(recs.iter().map(|r| (r.t, r.errors[c])), &color))?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        ch.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    }
+    // Steering angles and wheel speeds.
+    for (panel, steer) in [(&panels[2], true), (&panels[3], false)] {
+        let value = |c: &WheelCommand| if steer { c.beta() } else { Some(c.phi_dot()) };
+        let used: Vec<usize> = (0..n)
+            .filter(|&i| recs.first().and_then(|r| r.commands.get(i)).and_then(value).is_some())
+            .collect();
+        let (lo, hi) = bounds(recs.iter().flat_map(|r| {
+            used.iter().filter_map(|&i| r.commands.get(i).and_then(value)).collect::<Vec<_>>()
+        }));
+        let (caption, unit) = if steer {
+            ("steering angles beta (command, actual dashed)", "rad")
+        } else {
+            ("wheel speeds phi_dot (command)", "rad/s")
+        };
+        let mut ch = ChartBuilder::on(panel)
+            .caption(caption, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+        ch.configure_mesh().x_desc("t [s]").y_desc(unit).draw()?;
+        for (j, &i) in used.iter().enumerate() {
+            let color = COLORS[j % COLORS.len()];
+            let cmd: Vec<(f64, f64)> =
+                recs.iter().filter_map(|r| Some((r.t, value(r.commands.get(i)?)?))).collect();
+            ch.draw_series(LineSeries::new(cmd, &color))?
+                .label(robot.wheel_name(i).to_string())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            if steer {
+                let act: Vec<(f64, f64)> =
+                    recs.iter().filter_map(|r| Some((r.t, value(r.actual.get(i)?)?))).collect();
+                ch.draw_series(DashedLineSeries::new(act, 6, 4, color.into()))?;
+            }
+        }
+        if !used.is_empty() {
+            ch.configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}
