@@ -66,7 +66,7 @@ fn unknown_keys() {
     let t = format!("name: t\ncolour: red\nwheels:\n{FIXED_A}{FIXED_B}");
     assert_eq!(
         error(&t),
-        "x.yaml:2:1: unknown key `colour`: expected one of `name`, `description`, `angles`, `wheels`, `limits`"
+        "x.yaml:2:1: unknown key `colour`: expected one of `name`, `description`, `angles`, `wheels`, `limits`, `skid_steer`"
     );
     let t = with_wheel(
         "  - {name: c, kind: castor, position: {x: -0.3, y: 0}, ofset: 0.1, offset: 0.1, radius: 0.05}\n",

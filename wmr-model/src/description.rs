@@ -3,14 +3,41 @@
 //! The text is parsed once into a `serde_yaml::Value`; every rule is then checked on
 //! that tree, so all problems of a file are reported together. Positions are looked up
 //! only for the values that are rejected (see [`crate::locate`]).
+//!
+//! Where things are:
+//! - this file: the validated types, the entry point [`parse`], the top level;
+//! - [`keys`]: every table of keys (top level, wheel, kinds, actuator, skid steer);
+//! - `wheel.rs`: one wheel, the parameters of each kind, and the rules across its keys;
+//! - `actuator.rs`: the `actuator` block of a wheel and its typed conversions;
+//! - `skid_steer.rs`: the top-level `skid_steer` block and its rules on the wheels;
+//! - `values.rs`: readers of single values (numbers, lengths, angles, names) and the
+//!   wording shared by messages.
+
+mod actuator;
+pub mod keys;
+mod skid_steer;
+mod values;
+mod wheel;
+
+pub use actuator::{
+    Actuator, DriveActuator, DriveUnit, MAX_ACTUATOR_FACTOR, MIN_ACTUATOR_FACTOR, SteerActuator,
+    SteerUnit,
+};
+pub use skid_steer::{AXLE_TOLERANCE, SkidSteer, parallel_axles};
 
 use crate::error::{Diagnostic, Errors};
 use crate::locate::{Seg, Target, locate};
+use keys::TOP_KEYS;
 use serde_yaml::{Mapping, Value};
+use values::{closest, describe, list};
 use wmr_runtime::WheelKind;
 
 /// The most wheels a description may have.
 pub const MAX_WHEELS: usize = 16;
+
+/// The longest wheel name, in characters: generated error types carry the name inline,
+/// so that reporting an error never allocates.
+pub const MAX_NAME_LENGTH: usize = 32;
 
 /// Largest accepted length (metres). Anything larger is no wheeled robot, and keeping
 /// lengths bounded keeps every product in the kinematics finite.
@@ -38,6 +65,9 @@ pub struct Description {
     pub wheels_at: (usize, usize),
     /// Optional limits (`limits:`), SI units.
     pub limits: wmr_runtime::Limits<f64>,
+    /// `skid_steer:` (version 1.1): the robot skids by design. When present, every wheel
+    /// is fixed and every axle is parallel to the others.
+    pub skid_steer: Option<SkidSteer>,
     /// The source text, to quote lines in diagnostics.
     pub text: String,
 }
@@ -45,7 +75,7 @@ pub struct Description {
 /// One wheel, every angle in radians.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wheel {
-    /// Identifier, unique in the file.
+    /// Identifier, unique in the file, at most [`MAX_NAME_LENGTH`] characters.
     pub name: String,
     /// Position of the wheel centre (castor: of its steering axis) in R, metres.
     pub x: f64,
@@ -54,11 +84,16 @@ pub struct Wheel {
     /// Wheel radius r.
     pub radius: f64,
     /// Constant axle angle (fixed, Swedish) or initial steering angle (orientable, castor).
+    /// An orientable wheel given no `beta` starts at 0, or at the middle of its
+    /// `steering_range` when 0 is outside it; a castor given none starts at 0.
     pub beta: f64,
     /// Whether `phi_dot` is actuated.
     pub driven: bool,
     /// The kind and its own parameters.
     pub params: KindParams,
+    /// How the wheel's motors and encoders see its motions (`actuator:`, version 1.1);
+    /// `Actuator::default()` when the wheel has no `actuator` block.
+    pub actuator: Actuator,
     /// Where the wheel's entry stands in the file.
     pub at: (usize, usize),
 }
@@ -117,8 +152,6 @@ impl Wheel {
     }
 }
 
-const TOP_KEYS: &[&str] = &["name", "description", "angles", "wheels", "limits"];
-
 /// The keys of `limits`, each a positive number in SI units.
 const LIMIT_KEYS: &[&str] = &[
     "wheel_speed",
@@ -132,47 +165,6 @@ const LIMIT_KEYS: &[&str] = &[
     "angular_jerk",
     "timeout",
 ];
-const WHEEL_KEYS: &[&str] = &[
-    "name",
-    "kind",
-    "position",
-    "radius",
-    "beta",
-    "offset",
-    "delta",
-    "gamma",
-    "roller_radius",
-    "steering_range",
-    "driven",
-    "steered",
-];
-const KINDS: &str = "`fixed`, `orientable`, `castor` or `swedish`";
-
-/// Rust keywords cannot be field names, and wheel names become fields of generated code.
-const RUST_KEYWORDS: &[&str] = &[
-    "abstract", "as", "async", "await", "become", "box", "break", "const", "continue", "crate",
-    "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if", "impl",
-    "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
-    "return", "self", "static", "struct", "super", "trait", "true", "try", "type", "typeof",
-    "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
-];
-
-/// Which kinds a wheel key belongs to, and why it exists, for "does not belong" messages.
-fn key_kinds(key: &str) -> Option<(&'static [WheelKind], &'static str)> {
-    use WheelKind::*;
-    Some(match key {
-        "offset" => (&[Castor], "only castor wheels have a steering-link offset"),
-        "delta" => (&[Castor], "only castor wheels have a delta angle"),
-        "steered" => (
-            &[Castor],
-            "only a castor's steering may be actuated or not; an orientable wheel's always is",
-        ),
-        "gamma" => (&[Swedish], "only Swedish wheels have rollers"),
-        "roller_radius" => (&[Swedish], "only Swedish wheels have rollers"),
-        "steering_range" => (&[Orientable], "only orientable wheels have a steering range"),
-        _ => return None,
-    })
-}
 
 /// Reads and validates a description. `file` is the name used in diagnostics.
 pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
@@ -184,7 +176,7 @@ pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
             return Err(Errors(vec![diagnostic(file, text, line, column, None, message)]));
         }
     };
-    let mut cx = Checker { file, text, problems: Vec::new() };
+    let mut cx = Checker { file, text, degrees: false, problems: Vec::new() };
     let description = cx.top(&root);
     if cx.problems.is_empty() {
         description.ok_or_else(|| Errors(Vec::new()))
@@ -220,15 +212,14 @@ struct Problem {
     message: String,
 }
 
+/// The rules' shared state: the text, the file's angle unit, and the problems found so
+/// far (located only at the end, and only if there are any).
 struct Checker<'a> {
     file: &'a str,
     text: &'a str,
+    /// `angles: degrees`: every angle of the file is converted from degrees.
+    degrees: bool,
     problems: Vec<Problem>,
-}
-
-/// The wheel being read, for messages.
-struct WheelCx {
-    subject: String,
 }
 
 impl<'a> Checker<'a> {
@@ -273,7 +264,7 @@ impl<'a> Checker<'a> {
         };
         self.unknown_keys(map, &[], TOP_KEYS, None);
 
-        let degrees = match map.get("angles") {
+        self.degrees = match map.get("angles") {
             None => false,
             Some(Value::String(s)) if s == "degrees" => true,
             Some(Value::String(s)) if s == "radians" => false,
@@ -317,6 +308,8 @@ impl<'a> Checker<'a> {
             Some(v) => self.limits(v),
         };
 
+        let skid_steer = map.get("skid_steer").and_then(|v| self.skid_steer(v));
+
         let wheels = match map.get("wheels") {
             None => {
                 self.missing(&[], "wheels", None, "the list of 1 to 16 wheels");
@@ -335,8 +328,12 @@ impl<'a> Checker<'a> {
                     );
                 }
                 let wheels: Vec<Option<Wheel>> =
-                    list.iter().enumerate().map(|(i, w)| self.wheel(i, w, degrees)).collect();
+                    list.iter().enumerate().map(|(i, w)| self.wheel(i, w)).collect();
                 self.duplicate_names(list);
+                if map.contains_key("skid_steer") {
+                    self.check_skid_steer_kinds(list);
+                    self.check_skid_steer_axles(list);
+                }
                 wheels.into_iter().flatten().collect()
             }
             Some(v) => {
@@ -361,6 +358,7 @@ impl<'a> Checker<'a> {
             wheels,
             wheels_at: self.position_of(&[Seg::Key("wheels")], Target::Key),
             limits,
+            skid_steer,
             text: self.text.to_string(),
         })
     }
@@ -468,586 +466,81 @@ impl<'a> Checker<'a> {
     fn missing(&mut self, at: &[Seg], key: &str, subject: Option<&str>, what: &str) {
         self.report(at.to_vec(), Target::Value, subject, format!("missing key `{key}`: {what}"));
     }
-
-    fn identifier(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        what: &str,
-    ) -> Option<String> {
-        let Some(s) = v.as_str() else {
-            let found = describe(v);
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!("{what} must be an identifier like `left_wheel`, found {found}"),
-            );
-            return None;
-        };
-        let mut chars = s.chars();
-        let well_formed = chars.next().is_some_and(|c| c.is_ascii_lowercase())
-            && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        if !well_formed {
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!(
-                    "{what} `{s}` is malformed: use a lowercase letter followed by lowercase letters, digits or `_`, e.g. `{}`",
-                    suggest_identifier(s)
-                ),
-            );
-            return None;
-        }
-        if RUST_KEYWORDS.contains(&s) {
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!("{what} `{s}` is a Rust keyword and cannot name a field of generated code: use e.g. `{s}_wheel`"),
-            );
-            return None;
-        }
-        Some(s.to_string())
-    }
-
-    /// A finite number at `path`, or a reported problem. `degrees` converts angles.
-    fn number(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        key: &str,
-    ) -> Option<f64> {
-        match v {
-            Value::Number(n) => match n.as_f64() {
-                Some(x) if x.is_finite() => Some(x),
-                _ => {
-                    self.report(
-                        path,
-                        Target::Value,
-                        subject,
-                        format!("`{key}` must be a finite number, found {n}"),
-                    );
-                    None
-                }
-            },
-            other => {
-                let found = describe(other);
-                self.report(
-                    path,
-                    Target::Value,
-                    subject,
-                    format!("`{key}` must be a number, found {found}"),
-                );
-                None
-            }
-        }
-    }
-
-    fn length(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        key: &str,
-    ) -> Option<f64> {
-        let x = self.number(v, path.clone(), subject, key)?;
-        if x.abs() > MAX_LENGTH {
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!("`{key}` = {x:e} m is out of range: lengths are metres, at most {MAX_LENGTH:e} in magnitude"),
-            );
-            return None;
-        }
-        Some(x)
-    }
-
-    fn angle(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        key: &str,
-        degrees: bool,
-    ) -> Option<f64> {
-        let x = self.number(v, path, subject, key)?;
-        Some(if degrees { x.to_radians() } else { x })
-    }
-
-    fn boolean(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        key: &str,
-    ) -> Option<bool> {
-        match v {
-            Value::Bool(b) => Some(*b),
-            other => {
-                let found = describe(other);
-                self.report(
-                    path,
-                    Target::Value,
-                    subject,
-                    format!("`{key}` must be `true` or `false`, found {found}"),
-                );
-                None
-            }
-        }
-    }
-
-    fn wheel(&mut self, index: usize, v: &Value, degrees: bool) -> Option<Wheel> {
-        let at = vec![Seg::Key("wheels"), Seg::Index(index)];
-        let here = |key: &'static str| {
-            let mut p = at.clone();
-            p.push(Seg::Key(key));
-            p
-        };
-        let Some(map) = v.as_mapping() else {
-            let found = describe(v);
-            let subject = format!("wheel {}", index + 1);
-            self.report(
-                at.clone(),
-                Target::Value,
-                Some(&subject),
-                format!("a wheel is a mapping with keys `name`, `kind`, `position`, `radius`, ...; found {found}"),
-            );
-            return None;
-        };
-        // Name first: every later message about this wheel names it.
-        let name = map.get("name").and_then(|n| n.as_str()).map(str::to_string);
-        let cx = WheelCx {
-            subject: match &name {
-                Some(n) => format!("wheel \"{n}\""),
-                None => format!("wheel {}", index + 1),
-            },
-        };
-        let subject = Some(cx.subject.as_str());
-        self.unknown_keys(map, &at, WHEEL_KEYS, subject);
-
-        let name = match map.get("name") {
-            None => {
-                self.missing(&at, "name", subject, "a unique identifier, e.g. `name: left`");
-                None
-            }
-            Some(n) => self.identifier(n, here("name"), subject, "wheel name"),
-        };
-
-        let kind = match map.get("kind") {
-            None => {
-                self.missing(&at, "kind", subject, &format!("one of {KINDS}"));
-                None
-            }
-            Some(Value::String(k)) => match k.as_str() {
-                "fixed" => Some(WheelKind::Fixed),
-                "orientable" => Some(WheelKind::Orientable),
-                "castor" => Some(WheelKind::Castor),
-                "swedish" => Some(WheelKind::Swedish),
-                other => {
-                    self.report(
-                        here("kind"),
-                        Target::Value,
-                        subject,
-                        format!("unknown kind `{other}`: expected {KINDS}"),
-                    );
-                    None
-                }
-            },
-            Some(other) => {
-                let found = describe(other);
-                self.report(
-                    here("kind"),
-                    Target::Value,
-                    subject,
-                    format!("`kind` must be {KINDS}, found {found}"),
-                );
-                None
-            }
-        };
-
-        if let Some(kind) = kind {
-            for key in map.keys().filter_map(Value::as_str) {
-                if let Some((kinds, why)) = key_kinds(key)
-                    && !kinds.contains(&kind)
-                {
-                    let mut p = at.clone();
-                    p.push(Seg::OwnedKey(key.to_string()));
-                    self.report(
-                        p,
-                        Target::Key,
-                        subject,
-                        format!("`{key}` does not belong to a {} wheel: {why}; remove it or change `kind`", kind.as_str()),
-                    );
-                }
-            }
-        }
-
-        let position = self.position(map.get("position"), &at, &cx, degrees);
-
-        let radius = match map.get("radius") {
-            None => {
-                self.missing(&at, "radius", subject, "the wheel radius r > 0, in metres");
-                None
-            }
-            Some(r) => self.positive(r, here("radius"), subject, "radius", "the wheel radius r"),
-        };
-
-        let beta = match map.get("beta") {
-            None => match kind {
-                Some(WheelKind::Fixed) | Some(WheelKind::Swedish) => {
-                    let k = kind.map_or("", WheelKind::as_str);
-                    self.missing(
-                        &at,
-                        "beta",
-                        subject,
-                        &format!("a {k} wheel needs its constant axle angle"),
-                    );
-                    None
-                }
-                _ => Some(0.0),
-            },
-            Some(b) => self.angle(b, here("beta"), subject, "beta", degrees),
-        };
-
-        let driven = match map.get("driven") {
-            None => Some(kind != Some(WheelKind::Castor)),
-            Some(d) => self.boolean(d, here("driven"), subject, "driven"),
-        };
-
-        let params = match kind? {
-            WheelKind::Fixed => Some(KindParams::Fixed),
-            WheelKind::Orientable => {
-                let range = match map.get("steering_range") {
-                    None => Some(None),
-                    Some(r) => self.range(r, here("steering_range"), subject, degrees).map(Some),
-                };
-                if let (Some(Some((lo, hi))), Some(b)) = (range, beta)
-                    && !(lo..=hi).contains(&b)
-                {
-                    let path = if map.contains_key("beta") {
-                        here("beta")
-                    } else {
-                        here("steering_range")
-                    };
-                    self.report(
-                        path,
-                        Target::Value,
-                        subject,
-                        format!(
-                            "initial angle beta = {b} rad is outside steering_range [{lo}, {hi}] rad: give a `beta` inside the range"
-                        ),
-                    );
-                }
-                range.map(|steering_range| KindParams::Orientable { steering_range })
-            }
-            WheelKind::Castor => {
-                let offset = match map.get("offset") {
-                    None => {
-                        self.missing(
-                            &at,
-                            "offset",
-                            subject,
-                            "the steering-link length d != 0 (paper Fig. 1)",
-                        );
-                        None
-                    }
-                    Some(d) => {
-                        let d = self.length(d, here("offset"), subject, "offset");
-                        match d {
-                            Some(d) if d.abs() < ZERO_TOLERANCE => {
-                                self.report(
-                                    here("offset"),
-                                    Target::Value,
-                                    subject,
-                                    "offset must be non-zero (a castor with d = 0 is a centred orientable wheel: use kind: orientable)".to_string(),
-                                );
-                                None
-                            }
-                            d => d,
-                        }
-                    }
-                };
-                let delta = match map.get("delta") {
-                    None => Some(0.0),
-                    Some(v) => match self.angle(v, here("delta"), subject, "delta", degrees) {
-                        Some(dl) if dl.cos().abs() < ZERO_TOLERANCE => {
-                            self.report(
-                                here("delta"),
-                                Target::Value,
-                                subject,
-                                "cos(delta) must be non-zero: with delta = +/-90 degrees the wheel cannot roll in its steering direction (eqs. 17, 18 divide by cos(delta)); use a delta between -90 and 90 degrees".to_string(),
-                            );
-                            None
-                        }
-                        d => d,
-                    },
-                };
-                let steered = match map.get("steered") {
-                    None => Some(false),
-                    Some(s) => self.boolean(s, here("steered"), subject, "steered"),
-                };
-                Some(KindParams::Castor { offset: offset?, delta: delta?, steered: steered? })
-            }
-            WheelKind::Swedish => {
-                let gamma = match map.get("gamma") {
-                    None => {
-                        self.missing(
-                            &at,
-                            "gamma",
-                            subject,
-                            "the roller angle (45 degrees: mecanum, 90 degrees: omni)",
-                        );
-                        None
-                    }
-                    Some(v) => match self.angle(v, here("gamma"), subject, "gamma", degrees) {
-                        Some(g) if g.sin().abs() < ZERO_TOLERANCE => {
-                            self.report(
-                                here("gamma"),
-                                Target::Value,
-                                subject,
-                                "sin(gamma) must be non-zero: rollers parallel to the wheel make it a plain fixed wheel (eqs. 19, 20 divide by sin(gamma)); use e.g. 45 degrees (mecanum) or 90 degrees (omni), or kind: fixed".to_string(),
-                            );
-                            None
-                        }
-                        g => g,
-                    },
-                };
-                let roller_radius = match map.get("roller_radius") {
-                    None => {
-                        self.missing(
-                            &at,
-                            "roller_radius",
-                            subject,
-                            "the roller radius r_r > 0, in metres",
-                        );
-                        None
-                    }
-                    Some(r) => self.positive(
-                        r,
-                        here("roller_radius"),
-                        subject,
-                        "roller_radius",
-                        "the roller radius r_r",
-                    ),
-                };
-                Some(KindParams::Swedish { gamma: gamma?, roller_radius: roller_radius? })
-            }
-        };
-
-        let (x, y) = position?;
-        let at_pos = self.position_of(&at, Target::Value);
-        Some(Wheel {
-            name: name?,
-            x,
-            y,
-            radius: radius?,
-            beta: beta?,
-            driven: driven?,
-            params: params?,
-            at: at_pos,
-        })
-    }
-
-    fn positive(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        key: &str,
-        what: &str,
-    ) -> Option<f64> {
-        let r = self.length(v, path.clone(), subject, key)?;
-        if r <= 0.0 {
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!("{what} must be positive, found {r}; give it in metres, e.g. `{key}: 0.1`"),
-            );
-            return None;
-        }
-        if r < MIN_RADIUS {
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!(
-                    "{what} = {r:e} m is too small: at least {MIN_RADIUS:e} m (radii are metres)"
-                ),
-            );
-            return None;
-        }
-        Some(r)
-    }
-
-    fn position(
-        &mut self,
-        v: Option<&Value>,
-        at: &[Seg],
-        cx: &WheelCx,
-        degrees: bool,
-    ) -> Option<(f64, f64)> {
-        let subject = Some(cx.subject.as_str());
-        let mut path = at.to_vec();
-        path.push(Seg::Key("position"));
-        let Some(v) = v else {
-            self.missing(
-                at,
-                "position",
-                subject,
-                "polar `{l: L, alpha: A}` or Cartesian `{x: X, y: Y}`, in frame R, metres",
-            );
-            return None;
-        };
-        let Some(map) = v.as_mapping() else {
-            let found = describe(v);
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!(
-                    "`position` must be `{{l: L, alpha: A}}` or `{{x: X, y: Y}}`, found {found}"
-                ),
-            );
-            return None;
-        };
-        let has = |k: &str| map.contains_key(k);
-        let sub = |k: &'static str| {
-            let mut p = path.clone();
-            p.push(Seg::Key(k));
-            p
-        };
-        let polar = has("l") || has("alpha");
-        let cartesian = has("x") || has("y");
-        if polar && cartesian {
-            self.report(path, Target::Value, subject, "`position` mixes polar (`l`, `alpha`) and Cartesian (`x`, `y`) keys: use `{l: L, alpha: A}` or `{x: X, y: Y}`".to_string());
-            return None;
-        }
-        let allowed: &[&str] = if polar { &["l", "alpha"] } else { &["x", "y"] };
-        let before = self.problems.len();
-        self.unknown_keys(map, &path, allowed, subject);
-        let (a, b) = (allowed[0], allowed[1]);
-        for k in [a, b] {
-            if !has(k) {
-                self.missing(&path, k, subject, &format!("a position is `{{{a}: .., {b}: ..}}`"));
-            }
-        }
-        if self.problems.len() > before {
-            return None;
-        }
-        if polar {
-            let l = self.length(&map["l"], sub("l"), subject, "l");
-            let alpha = self.angle(&map["alpha"], sub("alpha"), subject, "alpha", degrees);
-            let l = l?;
-            if l < 0.0 {
-                self.report(sub("l"), Target::Value, subject, format!("`l` is a distance and must be >= 0, found {l}; turn `alpha` by half a turn instead"));
-                return None;
-            }
-            let alpha = alpha?;
-            Some((l * alpha.cos(), l * alpha.sin()))
-        } else {
-            let x = self.length(&map["x"], sub("x"), subject, "x");
-            let y = self.length(&map["y"], sub("y"), subject, "y");
-            Some((x?, y?))
-        }
-    }
-
-    fn range(
-        &mut self,
-        v: &Value,
-        path: Vec<Seg>,
-        subject: Option<&str>,
-        degrees: bool,
-    ) -> Option<(f64, f64)> {
-        let items = match v.as_sequence() {
-            Some(s) if s.len() == 2 => s,
-            _ => {
-                let found = describe(v);
-                self.report(
-                    path,
-                    Target::Value,
-                    subject,
-                    format!("`steering_range` must be `[min, max]`, found {found}"),
-                );
-                return None;
-            }
-        };
-        let item = |i: usize| {
-            let mut p = path.clone();
-            p.push(Seg::Index(i));
-            p
-        };
-        let lo = self.angle(&items[0], item(0), subject, "steering_range", degrees);
-        let hi = self.angle(&items[1], item(1), subject, "steering_range", degrees);
-        let (lo, hi) = (lo?, hi?);
-        if lo >= hi {
-            let what = if lo == hi { "is empty" } else { "has min > max" };
-            self.report(
-                path,
-                Target::Value,
-                subject,
-                format!("`steering_range` [{lo}, {hi}] {what}: give `[min, max]` with min < max (a wheel that cannot steer is kind: fixed)"),
-            );
-            return None;
-        }
-        Some((lo, hi))
-    }
 }
 
-/// A short description of a YAML value for "found ..." messages.
-fn describe(v: &Value) -> String {
-    match v {
-        Value::Null => "nothing (null)".to_string(),
-        Value::Bool(b) => format!("`{b}`"),
-        Value::Number(n) => format!("the number {n}"),
-        Value::String(s) => format!("the text `{s}`"),
-        Value::Sequence(_) => "a list".to_string(),
-        Value::Mapping(_) => "a mapping".to_string(),
-        Value::Tagged(t) => format!("a value tagged `{}`", t.tag),
-    }
-}
+#[cfg(test)]
+mod tests {
+    use super::keys::*;
+    use super::*;
 
-fn list(keys: &[&str]) -> String {
-    keys.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
-}
-
-/// The allowed key nearest to a misspelt one, if it is near enough to be a typo.
-fn closest<'k>(key: &str, allowed: &[&'k str]) -> Option<&'k str> {
-    allowed
-        .iter()
-        .map(|a| (edit_distance(key, a), *a))
-        .filter(|(d, a)| *d <= 2.max(a.len() / 4) && *d < a.len())
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, a)| a)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(row[j]).min(cur) };
-            prev = cur;
+    /// The tables agree with the types they are read into.
+    #[test]
+    fn key_tables() {
+        let names: Vec<&str> = WHEEL_KINDS.iter().map(|k| k.as_str()).collect();
+        assert_eq!(names, ["fixed", "orientable", "castor", "swedish"]);
+        assert_eq!(KINDS, "`fixed`, `orientable`, `castor` or `swedish`");
+        for (key, kinds, _) in KIND_KEYS {
+            assert!(WHEEL_KEYS.contains(key), "{key}");
+            assert!(!kinds.is_empty() && kinds.len() < WHEEL_KINDS.len(), "{key}");
         }
+        assert_eq!(key_kinds("gamma").map(|(k, _)| k), Some(&[WheelKind::Swedish][..]));
+        assert_eq!(key_kinds("radius"), None);
+        let cpr = 1.0;
+        let drive = [
+            DriveUnit::RadPerSecond,
+            DriveUnit::Rpm,
+            DriveUnit::CountsPerSecond { counts_per_rev: cpr },
+        ];
+        assert_eq!(drive.map(|u| u.name()), DRIVE_UNITS);
+        let steer =
+            [SteerUnit::Radian, SteerUnit::Degree, SteerUnit::Counts { counts_per_rev: cpr }];
+        assert_eq!(steer.map(|u| u.name()), STEER_UNITS);
+        for key in ["inverted", "ratio", "unit", "counts_per_rev"] {
+            assert!(DRIVE_KEYS.contains(&key) && STEER_KEYS.contains(&key), "{key}");
+        }
+        assert_eq!(TOP_KEYS.last(), Some(&"skid_steer"));
+        assert_eq!(WHEEL_KEYS.last(), Some(&"actuator"));
     }
-    row[b.len()]
-}
 
-fn suggest_identifier(s: &str) -> String {
-    let mut out: String = s
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
-        .collect();
-    if !out.starts_with(|c: char| c.is_ascii_lowercase()) {
-        out.insert(0, 'w');
+    /// Each conversion is the contract's formula, and the two directions invert.
+    #[test]
+    fn conversions() {
+        use std::f64::consts::TAU;
+        let a = Actuator {
+            drive: Some(DriveActuator {
+                inverted: true,
+                ratio: 24.0,
+                unit: DriveUnit::CountsPerSecond { counts_per_rev: 2048.0 },
+            }),
+            steer: Some(SteerActuator {
+                inverted: true,
+                zero: 0.5,
+                ratio: 3.0,
+                unit: SteerUnit::Degree,
+            }),
+            coupling: 0.25,
+        };
+        let (kd, c) = a.drive_conversion();
+        assert_eq!((kd, c), (-24.0 * (2048.0 / TAU), 0.25));
+        let (phi_dot, beta_dot) = (3.0, -2.0);
+        let rate = kd * (phi_dot - c * beta_dot);
+        assert!((rate / kd + c * beta_dot - phi_dot).abs() < 1e-12);
+        let (ks, zero) = a.steer_conversion();
+        assert_eq!((ks, zero), (-3.0 * (180.0 / std::f64::consts::PI), 0.5));
+        let beta = 1.25;
+        assert!((zero + ks * (beta - zero) / ks - beta).abs() < 1e-15);
+        assert_eq!(Actuator::default().drive_conversion(), (1.0, 0.0));
+        assert_eq!(Actuator::default().steer_conversion(), (1.0, 0.0));
     }
-    out
+
+    #[test]
+    fn parallel() {
+        use std::f64::consts::PI;
+        assert!(parallel_axles(0.0, PI));
+        assert!(parallel_axles(-PI / 2.0, 5.0 * PI / 2.0));
+        assert!(parallel_axles(1.0, 1.0 + 0.9e-9));
+        assert!(!parallel_axles(1.0, 1.0 + 1.1e-9));
+        assert!(!parallel_axles(0.0, PI / 2.0));
+        assert!(!parallel_axles(f64::MAX, -f64::MAX));
+    }
 }
