@@ -413,7 +413,19 @@ fn none_of_the_five_types() {
     let t = "name: t\nwheels:\n  - {name: fl, kind: fixed, position: {x: 0.3, y: 0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: fr, kind: fixed, position: {x: 0.3, y: -0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: rl, kind: fixed, position: {x: -0.3, y: 0.3}, beta: 1.5707963267948966, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:5:5: wheel \"rl\": this fixed wheel's axle is not the axle of fixed wheel \"fl\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor"
+        "x.yaml:5:5: wheel \"rl\": this fixed wheel's axle is not the axle of fixed wheel \"fl\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
+    );
+    // Axles that cross: no skid-steer hint.
+    let t = "name: t\nwheels:\n  - {name: a, kind: fixed, position: {x: 0, y: 1}, beta: 0, radius: 0.1}\n  - {name: b, kind: fixed, position: {x: 1, y: 0}, beta: 1.5707963267948966, radius: 0.1}\n";
+    assert_eq!(
+        error(t),
+        "x.yaml:4:5: wheel \"b\": this fixed wheel's axle is not the axle of fixed wheel \"a\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor"
+    );
+    // Parallel axles a half turn apart (beta = 90 and 270 degrees) are parallel too.
+    let t = "name: t\nangles: degrees\nwheels:\n  - {name: l, kind: fixed, position: {x: 0.3, y: 0.3}, beta: 90, radius: 0.1}\n  - {name: r, kind: fixed, position: {x: -0.3, y: -0.3}, beta: 270, radius: 0.1}\n";
+    assert_eq!(
+        error(t),
+        "x.yaml:5:5: wheel \"r\": this fixed wheel's axle is not the axle of fixed wheel \"l\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
     );
 }
 

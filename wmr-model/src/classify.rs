@@ -3,7 +3,7 @@
 //! and the paper's equations that apply to each wheel (section 5).
 
 use crate::constraints::{Row, rolling, sliding};
-use crate::description::{Description, KindParams, diagnostic};
+use crate::description::{Description, KindParams, diagnostic, parallel_axles};
 use crate::error::Errors;
 use nalgebra::{DMatrix, SVD};
 use wmr_runtime::{AxleCase, RobotType, WheelKind};
@@ -156,10 +156,19 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         ));
     }
     if let Some(i) = raised_at[2] {
+        // Parallel axles: the robot may be a skid-steer base, which the file can say.
+        let skid_steer = match fixed.first() {
+            Some(&f)
+                if d.skid_steer.is_none() && parallel_axles(d.wheels[f].beta, d.wheels[i].beta) =>
+            {
+                "; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
+            }
+            _ => "",
+        };
         return Err(wheel_error(
             i,
             format!(
-                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor"
+                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor{skid_steer}"
             ),
         ));
     }
