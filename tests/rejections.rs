@@ -473,3 +473,551 @@ fn limits() {
     );
     assert_eq!(m.description.limits.linear_speed, None);
 }
+
+// ---- Version 1.1: wheel names, default initial angles, actuators, skid steer ----
+
+/// The diagnostics of a text the description reader rejects (for rules checked before
+/// classification, e.g. skid steer, whose classification is not settled here).
+fn description_errors(text: &str) -> Vec<String> {
+    match wmr::model::description::parse("x.yaml", text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.0.iter().map(ToString::to_string).collect(),
+    }
+}
+
+fn description_error(text: &str) -> String {
+    let all = description_errors(text);
+    assert_eq!(all.len(), 1, "{all:#?}");
+    all.into_iter().next().unwrap_or_default()
+}
+
+#[test]
+fn wheel_name_length() {
+    let long = "a_wheel_name_of_thirty_three_chr";
+    assert_eq!(long.len(), 32);
+    let t = with_wheel(&format!(
+        "  - {{name: {long}, kind: castor, position: {{x: -0.3, y: 0}}, offset: 0.1, radius: 0.05}}\n"
+    ));
+    let m = Model::parse("x.yaml", &t).unwrap();
+    assert_eq!(m.description.wheels[2].name, long);
+    let longer = format!("{long}s");
+    let t = with_wheel(&format!(
+        "  - {{name: {longer}, kind: castor, position: {{x: -0.3, y: 0}}, offset: 0.1, radius: 0.05}}\n"
+    ));
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"{longer}\": wheel name `{longer}` is 33 characters long: use at most 32 (error types carry the wheel's name inline, without allocating)",
+            at(&t, 5, &longer)
+        )
+    );
+}
+
+#[test]
+fn default_initial_angle() {
+    // A car described X forward: its steered wheels reach [50, 130] degrees, not 0.
+    let t = "name: car\nangles: degrees\nwheels:\n  - {name: rl, kind: fixed, position: {x: 0, y: 0.75}, beta: 90, radius: 0.3}\n  - {name: rr, kind: fixed, position: {x: 0, y: -0.75}, beta: 90, radius: 0.3}\n  - {name: fl, kind: orientable, position: {x: 2.6, y: 0.75}, radius: 0.3, steering_range: [50, 130], driven: false}\n  - {name: fr, kind: orientable, position: {x: 2.6, y: -0.75}, radius: 0.3, steering_range: [50, 130], driven: false}\n";
+    let m = Model::parse("x.yaml", t).unwrap();
+    let angles = m.initial_angles();
+    assert!((angles[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-15, "{angles:?}");
+    assert_eq!(angles[2], angles[3]);
+    assert_eq!(angles[2], 0.5 * 50f64.to_radians() + 0.5 * 130f64.to_radians());
+    // A range that contains 0 still starts at 0; a castor with no beta starts at 0.
+    let t = with_wheel(
+        "  - {name: c, kind: orientable, position: {x: 1, y: 0}, radius: 0.1, steering_range: [-0.5, 2]}\n  - {name: d, kind: castor, position: {x: -1, y: 0}, offset: 0.1, radius: 0.1}\n",
+    );
+    let m = Model::parse("x.yaml", &t).unwrap();
+    assert_eq!((m.description.wheels[2].beta, m.description.wheels[3].beta), (0.0, 0.0));
+    // Below zero too: the middle of [-3, -1] rad.
+    let t = with_wheel(
+        "  - {name: c, kind: orientable, position: {x: 1, y: 0}, radius: 0.1, steering_range: [-3, -1]}\n",
+    );
+    assert_eq!(wmr::model::description::parse("x.yaml", &t).unwrap().wheels[2].beta, -2.0);
+}
+
+/// A four-module swerve drive in degrees whose modules have every kind of actuator.
+const SWERVE: &str = "name: swerve
+angles: degrees
+wheels:
+  - name: fl
+    kind: orientable
+    position: {x: 0.3, y: 0.3}
+    beta: 90
+    radius: 0.05
+    actuator:
+      drive: {inverted: true, ratio: 24.0, unit: counts/s, counts_per_rev: 2048}
+      steer: {inverted: false, zero: 90, ratio: 1.0, unit: rad}
+      coupling: 0.25
+  - name: fr
+    kind: orientable
+    position: {x: 0.3, y: -0.3}
+    beta: 90
+    radius: 0.05
+    actuator:
+      drive: {unit: rpm, ratio: 6.75}
+      steer: {unit: deg, ratio: 12.8, inverted: true, zero: -90}
+  - name: rl
+    kind: orientable
+    position: {x: -0.3, y: 0.3}
+    beta: 90
+    radius: 0.05
+    actuator: {drive: {}, steer: {unit: counts, counts_per_rev: 4096}}
+  - name: rr
+    kind: orientable
+    position: {x: -0.3, y: -0.3}
+    beta: 90
+    radius: 0.05
+";
+
+#[test]
+fn actuators_accepted() {
+    use std::f64::consts::{FRAC_PI_2, PI, TAU};
+    use wmr::model::description::{Actuator, DriveActuator, DriveUnit, SteerActuator, SteerUnit};
+    let m = Model::parse("x.yaml", SWERVE).unwrap();
+    let a: Vec<Actuator> = m.description.wheels.iter().map(|w| w.actuator).collect();
+    assert_eq!(
+        a[0],
+        Actuator {
+            drive: Some(DriveActuator {
+                inverted: true,
+                ratio: 24.0,
+                unit: DriveUnit::CountsPerSecond { counts_per_rev: 2048.0 }
+            }),
+            steer: Some(SteerActuator {
+                inverted: false,
+                zero: 90f64.to_radians(),
+                ratio: 1.0,
+                unit: SteerUnit::Radian
+            }),
+            coupling: 0.25,
+        }
+    );
+    assert_eq!(
+        a[1],
+        Actuator {
+            drive: Some(DriveActuator { inverted: false, ratio: 6.75, unit: DriveUnit::Rpm }),
+            steer: Some(SteerActuator {
+                inverted: true,
+                zero: (-90f64).to_radians(),
+                ratio: 12.8,
+                unit: SteerUnit::Degree
+            }),
+            coupling: 0.0,
+        }
+    );
+    assert_eq!(
+        a[2],
+        Actuator {
+            drive: Some(DriveActuator::default()),
+            steer: Some(SteerActuator {
+                inverted: false,
+                zero: 0.0,
+                ratio: 1.0,
+                unit: SteerUnit::Counts { counts_per_rev: 4096.0 }
+            }),
+            coupling: 0.0,
+        }
+    );
+    assert_eq!(a[3], Actuator { drive: None, steer: None, coupling: 0.0 });
+    assert_eq!(a[3], Actuator::default());
+    assert_eq!(
+        DriveActuator::default(),
+        DriveActuator { inverted: false, ratio: 1.0, unit: DriveUnit::RadPerSecond }
+    );
+    // The conversions as numbers: drive motor rate = k (phi_dot - c beta_dot),
+    // steering position = k (beta - zero).
+    assert_eq!(a[0].drive_conversion(), (-24.0 * (2048.0 / TAU), 0.25));
+    assert_eq!(a[0].steer_conversion(), (1.0, FRAC_PI_2));
+    assert_eq!(a[1].drive_conversion(), (6.75 * (60.0 / TAU), 0.0));
+    assert_eq!(a[1].steer_conversion(), (-12.8 * (180.0 / PI), -FRAC_PI_2));
+    assert_eq!(a[2].drive_conversion(), (1.0, 0.0));
+    assert_eq!(a[2].steer_conversion(), (4096.0 / TAU, 0.0));
+    assert_eq!((a[3].drive_conversion(), a[3].steer_conversion()), ((1.0, 0.0), (1.0, 0.0)));
+    assert_eq!(DriveUnit::Rpm.per_rad_per_s(), 60.0 / TAU);
+    assert_eq!(SteerUnit::Degree.per_rad(), 180.0 / PI);
+    assert_eq!(
+        [
+            DriveUnit::RadPerSecond.name(),
+            DriveUnit::Rpm.name(),
+            DriveUnit::CountsPerSecond { counts_per_rev: 1.0 }.name()
+        ],
+        ["rad/s", "rpm", "counts/s"]
+    );
+    assert_eq!(
+        [
+            SteerUnit::Radian.name(),
+            SteerUnit::Degree.name(),
+            SteerUnit::Counts { counts_per_rev: 1.0 }.name()
+        ],
+        ["rad", "deg", "counts"]
+    );
+    // Angles in radians: `zero` is read as it is.
+    let t = SWERVE.replace("angles: degrees\n", "").replace("zero: 90", "zero: 1.5");
+    let d = wmr::model::description::parse("x.yaml", &t).unwrap();
+    assert_eq!(d.wheels[0].actuator.steer.map(|s| s.zero), Some(1.5));
+
+    // Castors: `steer` on a passive castor (its encoder), `coupling` on a driven one.
+    let t = "name: t\nwheels:\n  - {name: a, kind: castor, position: {x: 0.2, y: 0.25}, offset: 0.05, radius: 0.06, driven: true, steered: true, actuator: {coupling: -0.5, drive: {ratio: 3}}}\n  - {name: b, kind: castor, position: {x: 0.2, y: -0.25}, offset: 0.05, radius: 0.06, driven: true, steered: true}\n  - {name: c, kind: castor, position: {x: -0.3, y: 0}, offset: 0.04, radius: 0.04, actuator: {steer: {zero: 0.1, unit: deg}}}\n";
+    let m = Model::parse("x.yaml", t).unwrap();
+    let a: Vec<Actuator> = m.description.wheels.iter().map(|w| w.actuator).collect();
+    assert_eq!(a[0].drive_conversion(), (3.0, -0.5));
+    assert_eq!(a[0].steer, None);
+    assert_eq!(a[2].steer_conversion(), (180.0 / PI, 0.1));
+    assert_eq!(a[2].drive, None);
+    // `drive` on fixed and Swedish wheels, `actuator: {}` on any.
+    let t = with_wheel(
+        "  - {name: s, kind: swedish, position: {x: -0.5, y: 0}, beta: 0, gamma: 0.7, radius: 0.1, roller_radius: 0.01, actuator: {}}\n",
+    )
+    .replace("radius: 0.1}\n  - {name: b", "radius: 0.1, actuator: {drive: {inverted: true}}}\n  - {name: b");
+    let d = wmr::model::description::parse("x.yaml", &t).unwrap();
+    assert_eq!(d.wheels[0].actuator.drive_conversion(), (-1.0, 0.0));
+    assert_eq!(d.wheels[2].actuator, Actuator::default());
+}
+
+/// A castor with `actuator` set to the given flow mapping (and `driven`, `steered` as
+/// given), as the third wheel of a differential drive.
+fn castor_with(extra: &str) -> String {
+    with_wheel(&format!(
+        "  - {{name: c, kind: castor, position: {{x: -0.3, y: 0}}, offset: 0.1, radius: 0.05, {extra}}}\n"
+    ))
+}
+
+#[test]
+fn actuator_keys() {
+    let t = castor_with("driven: true, actuator: {drvie: {}}");
+    assert_eq!(
+        error(&t),
+        format!("{}: wheel \"c\": unknown key `drvie`: did you mean `drive`?", at(&t, 5, "drvie"))
+    );
+    let t = castor_with("driven: true, actuator: {drive: {ratoi: 2}}");
+    assert_eq!(
+        error(&t),
+        format!("{}: wheel \"c\": unknown key `ratoi`: did you mean `ratio`?", at(&t, 5, "ratoi"))
+    );
+    let t = castor_with("actuator: {steer: {zeros: 1}}");
+    assert_eq!(
+        error(&t),
+        format!("{}: wheel \"c\": unknown key `zeros`: did you mean `zero`?", at(&t, 5, "zeros"))
+    );
+    let t = castor_with("actuator: {steer: {offset: 1}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": unknown key `offset`: expected one of `inverted`, `zero`, `ratio`, `unit`, `counts_per_rev`",
+            at(&t, 5, "offset: 1")
+        )
+    );
+    let t = castor_with("actuator: 3");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `actuator` must be a mapping of `drive`, `steer`, `coupling` (`{{}}` for the defaults), found the number 3",
+            at(&t, 5, "3}")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: ~}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `drive` must be a mapping of `inverted`, `ratio`, `unit`, `counts_per_rev` (`{{}}` for the defaults), found nothing (null)",
+            at(&t, 5, "~")
+        )
+    );
+    let t = castor_with("actuator: {steer: [rad]}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `steer` must be a mapping of `inverted`, `zero`, `ratio`, `unit`, `counts_per_rev` (`{{}}` for the defaults), found a list",
+            at(&t, 5, "[rad]")
+        )
+    );
+}
+
+#[test]
+fn actuator_belongs() {
+    // `drive` on a wheel that is not driven.
+    let t = castor_with("actuator: {drive: {ratio: 2}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `drive` does not belong to a wheel that is not driven (castors default to `driven: false`): only a driven wheel's rotation has a motor; set `driven: true` or remove `drive`",
+            at(&t, 5, "drive:")
+        )
+    );
+    let t = with_wheel(
+        "  - {name: o, kind: orientable, position: {x: 1, y: 0}, radius: 0.1, driven: false, actuator: {drive: {}}}\n",
+    );
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"o\": `drive` does not belong to a wheel that is not driven (`driven: false`): only a driven wheel's rotation has a motor; set `driven: true` or remove `drive`",
+            at(&t, 5, "drive:")
+        )
+    );
+    // `steer` on wheels that do not steer.
+    let t = with_wheel(
+        "  - {name: f, kind: fixed, position: {x: 0, y: 0.5}, beta: 1.5707963267948966, radius: 0.1, actuator: {steer: {zero: 0}}}\n",
+    );
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"f\": `steer` does not belong to a fixed wheel: its axle angle is constant, so no motor steers it and no encoder senses it; remove it or change `kind`",
+            at(&t, 5, "steer")
+        )
+    );
+    let t = "name: t\nwheels:\n  - {name: s, kind: swedish, position: {x: 0, y: 0}, beta: 0, radius: 0.1, gamma: 0.7, roller_radius: 0.01, actuator: {steer: {}}}\n";
+    assert_eq!(
+        description_error(t),
+        format!(
+            "{}: wheel \"s\": `steer` does not belong to a swedish wheel: its axle angle is constant, so no motor steers it and no encoder senses it; remove it or change `kind`",
+            at(t, 3, "steer")
+        )
+    );
+    // `coupling` where there is no steering, or no drive.
+    let t = with_wheel(
+        "  - {name: f, kind: fixed, position: {x: 0, y: 0.5}, beta: 1.5707963267948966, radius: 0.1, actuator: {coupling: 0.1}}\n",
+    );
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"f\": `coupling` does not belong to a fixed wheel: it is the wheel rotation a steering turn causes, and a fixed wheel does not steer; remove it or change `kind`",
+            at(&t, 5, "coupling")
+        )
+    );
+    let t = castor_with("steered: true, actuator: {coupling: 0.1}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `coupling` does not belong to a wheel that is not driven (castors default to `driven: false`): it is the wheel rotation a steering turn causes with the drive motor held, and this wheel has no drive motor; set `driven: true` or remove `coupling`",
+            at(&t, 5, "coupling")
+        )
+    );
+    let t = with_wheel(
+        "  - {name: o, kind: orientable, position: {x: 1, y: 0}, radius: 0.1, driven: false, actuator: {coupling: 0.1}}\n",
+    );
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"o\": `coupling` does not belong to a wheel that is not driven (`driven: false`): it is the wheel rotation a steering turn causes with the drive motor held, and this wheel has no drive motor; set `driven: true` or remove `coupling`",
+            at(&t, 5, "coupling")
+        )
+    );
+}
+
+#[test]
+fn actuator_units() {
+    let t = castor_with("driven: true, actuator: {drive: {ratio: 24, unit: counts/s}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": missing key `counts_per_rev`: `unit: counts/s` needs the encoder counts per motor revolution, e.g. `counts_per_rev: 2048`",
+            at(&t, 5, "counts/s")
+        )
+    );
+    let t = castor_with("actuator: {steer: {unit: counts}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": missing key `counts_per_rev`: `unit: counts` needs the encoder counts per motor revolution, e.g. `counts_per_rev: 2048`",
+            at(&t, 5, "counts}")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {unit: rpm, counts_per_rev: 2048}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `counts_per_rev` does not belong with `unit: rpm`: only `unit: counts/s` is read in encoder counts; remove it or set `unit: counts/s`",
+            at(&t, 5, "counts_per_rev")
+        )
+    );
+    let t = castor_with("actuator: {steer: {counts_per_rev: 4096}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `counts_per_rev` does not belong with `unit: rad` (the default): only `unit: counts` is read in encoder counts; remove it or set `unit: counts`",
+            at(&t, 5, "counts_per_rev")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {unit: rps}}");
+    assert_eq!(
+        error(&t),
+        format!("{}: wheel \"c\": unknown drive unit `rps`: did you mean `rpm`?", at(&t, 5, "rps"))
+    );
+    let t = castor_with("actuator: {steer: {unit: degrees}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": unknown steer unit `degrees`: expected `rad`, `deg` or `counts`",
+            at(&t, 5, "degrees")
+        )
+    );
+    let t = castor_with("actuator: {steer: {unit: rad/s}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": unknown steer unit `rad/s`: did you mean `rad`?",
+            at(&t, 5, "rad/s")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {unit: 60}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `unit` must be `rad/s`, `rpm` or `counts/s`, found the number 60",
+            at(&t, 5, "60")
+        )
+    );
+}
+
+#[test]
+fn actuator_numbers() {
+    let t = castor_with("driven: true, actuator: {drive: {ratio: -24}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `ratio` must be positive, found -24: it is the motor revolutions per wheel revolution (default 1); a motor turning the other way is `inverted: true`",
+            at(&t, 5, "-24")
+        )
+    );
+    let t = castor_with("actuator: {steer: {ratio: 0}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `ratio` must be positive, found 0: it is the steering-motor revolutions per wheel steering revolution (default 1); a motor turning the other way is `inverted: true`",
+            at(&t, 5, "0}}")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {ratio: 1e-9}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `ratio` = 1e-9 is out of range: between 1e-6 and 1e12, so that the conversion and its inverse stay finite",
+            at(&t, 5, "1e-9")
+        )
+    );
+    let t = castor_with("actuator: {steer: {unit: counts, counts_per_rev: 0}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `counts_per_rev` must be positive, found 0: it is the encoder counts per motor revolution, e.g. `counts_per_rev: 2048`",
+            at(&t, 5, "0}}")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {unit: counts/s, counts_per_rev: 1e13}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `counts_per_rev` = 1e13 is out of range: between 1e-6 and 1e12, so that the conversion and its inverse stay finite",
+            at(&t, 5, "1e13")
+        )
+    );
+    let t = castor_with("driven: true, actuator: {drive: {inverted: yes}}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `inverted` must be `true` or `false`, found the text `yes`",
+            at(&t, 5, "yes")
+        )
+    );
+    let t = castor_with("actuator: {steer: {zero: .nan}}");
+    assert_eq!(
+        error(&t),
+        format!("{}: wheel \"c\": `zero` must be a finite number, found .nan", at(&t, 5, ".nan"))
+    );
+    let t = castor_with("driven: true, actuator: {coupling: abc}");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `coupling` must be a number, found the text `abc`",
+            at(&t, 5, "abc")
+        )
+    );
+}
+
+#[test]
+fn all_actuator_errors_at_once() {
+    let t = "name: t\nwheels:\n  - name: a\n    kind: fixed\n    position: {x: 0, y: 0.3}\n    beta: 1.5707963267948966\n    radius: 0.1\n    actuator:\n      drive: {ratio: 0, unit: counts/s}\n      steer: {}\n      coupling: 1\n      spare: true\n";
+    assert_eq!(
+        errors(t),
+        vec![
+            "x.yaml:9:22: wheel \"a\": `ratio` must be positive, found 0: it is the motor revolutions per wheel revolution (default 1); a motor turning the other way is `inverted: true`",
+            "x.yaml:9:31: wheel \"a\": missing key `counts_per_rev`: `unit: counts/s` needs the encoder counts per motor revolution, e.g. `counts_per_rev: 2048`",
+            "x.yaml:10:7: wheel \"a\": `steer` does not belong to a fixed wheel: its axle angle is constant, so no motor steers it and no encoder senses it; remove it or change `kind`",
+            "x.yaml:11:7: wheel \"a\": `coupling` does not belong to a fixed wheel: it is the wheel rotation a steering turn causes, and a fixed wheel does not steer; remove it or change `kind`",
+            "x.yaml:12:7: wheel \"a\": unknown key `spare`: expected one of `drive`, `steer`, `coupling`",
+        ]
+    );
+}
+
+/// Four fixed wheels on two parallel axles, with `skid_steer` as given.
+fn skid(skid_steer: &str, rear_left_beta: &str) -> String {
+    format!(
+        "name: t\nangles: degrees\n{skid_steer}wheels:\n  - {{name: fl, kind: fixed, position: {{x: 0.3, y: 0.3}}, beta: 90, radius: 0.1}}\n  - {{name: fr, kind: fixed, position: {{x: 0.3, y: -0.3}}, beta: -90, radius: 0.1}}\n  - {{name: rl, kind: fixed, position: {{x: -0.3, y: 0.3}}, beta: {rear_left_beta}, radius: 0.1}}\n  - {{name: rr, kind: fixed, position: {{x: -0.3, y: -0.3}}, beta: 270, radius: 0.1}}\n"
+    )
+}
+
+#[test]
+fn skid_steer_accepted() {
+    use wmr::model::description::{SkidSteer, parse};
+    let d = parse("x.yaml", &skid("skid_steer: {icr_factor: 1.5}\n", "90")).unwrap();
+    assert_eq!(d.skid_steer, Some(SkidSteer { icr_factor: 1.5 }));
+    let d = parse("x.yaml", &skid("skid_steer: {}\n", "450")).unwrap();
+    assert_eq!(d.skid_steer, Some(SkidSteer { icr_factor: 1.0 }));
+    assert_eq!(SkidSteer::default(), SkidSteer { icr_factor: 1.0 });
+    let d = parse("x.yaml", &skid("", "90")).unwrap();
+    assert_eq!(d.skid_steer, None);
+    // Parallel to 1e-9 rad, modulo a half turn.
+    assert!(wmr::model::description::parallel_axles(0.3, 0.3 + std::f64::consts::PI + 5e-10));
+    assert!(!wmr::model::description::parallel_axles(0.3, 0.3 + 2e-9));
+}
+
+#[test]
+fn skid_steer_rejections() {
+    let t = skid("skid_steer: {icr_factor: 0.5}\n", "90");
+    assert_eq!(
+        description_error(&t),
+        "x.yaml:3:26: `icr_factor` must be at least 1, found 0.5: CHI = 1 is the ideal no-skid model, larger values the measured expansion of the treads' instantaneous centres of rotation (Mandow et al., IROS 2007); omit it for 1"
+    );
+    let t = skid("skid_steer: {icr_factor: .inf}\n", "90");
+    assert_eq!(
+        description_error(&t),
+        "x.yaml:3:26: `icr_factor` must be a finite number, found .inf"
+    );
+    let t = skid("skid_steer: {icr_facter: 2}\n", "90");
+    assert_eq!(
+        description_error(&t),
+        "x.yaml:3:14: unknown key `icr_facter`: did you mean `icr_factor`?"
+    );
+    let t = skid("skid_steer: {chi: 2}\n", "90");
+    assert_eq!(
+        description_error(&t),
+        "x.yaml:3:14: unknown key `chi`: expected one of `icr_factor`"
+    );
+    let t = skid("skid_steer:\n", "90");
+    assert_eq!(
+        description_error(&t),
+        "x.yaml:3:12: `skid_steer` must be a mapping of `icr_factor` (`{}` for the defaults), found nothing (null)"
+    );
+    let t = skid("skid_steer: {}\n", "45");
+    assert_eq!(
+        description_error(&t),
+        format!(
+            "{}: wheel \"rl\": this fixed wheel's axle (beta = 45 degrees) is not parallel to the axle of wheel \"fl\" (beta = 90 degrees): with `skid_steer` every axle must be parallel (equal `beta` modulo 180 degrees); give this wheel the same `beta` as wheel \"fl\", or remove `skid_steer`",
+            at(&t, 7, "45")
+        )
+    );
+    let t = "name: t\nskid_steer: {}\nwheels:\n  - {name: l, kind: fixed, position: {x: 0, y: 0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: r, kind: fixed, position: {x: 0, y: -0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: c, kind: castor, position: {x: -0.3, y: 0}, offset: 0.1, radius: 0.05}\n  - {name: s, kind: swedish, position: {x: 0.3, y: 0}, beta: 0.2, gamma: 1, radius: 0.1, roller_radius: 0.01}\n";
+    assert_eq!(
+        description_errors(t),
+        vec![
+            format!(
+                "{}: wheel \"c\": `kind: castor` may not be combined with `skid_steer`: the skid-steer model (an equivalent differential drive, Mandow et al., IROS 2007) has fixed wheels on parallel axles only; make this wheel `kind: fixed` or remove `skid_steer`",
+                at(t, 6, "castor")
+            ),
+            format!(
+                "{}: wheel \"s\": `kind: swedish` may not be combined with `skid_steer`: the skid-steer model (an equivalent differential drive, Mandow et al., IROS 2007) has fixed wheels on parallel axles only; make this wheel `kind: fixed` or remove `skid_steer`",
+                at(t, 7, "swedish")
+            ),
+        ]
+    );
+}
