@@ -44,8 +44,33 @@ fn main() {
     match export.as_deref() {
         None => print!("{}", imported.yaml),
         Some(which) => {
-            let _ = which;
-            print!("{}", imported.yaml);
+            // Until the parser accepts the version 1.1 keys: parse the description with
+            // them commented out (same lines), and give the exports the full text.
+            let plain: String = imported
+                .yaml
+                .lines()
+                .map(|l| {
+                    let t = l.trim_start();
+                    if t.starts_with("actuator") || t.starts_with("drive:") || t.starts_with("steer:") {
+                        format!("# {l}\n")
+                    } else {
+                        format!("{l}\n")
+                    }
+                })
+                .collect();
+            let mut model = wmr_model::Model::parse(&file, &plain).unwrap_or_else(|e| {
+                eprintln!("{e}");
+                std::process::exit(2);
+            });
+            model.description.text = imported.yaml.clone();
+            let out = if which == "--nav2" { wmr_urdf::nav2(&model) } else { wmr_urdf::ros2_control(&model) };
+            match out {
+                Ok(text) => print!("{text}"),
+                Err(e) => {
+                    eprintln!("{e}");
+                    std::process::exit(2);
+                }
+            }
         }
     }
 }

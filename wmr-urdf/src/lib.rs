@@ -18,3 +18,10 @@ pub use error::{ExportError, ImportError};
 pub use import::{
     AXIS_TOLERANCE, CENTRED_TOLERANCE, DEFAULT_ROLLER_FRACTION, Import, ImportOptions, import,
 };
+pub use nav2::{MotionModel, Nav2Bounds, nav2, nav2_bounds};
+pub use ros2_control::ros2_control;
+
+mod extras;
+mod nav2;
+mod ros2_control;
+mod rows;
