@@ -51,7 +51,10 @@ fn main() {
                 .lines()
                 .map(|l| {
                     let t = l.trim_start();
-                    if t.starts_with("actuator") || t.starts_with("drive:") || t.starts_with("steer:") {
+                    if t.starts_with("actuator")
+                        || t.starts_with("drive:")
+                        || t.starts_with("steer:")
+                    {
                         format!("# {l}\n")
                     } else {
                         format!("{l}\n")
@@ -63,7 +66,11 @@ fn main() {
                 std::process::exit(2);
             });
             model.description.text = imported.yaml.clone();
-            let out = if which == "--nav2" { wmr_urdf::nav2(&model) } else { wmr_urdf::ros2_control(&model) };
+            let out = if which == "--nav2" {
+                wmr_urdf::nav2(&model)
+            } else {
+                wmr_urdf::ros2_control(&model)
+            };
             match out {
                 Ok(text) => print!("{text}"),
                 Err(e) => {

@@ -140,7 +140,8 @@ mod tests {
         assert_eq!(angle(std::f64::consts::FRAC_PI_2 + 3e-16), "1.5707963267948966");
         assert_eq!(angle(-std::f64::consts::PI), "-3.141592653589793");
         assert_eq!(angle(0.4), "0.4");
-        assert_eq!(angle(1.9707963267948966), "1.9707963267948966");
+        let x = std::f64::consts::FRAC_PI_2 + 0.4;
+        assert_eq!(angle(x).parse::<f64>(), Ok(x), "every digit: reads back exactly");
         assert_eq!(angle(1e-17), "0");
     }
 

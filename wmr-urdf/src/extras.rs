@@ -41,7 +41,9 @@ impl Extras {
         let root: Value = serde_yaml::from_str(&d.text).unwrap_or(Value::Null);
         let degrees = root.get("angles").and_then(Value::as_str) == Some("degrees");
         let angle = |v: &Value| v.as_f64().map(|x| if degrees { x.to_radians() } else { x });
-        let skid_steer = root.get("skid_steer").map(|s| s.get("icr_factor").and_then(Value::as_f64).unwrap_or(1.0));
+        let skid_steer = root
+            .get("skid_steer")
+            .map(|s| s.get("icr_factor").and_then(Value::as_f64).unwrap_or(1.0));
         let list = root.get("wheels").and_then(Value::as_sequence);
         let wheels = d
             .wheels
@@ -51,13 +53,20 @@ impl Extras {
                 let entry = list.and_then(|l| l.get(i));
                 let actuator = entry.and_then(|e| e.get("actuator"));
                 let flag = |part: &str| {
-                    actuator.and_then(|a| a.get(part)).and_then(|p| p.get("inverted")).and_then(Value::as_bool).unwrap_or(false)
+                    actuator
+                        .and_then(|a| a.get(part))
+                        .and_then(|p| p.get("inverted"))
+                        .and_then(Value::as_bool)
+                        .unwrap_or(false)
                 };
                 let line = d.text.lines().nth(w.at.0.saturating_sub(1)).unwrap_or("");
                 WheelExtras {
                     drive_inverted: flag("drive"),
                     steer_inverted: flag("steer"),
-                    steer_zero: actuator.and_then(|a| a.get("steer")).and_then(|s| s.get("zero")).and_then(angle),
+                    steer_zero: actuator
+                        .and_then(|a| a.get("steer"))
+                        .and_then(|s| s.get("zero"))
+                        .and_then(angle),
                     joints: line.find("# urdf:").map(|k| parse_comment(&line[k + 7..])),
                 }
             })
@@ -143,6 +152,9 @@ mod tests {
         assert_eq!(j.steer_mimics.as_deref(), Some("v\\f"));
         assert_eq!(j.drive_mimics, None);
         let k = parse_comment(r#" steer "s" (revolute, line 185) mimics "v", no spin joint"#);
-        assert_eq!((k.drive, k.steer.as_deref(), k.steer_mimics.as_deref()), (None, Some("s"), Some("v")));
+        assert_eq!(
+            (k.drive, k.steer.as_deref(), k.steer_mimics.as_deref()),
+            (None, Some("s"), Some("v"))
+        );
     }
 }

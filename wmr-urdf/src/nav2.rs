@@ -84,15 +84,19 @@ pub fn nav2_bounds(model: &Model) -> Result<Nav2Bounds, ExportError> {
             }
             let heading = model.rolling_direction().unwrap_or(0.0);
             if heading.sin().abs() > 1e-6 {
-                return Err(error(model, format!("the robot rolls along {:.6} rad in R; nav2's base frame rolls along its X axis: describe the robot X forward", heading)));
+                return Err(error(
+                    model,
+                    format!(
+                        "the robot rolls along {:.6} rad in R; nav2's base frame rolls along its X axis: describe the robot X forward",
+                        heading
+                    ),
+                ));
             }
             if class.robot_type == RobotType::Type2 {
                 MotionModel::DiffDrive
             } else {
-                match min_turning_radius(model)? {
-                    r if r == 0.0 => MotionModel::DiffDrive,
-                    r => MotionModel::Ackermann(r),
-                }
+                let r = min_turning_radius(model)?;
+                if r == 0.0 { MotionModel::DiffDrive } else { MotionModel::Ackermann(r) }
             }
         }
     };
@@ -100,7 +104,8 @@ pub fn nav2_bounds(model: &Model) -> Result<Nav2Bounds, ExportError> {
         Some(chi) => skid_levers(&d.wheels, chi),
         None => vec![None; d.wheels.len()],
     };
-    let rates: Vec<Rate> = d.wheels.iter().zip(&levers).filter(|(w, _)| w.driven).map(|(w, l)| rate(w, *l)).collect();
+    let rates: Vec<Rate> =
+        d.wheels.iter().zip(&levers).filter(|(w, _)| w.driven).map(|(w, l)| rate(w, *l)).collect();
     let worst = |eta: [f64; 3]| rates.iter().map(|r| r.speed(eta)).fold(0.0, f64::max);
     let omni = motion == MotionModel::Omni;
     let l = &d.limits;
@@ -115,7 +120,8 @@ pub fn nav2_bounds(model: &Model) -> Result<Nav2Bounds, ExportError> {
         let alone = l.wheel_speed.and_then(|ws| (worst(e) > 0.0).then(|| ws / worst(e)));
         limit.or(alone)
     };
-    let mut velocity = [along(0, l.linear_speed), along(1, l.linear_speed), along(2, l.angular_speed)];
+    let mut velocity =
+        [along(0, l.linear_speed), along(1, l.linear_speed), along(2, l.angular_speed)];
     if let Some(ws) = l.wheel_speed {
         let peak = vertices(motion, velocity).into_iter().map(worst).fold(0.0, f64::max);
         if peak > ws {
@@ -208,7 +214,12 @@ pub(crate) fn min_turning_radius(model: &Model) -> Result<f64, ExportError> {
         return Err(ExportError {
             file: d.file.clone(),
             wheel: Some(d.wheels[i].name.clone()),
-            message: format!("its steering_range [{}, {}] does not reach the straight-ahead angle {} (or that plus a multiple of pi): the robot cannot drive straight", emit::angle(r.0), emit::angle(r.1), emit::angle(straight)),
+            message: format!(
+                "its steering_range [{}, {}] does not reach the straight-ahead angle {} (or that plus a multiple of pi): the robot cannot drive straight",
+                emit::angle(r.0),
+                emit::angle(r.1),
+                emit::angle(straight)
+            ),
         });
     }
     // Where a wheel's required angle crosses a range end.
@@ -243,7 +254,10 @@ pub(crate) fn min_turning_radius(model: &Model) -> Result<f64, ExportError> {
         }
     }
     if !radius.is_finite() {
-        return Err(error(model, "the steering ranges allow no gentle turn to one side".to_string()));
+        return Err(error(
+            model,
+            "the steering ranges allow no gentle turn to one side".to_string(),
+        ));
     }
     Ok(if radius > 0.0 { radius * (1.0 + 1e-6) } else { 0.0 })
 }
@@ -254,14 +268,26 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
     let b = nav2_bounds(model)?;
     let d = &model.description;
     let mut o = String::new();
-    o.push_str(&format!("# nav2 parameters for wmr robot `{}` ({}), written by wmr-urdf.\n", d.name, emit::comment(&d.file)));
+    o.push_str(&format!(
+        "# nav2 parameters for wmr robot `{}` ({}), written by wmr-urdf.\n",
+        d.name,
+        emit::comment(&d.file)
+    ));
     o.push_str("# Names as in nav2 Jazzy and Kilted: nav2_mppi_controller (optimizer.cpp, motion_models.hpp),\n");
     o.push_str("# nav2_velocity_smoother (velocity_smoother.cpp). Inside these bounds wmr's safety layer scales\n");
     o.push_str("# nothing down (wmr_urdf::nav2_bounds); a bound the description does not set is left to nav2's default.\n");
     let (name, why) = match b.model {
-        MotionModel::Omni => ("Omni", format!("type {}: (vx, vy, wz) free", model.class.robot_type.number())),
-        MotionModel::DiffDrive => ("DiffDrive", format!("type {}: along X, turning in place allowed", model.class.robot_type.number())),
-        MotionModel::Ackermann(_) => ("Ackermann", "type 4: along X, turning radius limited by the steering ranges".to_string()),
+        MotionModel::Omni => {
+            ("Omni", format!("type {}: (vx, vy, wz) free", model.class.robot_type.number()))
+        }
+        MotionModel::DiffDrive => (
+            "DiffDrive",
+            format!("type {}: along X, turning in place allowed", model.class.robot_type.number()),
+        ),
+        MotionModel::Ackermann(_) => (
+            "Ackermann",
+            "type 4: along X, turning radius limited by the steering ranges".to_string(),
+        ),
     };
     let num = |x: f64| emit::number(x);
     o.push_str("controller_server:\n  ros__parameters:\n    FollowPath:\n");
@@ -281,7 +307,13 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
     line(&mut o, "ax_min", b.acceleration[0], -1.0, "linear_acceleration or wheel_acceleration");
     if b.model == MotionModel::Omni {
         line(&mut o, "ay_max", b.acceleration[1], 1.0, "linear_acceleration or wheel_acceleration");
-        line(&mut o, "ay_min", b.acceleration[1], -1.0, "linear_acceleration or wheel_acceleration");
+        line(
+            &mut o,
+            "ay_min",
+            b.acceleration[1],
+            -1.0,
+            "linear_acceleration or wheel_acceleration",
+        );
     }
     line(&mut o, "az_max", b.acceleration[2], 1.0, "angular_acceleration or wheel_acceleration");
     if let MotionModel::Ackermann(r) = b.model {
@@ -300,13 +332,19 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
     ] {
         match triple(v, sign) {
             Some(t) => o.push_str(&format!("    {key}: {t}\n")),
-            None => o.push_str(&format!("    # {key}: some coordinate is unbounded in the description\n")),
+            None => o.push_str(&format!(
+                "    # {key}: some coordinate is unbounded in the description\n"
+            )),
         }
     }
     if let Some(t) = d.limits.timeout {
         o.push_str(&format!("    velocity_timeout: {}  # limits.timeout\n", num(t)));
     }
-    if d.wheels.iter().any(|w| matches!(w.params, KindParams::Orientable { steering_range: Some(_) })) && b.model == MotionModel::Omni {
+    if d.wheels
+        .iter()
+        .any(|w| matches!(w.params, KindParams::Orientable { steering_range: Some(_) }))
+        && b.model == MotionModel::Omni
+    {
         o.push_str("# Steering ranges: some velocity changes make wmr stop and reorient a wheel (not scaled).\n");
     }
     Ok(o)

@@ -30,7 +30,11 @@ struct Cx<'a> {
 
 impl<'a> Cx<'a> {
     fn err(&self, wheel: Option<&Wheel>, message: String) -> ExportError {
-        ExportError { file: self.model.description.file.clone(), wheel: wheel.map(|w| w.name.clone()), message }
+        ExportError {
+            file: self.model.description.file.clone(),
+            wheel: wheel.map(|w| w.name.clone()),
+            message,
+        }
     }
 
     fn extra(&self, i: usize) -> WheelExtras {
@@ -39,12 +43,18 @@ impl<'a> Cx<'a> {
 
     /// The URDF joint that spins wheel `i` (the import's comment, else its name).
     fn drive_joint(&self, i: usize) -> String {
-        self.extra(i).joints.and_then(|j| j.drive).unwrap_or_else(|| self.model.description.wheels[i].name.clone())
+        self.extra(i)
+            .joints
+            .and_then(|j| j.drive)
+            .unwrap_or_else(|| self.model.description.wheels[i].name.clone())
     }
 
     /// The URDF joint that steers wheel `i` (the import's comment, else `<name>_steering`).
     fn steer_joint(&self, i: usize) -> String {
-        self.extra(i).joints.and_then(|j| j.steer).unwrap_or_else(|| format!("{}_steering", self.model.description.wheels[i].name))
+        self.extra(i)
+            .joints
+            .and_then(|j| j.steer)
+            .unwrap_or_else(|| format!("{}_steering", self.model.description.wheels[i].name))
     }
 
     /// Joint velocity per body velocity: the drive motor's sign times phi_dot's row.
@@ -58,7 +68,13 @@ impl<'a> Cx<'a> {
     }
 
     /// Checks the controller's command of wheel `i` against wmr's.
-    fn same(&self, i: usize, wmr: [f64; 3], ros: [f64; 3], controller: &str) -> Result<(), ExportError> {
+    fn same(
+        &self,
+        i: usize,
+        wmr: [f64; 3],
+        ros: [f64; 3],
+        controller: &str,
+    ) -> Result<(), ExportError> {
         let w = &self.model.description.wheels[i];
         // Compare per unit of body velocity, with omega scaled by the robot's size.
         let k = [1.0, 1.0, 1.0 / self.scale];
@@ -135,7 +151,11 @@ pub fn ros2_control(model: &Model) -> Result<String, ExportError> {
         if let KindParams::Castor { steered, .. } = w.params
             && (steered || w.driven)
         {
-            return Err(cx.err(Some(w), "a driven or steered castor: ros2_controllers has no controller for castor modules".to_string()));
+            return Err(cx.err(
+                Some(w),
+                "a driven or steered castor: ros2_controllers has no controller for castor modules"
+                    .to_string(),
+            ));
         }
     }
     match ty {
@@ -178,12 +198,17 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
                 let e = w.beta.sin() * geometric[i].unwrap_or(0.0);
                 if e > 0.0 { left.push((i, e)) } else { right.push((i, e)) }
             }
-            KindParams::Fixed => notes.push(format!("fixed wheel `{}` is passive (driven: false): not listed.", w.name)),
+            KindParams::Fixed => notes
+                .push(format!("fixed wheel `{}` is passive (driven: false): not listed.", w.name)),
             _ => notes.push(format!("castor `{}` is passive: not listed.", w.name)),
         }
     }
     let (Some(&(l0, el)), Some(&(r0, er))) = (left.first(), right.first()) else {
-        return Err(cx.err(None, "diff_drive_controller needs driven wheels on both sides of the base frame's X axis".to_string()));
+        return Err(cx.err(
+            None,
+            "diff_drive_controller needs driven wheels on both sides of the base frame's X axis"
+                .to_string(),
+        ));
     };
     for &(i, e) in left.iter().chain(&right) {
         let reference = if e > 0.0 { el } else { er };
@@ -205,7 +230,8 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
     let right_multiplier = rr / rl;
     for &(i, e) in left.iter().chain(&right) {
         let side_r = if e > 0.0 { 1.0 } else { right_multiplier };
-        let ros = [1.0 / (rl * side_r), 0.0, -(e.signum() * separation * chi / 2.0) / (rl * side_r)];
+        let ros =
+            [1.0 / (rl * side_r), 0.0, -(e.signum() * separation * chi / 2.0) / (rl * side_r)];
         let wmr = cx.joint_rate(i, levers[i]).unwrap_or([0.0; 3]);
         cx.same(i, wmr, ros, "diff_drive_controller")?;
     }
@@ -213,10 +239,15 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
         notes.push("the origin of R is off the wheels' axle: the controller's odometry is that of the point on the axle below it; publish base_frame_id there.".to_string());
     }
     if cx.extras.skid_steer.is_some() {
-        notes.push(format!("skid steer: wheel_separation_multiplier is the description's icr_factor {}.", emit::number(chi)));
+        notes.push(format!(
+            "skid steer: wheel_separation_multiplier is the description's icr_factor {}.",
+            emit::number(chi)
+        ));
     }
-    let mut o = header(cx.model, "diff_drive_controller", "diff_drive_controller_parameter.yaml", &notes);
-    let joints = |l: &[(usize, f64)]| names(&l.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>());
+    let mut o =
+        header(cx.model, "diff_drive_controller", "diff_drive_controller_parameter.yaml", &notes);
+    let joints =
+        |l: &[(usize, f64)]| names(&l.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>());
     o.push_str(&format!("    left_wheel_names: {}\n", joints(&left)));
     o.push_str(&format!("    right_wheel_names: {}\n", joints(&right)));
     o.push_str(&format!("    wheel_separation: {}\n", emit::length(separation)));
@@ -239,11 +270,22 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
     if let Some(w) = d.wheels.iter().find(|w| !w.driven) {
         return Err(cx.err(Some(w), "a passive Swedish wheel: ros2_controllers' omnidirectional controllers drive every wheel".to_string()));
     }
-    let gammas: Vec<f64> = d.wheels.iter().map(|w| match w.params { KindParams::Swedish { gamma, .. } => gamma, _ => 0.0 }).collect();
+    let gammas: Vec<f64> = d
+        .wheels
+        .iter()
+        .map(|w| match w.params {
+            KindParams::Swedish { gamma, .. } => gamma,
+            _ => 0.0,
+        })
+        .collect();
     let near = |g: f64, t: f64| (g.abs() - t).abs() < 1e-6;
     let r0 = d.wheels[0].radius;
     if let Some(w) = d.wheels.iter().find(|w| (w.radius - r0).abs() > 1e-9 * r0) {
-        return Err(cx.err(Some(w), "its radius differs from the other wheels': the controller takes one radius".to_string()));
+        return Err(cx.err(
+            Some(w),
+            "its radius differs from the other wheels': the controller takes one radius"
+                .to_string(),
+        ));
     }
     if n == 4 && gammas.iter().all(|&g| near(g, FRAC_PI_4) || near(g, 3.0 * FRAC_PI_4)) {
         let cxm = d.wheels.iter().map(|w| w.x).sum::<f64>() / 4.0;
@@ -274,19 +316,32 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
             let wmr = cx.joint_rate(i, None).unwrap_or([0.0; 3]);
             cx.same(i, wmr, ros, "mecanum_drive_controller")?;
         }
-        let mut o = header(cx.model, "mecanum_drive_controller", "mecanum_drive_controller.yaml", &[]);
-        for (k, key) in ["front_left", "front_right", "rear_right", "rear_left"].iter().enumerate() {
-            o.push_str(&format!("    {key}_wheel_command_joint_name: {}\n", emit::quoted(&cx.drive_joint(slot[k]))));
+        let mut o =
+            header(cx.model, "mecanum_drive_controller", "mecanum_drive_controller.yaml", &[]);
+        for (k, key) in ["front_left", "front_right", "rear_right", "rear_left"].iter().enumerate()
+        {
+            o.push_str(&format!(
+                "    {key}_wheel_command_joint_name: {}\n",
+                emit::quoted(&cx.drive_joint(slot[k]))
+            ));
         }
         o.push_str("    kinematics:\n");
-        o.push_str(&format!("      base_frame_offset: {{x: {}, y: {}, theta: 0.0}}\n", float_len(ox), float_len(oy)));
+        o.push_str(&format!(
+            "      base_frame_offset: {{x: {}, y: {}, theta: 0.0}}\n",
+            float_len(ox),
+            float_len(oy)
+        ));
         o.push_str(&format!("      wheels_radius: {}\n", float_len(r0)));
-        o.push_str(&format!("      sum_of_robot_center_projection_on_X_Y_axis: {}\n", float_len(sum)));
+        o.push_str(&format!(
+            "      sum_of_robot_center_projection_on_X_Y_axis: {}\n",
+            float_len(sum)
+        ));
         return Ok(o);
     }
     if n >= 3 && gammas.iter().all(|&g| near(g, FRAC_PI_2)) {
         let step = TAU / n as f64;
-        let mut order: Vec<(usize, f64)> = d.wheels.iter().enumerate().map(|(i, w)| (i, w.y.atan2(w.x).rem_euclid(TAU))).collect();
+        let mut order: Vec<(usize, f64)> =
+            d.wheels.iter().enumerate().map(|(i, w)| (i, w.y.atan2(w.x).rem_euclid(TAU))).collect();
         order.sort_by(|a, b| a.1.total_cmp(&b.1));
         let offset = order[0].1;
         let radius = d.wheels[order[0].0].x.hypot(d.wheels[order[0].0].y);
@@ -297,8 +352,16 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
             let wmr = cx.joint_rate(i, None).unwrap_or([0.0; 3]);
             cx.same(i, wmr, ros, "omni_wheel_drive_controller")?;
         }
-        let mut o = header(cx.model, "omni_wheel_drive_controller", "omni_wheel_drive_controller_parameters.yaml, Kilted and later", &[]);
-        o.push_str(&format!("    wheel_names: {}\n", names(&order.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>())));
+        let mut o = header(
+            cx.model,
+            "omni_wheel_drive_controller",
+            "omni_wheel_drive_controller_parameters.yaml, Kilted and later",
+            &[],
+        );
+        o.push_str(&format!(
+            "    wheel_names: {}\n",
+            names(&order.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>())
+        ));
         o.push_str(&format!("    wheel_offset: {}\n", float(offset)));
         o.push_str(&format!("    robot_radius: {}\n", float_len(radius)));
         o.push_str(&format!("    wheel_radius: {}\n", float_len(r0)));
@@ -318,8 +381,11 @@ fn float_len(x: f64) -> String {
 fn steering(cx: &Cx) -> Result<String, ExportError> {
     let d = &cx.model.description;
     let mut notes = Vec::new();
-    let fixed: Vec<usize> = (0..d.wheels.len()).filter(|&i| matches!(d.wheels[i].params, KindParams::Fixed)).collect();
-    let steered: Vec<usize> = (0..d.wheels.len()).filter(|&i| matches!(d.wheels[i].params, KindParams::Orientable { .. })).collect();
+    let fixed: Vec<usize> =
+        (0..d.wheels.len()).filter(|&i| matches!(d.wheels[i].params, KindParams::Fixed)).collect();
+    let steered: Vec<usize> = (0..d.wheels.len())
+        .filter(|&i| matches!(d.wheels[i].params, KindParams::Orientable { .. }))
+        .collect();
     for w in d.wheels.iter().filter(|w| matches!(w.params, KindParams::Castor { .. })) {
         notes.push(format!("castor `{}` is passive: not listed.", w.name));
     }
@@ -356,10 +422,16 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
         }
         let l = w.x - mx;
         if l <= 0.0 {
-            return Err(cx.err(Some(w), "it steers behind the fixed axle: the steering controllers steer the front wheels".to_string()));
+            return Err(cx.err(
+                Some(w),
+                "it steers behind the fixed axle: the steering controllers steer the front wheels"
+                    .to_string(),
+            ));
         }
         match wheelbase {
-            Some(b) if (b - l).abs() > 1e-6 * cx.scale => return Err(cx.err(Some(w), "the steered wheels are not on one axle".to_string())),
+            Some(b) if (b - l).abs() > 1e-6 * cx.scale => {
+                return Err(cx.err(Some(w), "the steered wheels are not on one axle".to_string()));
+            }
             _ => wheelbase = Some(l),
         }
         if let KindParams::Orientable { steering_range: Some((lo, hi)) } = w.params {
@@ -373,7 +445,8 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
         let ros = [1.0 / w.radius, 0.0, -w.y / w.radius];
         cx.same(i, cx.joint_rate(i, None).unwrap_or([0.0; 3]), ros, "the steering controller")?;
     }
-    let driven_steered: Vec<usize> = steered.iter().copied().filter(|&i| d.wheels[i].driven).collect();
+    let driven_steered: Vec<usize> =
+        steered.iter().copied().filter(|&i| d.wheels[i].driven).collect();
     let right_left = |list: &[usize]| -> Vec<usize> {
         let mut v = list.to_vec();
         v.sort_by(|&a, &b| d.wheels[a].y.total_cmp(&d.wheels[b].y));
@@ -382,13 +455,20 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
     let radius_of = |list: &[usize]| -> Result<f64, ExportError> {
         let r = d.wheels[list[0]].radius;
         match list.iter().find(|&&i| (d.wheels[i].radius - r).abs() > 1e-9 * r) {
-            Some(&i) => Err(cx.err(Some(&d.wheels[i]), "its radius differs from the other traction wheel's: the controller takes one".to_string())),
+            Some(&i) => Err(cx.err(
+                Some(&d.wheels[i]),
+                "its radius differs from the other traction wheel's: the controller takes one"
+                    .to_string(),
+            )),
             None => Ok(r),
         }
     };
     let on_axis = |i: usize| -> Result<(), ExportError> {
         if d.wheels[i].y.abs() > 1e-6 * cx.scale {
-            return Err(cx.err(Some(&d.wheels[i]), "a single steered wheel must be on the base frame's X axis".to_string()));
+            return Err(cx.err(
+                Some(&d.wheels[i]),
+                "a single steered wheel must be on the base frame's X axis".to_string(),
+            ));
         }
         Ok(())
     };
@@ -397,16 +477,25 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
     let leader = |list: &[usize], drive: bool| -> Option<String> {
         let l: Vec<Option<String>> = list
             .iter()
-            .map(|&i| cx.extra(i).joints.and_then(|j| if drive { j.drive_mimics } else { j.steer_mimics }))
+            .map(|&i| {
+                cx.extra(i).joints.and_then(|j| if drive { j.drive_mimics } else { j.steer_mimics })
+            })
             .collect();
         let first = l.first()?.clone()?;
         l.iter().all(|x| x.as_deref() == Some(first.as_str())).then_some(first)
     };
-    if driven_steered.is_empty() && !traction.is_empty() && traction.len() + steered.len() > 2
+    if driven_steered.is_empty()
+        && !traction.is_empty()
+        && traction.len() + steered.len() > 2
         && let (Some(t), Some(s)) = (leader(&traction, true), leader(&steered, false))
     {
         notes.push(format!("the traction joints mimic \"{t}\" and the steering joints \"{s}\": the controller commands those two."));
-        let mut o = header(cx.model, "bicycle_steering_controller", "bicycle_steering_controller.yaml", &notes);
+        let mut o = header(
+            cx.model,
+            "bicycle_steering_controller",
+            "bicycle_steering_controller.yaml",
+            &notes,
+        );
         o.push_str(&format!("    traction_joints_names: {}\n", names(&[t])));
         o.push_str(&format!("    steering_joints_names: {}\n", names(&[s])));
         o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));

@@ -29,7 +29,9 @@ impl Rate {
 pub(crate) fn skid_levers(wheels: &[Wheel], chi: f64) -> Vec<Option<f64>> {
     let s: Vec<Option<f64>> = wheels
         .iter()
-        .map(|w| matches!(w.params, KindParams::Fixed).then(|| w.x * w.beta.cos() + w.y * w.beta.sin()))
+        .map(|w| {
+            matches!(w.params, KindParams::Fixed).then(|| w.x * w.beta.cos() + w.y * w.beta.sin())
+        })
         .collect();
     let fixed: Vec<f64> = s.iter().flatten().copied().collect();
     let c = fixed.iter().sum::<f64>() / fixed.len().max(1) as f64;

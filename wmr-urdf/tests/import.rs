@@ -39,7 +39,13 @@ fn wheels_two_and_three_links_down_through_turned_and_tilted_frames() {
     close(num(&right["beta"]), FRAC_PI_2, "right beta");
     assert_eq!(right["actuator"]["drive"]["inverted"].as_bool(), Some(true));
     // The comment names the joint.
-    assert!(out.yaml.contains("- name: right_wheel_joint  # urdf: drive \"right_wheel_joint\" (continuous, line 53)\n"), "{}", out.yaml);
+    assert!(
+        out.yaml.contains(
+            "- name: right_wheel_joint  # urdf: drive \"right_wheel_joint\" (continuous, line 53)\n"
+        ),
+        "{}",
+        out.yaml
+    );
     assert!(out.notes.iter().any(|n| n.contains("no <ros2_control> or <transmission>")));
     if let Some(m) = round_trip("deep_chain.yaml", &out.yaml) {
         assert_eq!(m.class.robot_type.number(), 2);
@@ -69,8 +75,16 @@ fn a_castor_swivel_with_an_offset_wheel_is_a_castor_at_its_swivel() {
     close(centre.0, -0.3 - 0.03 * 0.5f64.cos(), "castor wheel centre x");
     close(centre.1, -0.03 * 0.5f64.sin(), "castor wheel centre y");
     let axle = ((beta + delta).cos(), (beta + delta).sin());
-    close(axle.0 * 0.5f64.cos() + axle.1 * 0.5f64.sin(), 0.0, "axle across (-sin 0.5, cos 0.5)? cross");
-    close(-axle.0 * 0.5f64.sin() + axle.1 * 0.5f64.cos(), 1.0, "axle along the joint axis, not inverted");
+    close(
+        axle.0 * 0.5f64.cos() + axle.1 * 0.5f64.sin(),
+        0.0,
+        "axle across (-sin 0.5, cos 0.5)? cross",
+    );
+    close(
+        -axle.0 * 0.5f64.sin() + axle.1 * 0.5f64.cos(),
+        1.0,
+        "axle along the joint axis, not inverted",
+    );
     assert!(c.get("driven").is_none() && c.get("steered").is_none(), "passive: the defaults");
     assert!(c.get("actuator").is_none());
     // The ball castor on a fixed joint is left out, and said.
@@ -79,7 +93,9 @@ fn a_castor_swivel_with_an_offset_wheel_is_a_castor_at_its_swivel() {
     assert_eq!(t["wheels"].as_sequence().map(Vec::len), Some(3));
     let m = round_trip("castor.yaml", &out.yaml).expect("no version 1.1 key in this one");
     assert_eq!(m.class.robot_type.number(), 2);
-    assert!(matches!(m.description.wheels[2].params, KindParams::Castor { offset, steered: false, .. } if (offset - 0.03).abs() < 1e-12));
+    assert!(
+        matches!(m.description.wheels[2].params, KindParams::Castor { offset, steered: false, .. } if (offset - 0.03).abs() < 1e-12)
+    );
 }
 
 #[test]
@@ -155,7 +171,12 @@ fn a_mecanum_base_needs_its_roller_angles() {
         "mecanum.urdf:4:14: the wheels of joints \"fl_wheel\", \"fr_wheel\", \"rl_wheel\", \"rr_wheel\" are fixed wheels on 2 parallel axles, and the URDF mentions mecanum wheels (line 2): URDF cannot express a roller angle. For mecanum wheels give each one's roller angle in radians, e.g. --gamma fl_wheel=0.7853981633974483 --gamma fr_wheel=-0.7853981633974483 --gamma rl_wheel=-0.7853981633974483 --gamma rr_wheel=0.7853981633974483 (the usual X layout, with the wheels' axles along Y); to import them as skid steer instead, pass --skid-steer"
     );
     // --skid-steer overrides the hint.
-    let skid = import("mecanum.urdf", &text, &ImportOptions { skid_steer: true, ..ImportOptions::default() }).unwrap();
+    let skid = import(
+        "mecanum.urdf",
+        &text,
+        &ImportOptions { skid_steer: true, ..ImportOptions::default() },
+    )
+    .unwrap();
     assert!(skid.yaml.contains("skid_steer:\n  icr_factor: 1"));
 }
 
@@ -183,7 +204,8 @@ fn a_mesh_wheel_asks_for_its_radius() {
         e.to_string(),
         "mesh_wheel.urdf:5:3: link \"left\": the wheel of joint \"left_joint\" has no collision cylinder along its axis nor sphere to give its radius (it has a mesh): give it with --radius left_joint=R (metres), or leave the joint out with --ignore left_joint"
     );
-    let options = ImportOptions { radii: vec![("left_joint".into(), 0.1)], ..ImportOptions::default() };
+    let options =
+        ImportOptions { radii: vec![("left_joint".into(), 0.1)], ..ImportOptions::default() };
     let out = import("mesh_wheel.urdf", &text, &options).unwrap();
     let t = tree(&out.yaml);
     close(num(&wheel(&t, "left_joint")["radius"]), 0.1, "given radius");
@@ -200,19 +222,46 @@ fn a_mesh_wheel_asks_for_its_radius() {
 #[test]
 fn malformed_xml_names_its_line() {
     let e = import("malformed.urdf", &fixture("malformed"), &ImportOptions::default()).unwrap_err();
-    assert_eq!(e.to_string(), "malformed.urdf:6:3: invalid XML: expected 'collision' tag, not 'link'");
+    assert_eq!(
+        e.to_string(),
+        "malformed.urdf:6:3: invalid XML: expected 'collision' tag, not 'link'"
+    );
 }
 
 #[test]
 fn malformed_numbers_and_references_name_their_line_and_joint() {
     let text = fixture("castor");
     let cases = [
-        ("xyz=\"0 0.2 0.1\"", "xyz=\"0 nan 0.1\"", "castor.urdf:13:18: joint \"left_wheel_joint\": `xyz`: `nan` is not a finite number"),
-        ("xyz=\"0 0.2 0.1\"", "xyz=\"0 0.2\"", "castor.urdf:13:18: joint \"left_wheel_joint\": `xyz=\"0 0.2\"` must hold 3 numbers, found 2"),
-        ("<axis xyz=\"0 0 1\"/>\n  </joint>\n  <joint name=\"right", "<axis xyz=\"0 0 0\"/>\n  </joint>\n  <joint name=\"right", "castor.urdf:13:71: joint \"left_wheel_joint\": the axis is the zero vector: give its direction, e.g. `0 1 0`"),
-        ("<child link=\"left_wheel\"/>", "<child link=\"lft\"/>", "castor.urdf:12:44: joint \"left_wheel_joint\": <child> names link \"lft\", which this file does not define"),
-        ("<sphere radius=\"0.03\"/>", "<sphere radius=\"-0.03\"/>", "castor.urdf:9:66: link \"caster_wheel\": `radius` must be positive, found -0.03"),
-        ("type=\"continuous\">\n    <parent link=\"base_link\"/><child link=\"left_wheel\"/>", "type=\"wheel\">\n    <parent link=\"base_link\"/><child link=\"left_wheel\"/>", "castor.urdf:11:40: joint \"left_wheel_joint\": unknown joint type `wheel`: expected fixed, continuous, revolute, prismatic, floating or planar"),
+        (
+            "xyz=\"0 0.2 0.1\"",
+            "xyz=\"0 nan 0.1\"",
+            "castor.urdf:13:18: joint \"left_wheel_joint\": `xyz`: `nan` is not a finite number",
+        ),
+        (
+            "xyz=\"0 0.2 0.1\"",
+            "xyz=\"0 0.2\"",
+            "castor.urdf:13:18: joint \"left_wheel_joint\": `xyz=\"0 0.2\"` must hold 3 numbers, found 2",
+        ),
+        (
+            "<axis xyz=\"0 0 1\"/>\n  </joint>\n  <joint name=\"right",
+            "<axis xyz=\"0 0 0\"/>\n  </joint>\n  <joint name=\"right",
+            "castor.urdf:13:71: joint \"left_wheel_joint\": the axis is the zero vector: give its direction, e.g. `0 1 0`",
+        ),
+        (
+            "<child link=\"left_wheel\"/>",
+            "<child link=\"lft\"/>",
+            "castor.urdf:12:44: joint \"left_wheel_joint\": <child> names link \"lft\", which this file does not define",
+        ),
+        (
+            "<sphere radius=\"0.03\"/>",
+            "<sphere radius=\"-0.03\"/>",
+            "castor.urdf:9:66: link \"caster_wheel\": `radius` must be positive, found -0.03",
+        ),
+        (
+            "type=\"continuous\">\n    <parent link=\"base_link\"/><child link=\"left_wheel\"/>",
+            "type=\"wheel\">\n    <parent link=\"base_link\"/><child link=\"left_wheel\"/>",
+            "castor.urdf:11:40: joint \"left_wheel_joint\": unknown joint type `wheel`: expected fixed, continuous, revolute, prismatic, floating or planar",
+        ),
     ];
     // Columns are those of the attribute's value (1-based), counted in the fixture.
     for (from, to, message) in cases {
@@ -226,7 +275,9 @@ fn malformed_numbers_and_references_name_their_line_and_joint() {
 #[test]
 fn names_become_wmr_identifiers() {
     // A robot and joint names that are no identifiers, one a Rust keyword.
-    let text = fixture("castor").replace("Castor-Bot 2", "9 Lives").replace("\"left_wheel_joint\"", "\"Move\"");
+    let text = fixture("castor")
+        .replace("Castor-Bot 2", "9 Lives")
+        .replace("\"left_wheel_joint\"", "\"Move\"");
     let out = import("x.urdf", &text, &ImportOptions::default()).unwrap();
     let t = tree(&out.yaml);
     assert_eq!(t["name"].as_str(), Some("robot_9_lives"));
@@ -242,13 +293,34 @@ fn another_base_moves_r() {
     // wheel, which wmr rejects (too few actuated wheels); the error says so and carries
     // the import's notes.
     let text = fixture("deep_chain");
-    let e = import("deep_chain.urdf", &text, &ImportOptions { base: Some("left_suspension".into()), ..ImportOptions::default() }).unwrap_err();
+    let e = import(
+        "deep_chain.urdf",
+        &text,
+        &ImportOptions { base: Some("left_suspension".into()), ..ImportOptions::default() },
+    )
+    .unwrap_err();
     // Only one wheel is below that link, which no robot is; the message says what wmr
     // finds wrong, the import's notes follow.
-    assert!(e.to_string().starts_with("deep_chain.urdf: the imported wheels make no robot wmr accepts: "), "{e}");
-    assert!(e.to_string().contains("joint \"right_wheel_joint\" is not below the base link \"left_suspension\": left out."), "{e}");
-    let unknown = import("deep_chain.urdf", &text, &ImportOptions { base: Some("nope".into()), ..ImportOptions::default() }).unwrap_err();
-    assert!(unknown.to_string().starts_with("deep_chain.urdf: --base names link \"nope\", which this URDF does not define"));
+    assert!(
+        e.to_string()
+            .starts_with("deep_chain.urdf: the imported wheels make no robot wmr accepts: "),
+        "{e}"
+    );
+    assert!(
+        e.to_string().contains(
+            "joint \"right_wheel_joint\" is not below the base link \"left_suspension\": left out."
+        ),
+        "{e}"
+    );
+    let unknown = import(
+        "deep_chain.urdf",
+        &text,
+        &ImportOptions { base: Some("nope".into()), ..ImportOptions::default() },
+    )
+    .unwrap_err();
+    assert!(unknown.to_string().starts_with(
+        "deep_chain.urdf: --base names link \"nope\", which this URDF does not define"
+    ));
 }
 
 #[test]
@@ -259,16 +331,27 @@ fn a_wheel_hanging_on_its_steering_joint_and_virtual_wheels() {
         .replace("<joint name=\"front_left_wheel_joint\" type=\"continuous\"><parent link=\"fl_knuckle\"/><child link=\"fl\"/><axis xyz=\"0 1 0\"/></joint>", "")
         .replace("<link name=\"fl_knuckle\"/>", "<link name=\"fl_knuckle\"><collision><origin rpy=\"1.5707963267948966 0 0\"/><geometry><cylinder radius=\"0.2\" length=\"0.1\"/></geometry></collision></link><link name=\"ghost\"/><joint name=\"ghost_joint\" type=\"continuous\"><parent link=\"base_link\"/><child link=\"ghost\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"0 1 0\"/></joint>")
         .replace("<link name=\"fl\"><collision><origin rpy=\"1.5707963267948966 0 0\"/><geometry><cylinder radius=\"0.2\" length=\"0.1\"/></geometry></collision></link>", "");
-    let out = import("car.urdf", &text, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let out =
+        import("car.urdf", &text, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let t = tree(&out.yaml);
     let fl = wheel(&t, "front_left_steering_joint");
     assert_eq!(fl["kind"].as_str(), Some("orientable"));
     assert_eq!(fl["driven"].as_bool(), Some(false));
     close(num(&fl["position"]["x"]), 1.0, "x");
     close(num(&fl["position"]["y"]), 0.3, "y");
-    assert!(out.yaml.contains("# urdf: steer \"front_left_steering_joint\" (revolute, line 14), no spin joint"));
-    assert!(out.notes.iter().any(|n| n.starts_with("continuous joint \"ghost_joint\": link \"ghost\" has no collision")));
-    assert!(t["wheels"].as_sequence().unwrap().iter().all(|w| w["name"].as_str() != Some("ghost_joint")));
+    assert!(out.yaml.contains(
+        "# urdf: steer \"front_left_steering_joint\" (revolute, line 14), no spin joint"
+    ));
+    assert!(out.notes.iter().any(|n| {
+        n.starts_with("continuous joint \"ghost_joint\": link \"ghost\" has no collision")
+    }));
+    assert!(
+        t["wheels"]
+            .as_sequence()
+            .unwrap()
+            .iter()
+            .all(|w| w["name"].as_str() != Some("ghost_joint"))
+    );
 }
 
 #[test]
@@ -279,7 +362,8 @@ fn a_steered_castor_drives_delta_and_inversion_from_its_axle() {
     let text = fixture("castor")
         .replace("<origin xyz=\"-0.03 0 -0.02\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>", "<origin xyz=\"-0.03 0 -0.02\" rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 -1\"/>")
         .replace("</ros2_control>", "<joint name=\"caster_swivel\"><command_interface name=\"position\"/></joint><joint name=\"caster_wheel_joint\"><command_interface name=\"velocity\"/></joint></ros2_control>");
-    let out = import("castor.urdf", &text, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let out =
+        import("castor.urdf", &text, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let t = tree(&out.yaml);
     let c = wheel(&t, "caster_wheel_joint");
     close(num(&c["beta"]), FRAC_PI_2 + 0.5, "beta: link at beta + pi/2 = pi + 0.5");

@@ -41,7 +41,10 @@ pub fn close(a: f64, b: f64, what: &str) {
 /// Whether a parse error is only the parser not knowing the version 1.1 keys yet.
 pub fn only_new_keys(e: &wmr_model::Errors) -> bool {
     !e.0.is_empty()
-        && e.0.iter().all(|d| d.message.starts_with("unknown key `actuator`") || d.message.starts_with("unknown key `skid_steer`"))
+        && e.0.iter().all(|d| {
+            d.message.starts_with("unknown key `actuator`")
+                || d.message.starts_with("unknown key `skid_steer`")
+        })
 }
 
 /// Round trip through `Model::parse`: the model, or `None` (with a note on stderr)
@@ -51,7 +54,9 @@ pub fn round_trip(file: &str, yaml: &str) -> Option<Model> {
     match Model::parse(file, yaml) {
         Ok(m) => Some(m),
         Err(e) if only_new_keys(&e) => {
-            eprintln!("SKIPPED round trip of {file}: the parser does not accept the version 1.1 keys yet ({e})");
+            eprintln!(
+                "SKIPPED round trip of {file}: the parser does not accept the version 1.1 keys yet ({e})"
+            );
             None
         }
         Err(e) => panic!("{file} does not parse: {e}\n{yaml}"),
