@@ -732,6 +732,17 @@ impl<'a> Importer<'a> {
             }
         }
         self.contacts(&wheel_links, ground);
+        for w in &wheels {
+            // An axle a hair off a quarter turn is usually `1.57` written for pi/2.
+            let off = (w.beta / FRAC_PI_2 - (w.beta / FRAC_PI_2).round()) * FRAC_PI_2;
+            if off.abs() > 1e-9 && off.abs() < 5e-3 {
+                let j = w.spin.or(w.steer).unwrap_or(0);
+                self.notes.push(format!(
+                    "the axle of joint \"{}\" is {} rad off a quarter turn (beta = {}): the URDF's angles say so (1.57 for pi/2?); kept as it is.",
+                    urdf.joints[j].name, emit::number((off * 1e6).round() / 1e6), emit::angle(w.beta)
+                ));
+            }
+        }
 
         // Actuation.
         if !urdf.interfaces.any {

@@ -375,3 +375,26 @@ fn a_steered_castor_drives_delta_and_inversion_from_its_axle() {
     assert_eq!(c["actuator"]["steer"]["inverted"].as_bool(), Some(false));
     let _ = PI;
 }
+
+#[test]
+fn an_axle_a_hair_off_a_quarter_turn_is_kept_and_said() {
+    // The steering frame Rz(0.001) Rx(pi) (yaw last, about R's Z): the wheel's axle
+    // Rz(0.001) Rx(pi) Rx(pi/2) Z = Rz(0.001) (0, 1, 0), at pi/2 + 0.001; not snapped.
+    let text = fixture("tricycle")
+        .replace("rpy=\"3.141592653589793 0 0\"", "rpy=\"3.141592653589793 0 0.001\"");
+    let out = import("tricycle.urdf", &text, &ImportOptions::default()).unwrap();
+    close(num(&wheel(&tree(&out.yaml), "front_wheel_joint")["beta"]), FRAC_PI_2 + 0.001, "beta");
+    assert!(
+        out.notes.iter().any(|n| n.starts_with(
+            "the axle of joint \"front_wheel_joint\" is 0.001 rad off a quarter turn"
+        )),
+        "{:?}",
+        out.notes
+    );
+    // Yawing one of two fixed wheels instead puts them on two axles: wmr's own message.
+    let text = fixture("car")
+        .replace("<origin xyz=\"0 0.3 0.2\"/>", "<origin xyz=\"0 0.3 0.2\" rpy=\"0 0 0.001\"/>");
+    let e = import("car.urdf", &text, &ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.starts_with("car.urdf: the imported wheels make no robot wmr accepts: wheel \"rear_right_wheel_joint\": this fixed wheel's axle is not the axle of fixed wheel \"rear_left_wheel_joint\""), "{e}");
+    assert!(e.contains("(import notes: the axle of joint \"rear_left_wheel_joint\" is 0.001 rad off a quarter turn"), "{e}");
+}
