@@ -2,7 +2,7 @@
 //! sliding rows, the axle case, and the adequate actuation criterion. What follows from
 //! it for each wheel is the plan's ([`crate::plan`]).
 
-use crate::constraints::{Row, rolling, sliding};
+use crate::constraints::{Row, SkidAxle, rolling, sliding};
 use crate::description::{Description, KindParams, diagnostic, parallel_axles};
 use crate::error::Errors;
 use nalgebra::{DMatrix, SVD};
@@ -28,8 +28,12 @@ pub struct Classification {
     /// `false` for a type 3 whose single orientable wheel is at the origin (eqs. 36, 37).
     pub orientable_off_origin: bool,
     /// The fixed wheel whose sliding row fixes omega (eq. 12) or the heading (eq. 11):
-    /// the one farthest from the origin's line, for conditioning.
+    /// the one farthest from the origin's line, for conditioning. `None` for a
+    /// skid-steer base, whose constraint is its virtual axle's.
     pub constraint_wheel: Option<usize>,
+    /// A skid-steer base's virtual axle (the ICR model), where the description has
+    /// `skid_steer`.
+    pub skid: Option<crate::constraints::SkidAxle>,
     /// Length scale of the geometry (metres), used to scale tolerances.
     pub scale: f64,
 }
@@ -128,16 +132,24 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         robot_error("the geometry is numerically degenerate (non-finite products): check the lengths and angles".to_string())
     };
 
-    // C1f, wheel by wheel, so that a rejection can name the wheel that breaks it.
+    // C1f, wheel by wheel, so that a rejection can name the wheel that breaks it. A
+    // skid-steer base skids by design: only its virtual axle's sliding row holds (the
+    // parser checked that every wheel is fixed, on parallel axles).
     let fixed: Vec<usize> =
         (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Fixed).collect();
+    let skid = SkidAxle::of(d);
     let mut c1f: Vec<Row> = Vec::new();
     let mut raised_at = [None; 4]; // the fixed wheel that first brought rank C1f to 1, 2, 3
-    for &i in &fixed {
-        let w = &d.wheels[i];
-        c1f.push(sliding(w.x, w.y, w.beta));
-        let (r, _) = rank_and_null(&c1f, scale).ok_or_else(failed)?;
-        raised_at[r].get_or_insert(i);
+    match &skid {
+        Some(axle) => c1f.push(axle.sliding),
+        None => {
+            for &i in &fixed {
+                let w = &d.wheels[i];
+                c1f.push(sliding(w.x, w.y, w.beta));
+                let (r, _) = rank_and_null(&c1f, scale).ok_or_else(failed)?;
+                raised_at[r].get_or_insert(i);
+            }
+        }
     }
     let first = fixed.first().map_or("", |&i| d.wheels[i].name.as_str());
     if let Some(i) = raised_at[3] {
@@ -207,33 +219,40 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         }
     };
 
-    actuation(d, robot_type, &c1f, scale).map_err(robot_error)?;
+    actuation(d, robot_type, &c1f, skid.as_ref(), scale).map_err(robot_error)?;
 
     let axle = if fixed.is_empty() {
         AxleCase::NoFixedWheel
-    } else if fixed.iter().all(|&i| {
-        sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs() <= 1.0e-9 * scale
-    }) {
+    } else if c1f.iter().all(|row| row[2].abs() <= 1.0e-9 * scale) {
         AxleCase::OnAxle
     } else {
         AxleCase::OffAxle
     };
     // The first of the fixed wheels with the longest lever (ties: file order).
     let lever = |i: usize| sliding(d.wheels[i].x, d.wheels[i].y, d.wheels[i].beta)[2].abs();
-    let constraint_wheel = fixed.iter().copied().min_by(|&a, &b| lever(b).total_cmp(&lever(a)));
+    let constraint_wheel = match skid {
+        Some(_) => None,
+        None => fixed.iter().copied().min_by(|&a, &b| lever(b).total_cmp(&lever(a))),
+    };
     let orientables: Vec<usize> =
         (0..d.wheels.len()).filter(|&i| d.wheels[i].kind() == WheelKind::Orientable).collect();
     let orientable_off_origin = orientables.len() > 1
         || orientables.iter().any(|&i| d.wheels[i].x.hypot(d.wheels[i].y) > 1.0e-9 * scale);
 
-    Ok(Classification { robot_type, axle, orientable_off_origin, constraint_wheel, scale })
+    Ok(Classification { robot_type, axle, orientable_off_origin, constraint_wheel, skid, scale })
 }
 
 /// The paper's adequate actuation criterion (section III.B): the actuated wheel motions
 /// determine the robot velocity, i.e. they give rank m on the velocities the wheels
 /// allow. Every orientable wheel's steering is actuated by construction; a castor's is
 /// optional, and a passive castor adjusts itself.
-fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(), String> {
+fn actuation(
+    d: &Description,
+    t: RobotType,
+    c1f: &[Row],
+    skid: Option<&SkidAxle>,
+    scale: f64,
+) -> Result<(), String> {
     let m = t.mobility() as usize;
     let mut best = 0;
     for (k, c) in SAMPLES.iter().enumerate() {
@@ -258,7 +277,10 @@ fn actuation(d: &Description, t: RobotType, c1f: &[Row], scale: f64) -> Result<(
                         constraint.push(sliding(x, y, b));
                     }
                     if w.driven {
-                        actuated.push(rolling(x, y, b));
+                        actuated.push(match skid {
+                            Some(axle) => axle.rolling(w),
+                            None => rolling(x, y, b),
+                        });
                     }
                 }
                 KindParams::Castor { offset, delta, steered } => {

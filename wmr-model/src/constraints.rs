@@ -92,3 +92,66 @@ pub fn residual_scale(wheel: &Wheel, eta: [f64; 3], m: &Motion) -> f64 {
     };
     eta[0].abs() + eta[1].abs() + l * eta[2].abs() + wheel.radius * m.phi_dot.abs() + extra
 }
+
+/// The instantaneous-centre-of-rotation model of a skid-steer base (Mandow et al.,
+/// "Experimental kinematics for wheeled skid-steer mobile robots", IROS 2007), as the
+/// description's `skid_steer` defines it: the robot is the equivalent differential
+/// drive whose axle is the line, parallel to the wheels' axles, through the mean of
+/// their positions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkidAxle {
+    /// The axles' angle beta (every fixed wheel's, modulo pi: the first wheel's).
+    pub beta: f64,
+    /// The virtual axle's sliding row: the only sliding constraint that holds.
+    pub sliding: Row,
+    /// c: the mean of the wheels' coordinates along the axle direction.
+    pub centre: f64,
+    /// CHI >= 1: the expansion of the treads' instantaneous centres (1: no skid).
+    pub icr_factor: f64,
+}
+
+impl SkidAxle {
+    /// The virtual axle of a skid-steer description (`None` without `skid_steer` or
+    /// without fixed wheels).
+    pub fn of(d: &crate::Description) -> Option<SkidAxle> {
+        let chi = d.skid_steer?.icr_factor;
+        let fixed: Vec<&Wheel> =
+            d.wheels.iter().filter(|w| w.params == KindParams::Fixed).collect();
+        let first = fixed.first()?;
+        let n = fixed.len() as f64;
+        let (mx, my) = (
+            fixed.iter().map(|w| w.x).sum::<f64>() / n,
+            fixed.iter().map(|w| w.y).sum::<f64>() / n,
+        );
+        let beta = first.beta;
+        let (sb, cb) = beta.sin_cos();
+        Some(SkidAxle {
+            beta,
+            sliding: sliding(mx, my, beta),
+            centre: mx * cb + my * sb,
+            icr_factor: chi,
+        })
+    }
+
+    /// A fixed wheel's rolling row in the ICR model: its lever s_i = x cos(beta) +
+    /// y sin(beta) (its coordinate along the axle) becomes c + CHI (s_i - c). The wheel's
+    /// own beta is used (parallel axles may be a half turn apart: the row's sign follows
+    /// the wheel's rolling direction).
+    pub fn rolling(&self, w: &Wheel) -> Row {
+        let (sb, cb) = w.beta.sin_cos();
+        let (s_ax, c_ax) = self.beta.sin_cos();
+        // Coordinates along the virtual axle's direction; the row's lever is along the
+        // wheel's own axle, which is the same line, possibly reversed.
+        let along = w.x * c_ax + w.y * s_ax;
+        let lever = self.centre + self.icr_factor * (along - self.centre);
+        let sign = cb * c_ax + sb * s_ax; // +1 or -1: same or opposite direction
+        [-sb, cb, sign * lever]
+    }
+}
+
+/// Both residuals of a skid-steer base's fixed wheel in the ICR model: the virtual
+/// axle's sliding row (the same for every wheel) and the wheel's ICR rolling row. The
+/// ground truth of skid steer, as [`residuals`] is of the no-slip models.
+pub fn skid_residuals(axle: &SkidAxle, wheel: &Wheel, eta: [f64; 3], phi_dot: f64) -> [f64; 2] {
+    [dot(axle.sliding, eta), dot(axle.rolling(wheel), eta) + wheel.radius * phi_dot]
+}

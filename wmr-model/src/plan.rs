@@ -11,7 +11,7 @@ use wmr_runtime::plan::{
     Branch, Condition, Equation, FkRow, Folded, ForwardPlan, Lin, MAX_ROWS, Manoeuvre, Motion,
     Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
 };
-use wmr_runtime::{AxleCase, RobotType, WheelName, WheelSpec};
+use wmr_runtime::{AxleCase, Constraint, RobotType, WheelName, WheelSpec};
 
 /// Singular values below this fraction of the largest count as zero in the fold.
 const FOLD_RANK_TOLERANCE: f64 = 1.0e-9;
@@ -34,11 +34,12 @@ pub fn plan(d: &Description, class: &Classification) -> Plan {
         *slot = WheelPlan {
             name: WheelName::new(&w.name),
             spec: spec(w),
-            motion: clean_motion(motion(w, &p.omega)),
+            motion: clean_motion(motion(w, class, &p.omega)),
             equations: equations(w, class),
         };
     }
     p.forward = forward(d, class);
+    p.skid_steer = class.skid.is_some();
     p
 }
 
@@ -94,26 +95,35 @@ fn clean_motion(m: Motion) -> Motion {
 
 /// Where omega comes from: eq. (12) off the fixed axle, eq. (11) on it, else given.
 fn omega_rule(d: &Description, class: &Classification) -> Omega {
-    match (class.axle, class.constraint_wheel) {
-        (AxleCase::OffAxle, Some(i)) => {
+    // The sliding row that constrains the robot: a fixed wheel's, or a skid-steer
+    // base's virtual axle.
+    let (constraint, [r0, r1, r2]) = match (&class.skid, class.constraint_wheel) {
+        (Some(axle), _) => (Constraint::SkidAxle, axle.sliding),
+        (None, Some(i)) => {
             let w = &d.wheels[i];
-            let [r0, r1, r2] = sliding(w.x, w.y, w.beta);
-            // Eq. (12): r0 u + r1 v + r2 w = 0 with r2 = l sin(beta - alpha) != 0.
-            Omega::Completed {
-                wheel: WheelName::new(&w.name),
-                form: clean_lin(Lin { u: -r0 / r2, v: -r1 / r2, w: 0.0 }),
-                inv_scale: 1.0 / class.scale,
-            }
+            (Constraint::Wheel(WheelName::new(&w.name)), sliding(w.x, w.y, w.beta))
         }
-        (AxleCase::OnAxle, Some(i)) => {
-            let w = &d.wheels[i];
-            let [r0, r1, _] = sliding(w.x, w.y, w.beta);
-            Omega::OnAxle {
-                wheel: WheelName::new(&w.name),
-                lateral: clean_lin(Lin { u: r0, v: r1, w: 0.0 }),
-            }
+        (None, None) => return Omega::Given,
+    };
+    match class.axle {
+        // Eq. (12): r0 u + r1 v + r2 w = 0 with r2 = l sin(beta - alpha) != 0.
+        AxleCase::OffAxle => Omega::Completed {
+            constraint,
+            form: clean_lin(Lin { u: -r0 / r2, v: -r1 / r2, w: 0.0 }),
+            inv_scale: 1.0 / class.scale,
+        },
+        AxleCase::OnAxle => {
+            Omega::OnAxle { constraint, lateral: clean_lin(Lin { u: r0, v: r1, w: 0.0 }) }
         }
-        _ => Omega::Given,
+        AxleCase::NoFixedWheel => Omega::Given,
+    }
+}
+
+/// A fixed wheel's rolling row: the no-slip row, or a skid-steer base's ICR row.
+fn fixed_rolling(w: &Wheel, class: &Classification) -> Row {
+    match &class.skid {
+        Some(axle) => axle.rolling(w),
+        None => rolling(w.x, w.y, w.beta),
     }
 }
 
@@ -134,12 +144,13 @@ fn substitute(l: Lin, omega: &Omega) -> Lin {
 }
 
 /// How the wheel's motion follows from the body velocity (eqs. 7-20).
-fn motion(w: &Wheel, omega: &Omega) -> Motion {
+fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
     let (x, y, r) = (w.x, w.y, w.radius);
     match w.params {
-        // Eq. (10) with beta constant: phi_dot = -rolling . eta / r.
+        // Eq. (10) with beta constant: phi_dot = -rolling . eta / r (the ICR row of a
+        // skid-steer base).
         KindParams::Fixed => {
-            Motion::Fixed { phi: substitute(lin(rolling(x, y, w.beta), -1.0 / r), omega) }
+            Motion::Fixed { phi: substitute(lin(fixed_rolling(w, class), -1.0 / r), omega) }
         }
         KindParams::Swedish { gamma, roller_radius } => {
             let sg = gamma.sin();
@@ -223,6 +234,7 @@ fn equations(w: &Wheel, class: &Classification) -> &'static [Equation] {
     let two =
         matches!(w.params, KindParams::Orientable { steering_range: Some(r) } if two_quadrant(r));
     match (w.params, class.axle) {
+        (KindParams::Fixed, _) if class.skid.is_some() => &[Icr],
         (KindParams::Fixed, AxleCase::OnAxle) if class.robot_type == RobotType::Type2 => {
             &[E14, E29]
         }
@@ -292,9 +304,12 @@ fn forward(d: &Description, class: &Classification) -> ForwardPlan {
         let idx = i as u8;
         match w.params {
             KindParams::Fixed => {
-                // Its sliding row holds exactly: no reading enters it.
-                constraints.push(sliding(x, y, w.beta));
-                let ro = rolling(x, y, w.beta);
+                // Its sliding row holds exactly: no reading enters it (a skid-steer
+                // base's wheels skid: only its virtual axle's row holds).
+                if class.skid.is_none() {
+                    constraints.push(sliding(x, y, w.beta));
+                }
+                let ro = fixed_rolling(w, class);
                 raw.push(RawRow {
                     wheel: i,
                     needs: Needs::Phi,
@@ -394,6 +409,9 @@ fn forward(d: &Description, class: &Classification) -> ForwardPlan {
         }
     }
 
+    if let Some(axle) = &class.skid {
+        constraints.push(axle.sliding);
+    }
     // The unknowns: an orthonormal basis (in u, v, w times the scale) of the velocities
     // the fixed wheels' sliding rows allow.
     let identity = vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];

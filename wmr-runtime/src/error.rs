@@ -62,6 +62,25 @@ impl fmt::Display for WheelName {
     }
 }
 
+/// The sliding constraint that fixes omega (eq. 12) or forbids a lateral velocity
+/// (eq. 11): a fixed wheel's, or a skid-steer base's virtual axle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Constraint {
+    /// The fixed wheel of this name.
+    Wheel(WheelName),
+    /// The virtual axle of a skid-steer base (its ICR model).
+    SkidAxle,
+}
+
+impl fmt::Display for Constraint {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Constraint::Wheel(name) => write!(f, "fixed wheel \"{name}\""),
+            Constraint::SkidAxle => f.write_str("the skid-steer base (its virtual axle)"),
+        }
+    }
+}
+
 /// A small quantity as it should read: fixed digits where they show it, scientific
 /// notation where six decimals would print zero.
 struct Amount(f64);
@@ -94,8 +113,8 @@ pub enum IkError {
     MissingOmega(&'static str),
     /// The given omega breaks the fixed wheels' sliding constraint (eq. 12).
     OmegaContradicts {
-        /// The wheel whose constraint fixes omega.
-        wheel: WheelName,
+        /// The constraint that fixes omega.
+        constraint: Constraint,
         /// Omega given.
         given: f64,
         /// Omega the constraint requires.
@@ -105,8 +124,8 @@ pub enum IkError {
     },
     /// Origin on the fixed axle and a velocity along that axle (violates eq. 11).
     LateralVelocity {
-        /// The wheel whose axle it is.
-        wheel: WheelName,
+        /// Whose axle it is.
+        constraint: Constraint,
         /// The velocity component along the axle (m/s).
         lateral: f64,
         /// The largest component rounding explains (m/s).
@@ -125,16 +144,16 @@ impl fmt::Display for IkError {
                 write!(f, "{found} sensed angles given for {expected} wheels")
             }
             IkError::MissingOmega(why) => f.write_str(why),
-            IkError::OmegaContradicts { wheel, given, required, tolerance } => write!(
+            IkError::OmegaContradicts { constraint, given, required, tolerance } => write!(
                 f,
-                "omega = {} rad/s contradicts the sliding constraint of fixed wheel \"{wheel}\" (eq. 12), which requires omega = {} rad/s for this linear velocity (rounding allows {}); omit omega to have it completed",
+                "omega = {} rad/s contradicts the sliding constraint of {constraint} (eq. 12), which requires omega = {} rad/s for this linear velocity (rounding allows {}); omit omega to have it completed",
                 Amount(*given),
                 Amount(*required),
                 Amount(*tolerance)
             ),
-            IkError::LateralVelocity { wheel, lateral, tolerance } => write!(
+            IkError::LateralVelocity { constraint, lateral, tolerance } => write!(
                 f,
-                "the origin of R is on the axle of fixed wheel \"{wheel}\", so it cannot move along that axle (eq. 11), but the velocity has {} m/s along it, more than the {} m/s rounding allows; give a velocity along the rolling direction",
+                "the origin of R is on the axle of {constraint}, so it cannot move along that axle (eq. 11), but the velocity has {} m/s along it, more than the {} m/s rounding allows; give a velocity along the rolling direction",
                 Amount(*lateral),
                 Amount(*tolerance)
             ),
@@ -267,7 +286,7 @@ fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Option<&'static
 /// it are compared to the type's [`Float::TOLERANCE`].
 #[inline]
 pub fn check_omega<F: Float>(
-    wheel: WheelName,
+    constraint: Constraint,
     given: Option<F>,
     required: F,
     linear: F,
@@ -280,7 +299,7 @@ pub fn check_omega<F: Float>(
         let tol = F::TOLERANCE * (big + linear);
         if (g - required).abs() > tol {
             return Err(IkError::OmegaContradicts {
-                wheel,
+                constraint,
                 given: g.to_f64(),
                 required: required.to_f64(),
                 tolerance: tol.to_f64(),
@@ -293,11 +312,15 @@ pub fn check_omega<F: Float>(
 /// Checks the velocity component along the fixed axle (eq. 11), given |u| + |v|, to the
 /// type's [`Float::TOLERANCE`].
 #[inline]
-pub fn check_lateral<F: Float>(wheel: WheelName, lateral: F, speed: F) -> Result<(), IkError> {
+pub fn check_lateral<F: Float>(
+    constraint: Constraint,
+    lateral: F,
+    speed: F,
+) -> Result<(), IkError> {
     let tol = F::TOLERANCE * speed;
     if lateral.abs() > tol {
         return Err(IkError::LateralVelocity {
-            wheel,
+            constraint,
             lateral: lateral.to_f64(),
             tolerance: tol.to_f64(),
         });
@@ -324,7 +347,7 @@ mod tests {
     #[test]
     fn small_amounts_read_as_numbers() {
         let e = IkError::LateralVelocity {
-            wheel: WheelName::new("left"),
+            constraint: Constraint::Wheel(WheelName::new("left")),
             lateral: 3.1e-8,
             tolerance: 1.2e-8,
         };

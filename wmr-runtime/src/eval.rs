@@ -17,12 +17,12 @@ use crate::types::{Posture, Velocity, WheelKind, to_global, to_robot};
 #[inline]
 pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F, IkError> {
     match plan.omega {
-        Omega::Completed { wheel, form, inv_scale } => {
+        Omega::Completed { constraint, form, inv_scale } => {
             let required = form.eval(u, v, F::ZERO);
-            check_omega(wheel, given, required, (u.abs() + v.abs()) * inv_scale)
+            check_omega(constraint, given, required, (u.abs() + v.abs()) * inv_scale)
         }
-        Omega::OnAxle { wheel, lateral } => {
-            check_lateral(wheel, lateral.eval(u, v, F::ZERO), u.abs() + v.abs())?;
+        Omega::OnAxle { constraint, lateral } => {
+            check_lateral(constraint, lateral.eval(u, v, F::ZERO), u.abs() + v.abs())?;
             given.ok_or(IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle)))
         }
         Omega::Given => {

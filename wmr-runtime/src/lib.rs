@@ -32,7 +32,7 @@ pub use command::{
 };
 pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
 pub use error::{
-    FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE, TOO_LARGE, WheelName,
+    Constraint, FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE, TOO_LARGE, WheelName,
     missing_omega_message,
 };
 pub use eval::WheelReading;
@@ -58,9 +58,9 @@ pub mod __private {
     pub use crate::steer::{steer_free, steer_narrow, steer_rare, steer_two_quadrant, steer_wide};
     pub use crate::types::{to_global, to_robot};
     pub use crate::{
-        AxleCase, CastorCommand, Commands, FixedCommand, FkError, Float, IkError, Limits, Odometry,
-        OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType, Solution, SwedishCommand,
-        Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
+        AxleCase, CastorCommand, Commands, Constraint, FixedCommand, FkError, Float, IkError,
+        Limits, Odometry, OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType, Solution,
+        SwedishCommand, Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
     };
     pub use core;
 }

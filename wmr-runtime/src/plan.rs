@@ -8,7 +8,7 @@
 //! substituted where the fixed wheels fix it, eq. 12), so that a consumer never goes
 //! back to the constraint rows.
 
-use crate::error::WheelName;
+use crate::error::{Constraint, WheelName};
 use crate::kinematics::{MAX_WHEELS, WheelSpec};
 use crate::limits::Limits;
 use crate::math::Float;
@@ -229,8 +229,8 @@ pub enum Omega<F = f64> {
     /// sliding constraint of fixed wheel `wheel`; a given omega must agree with it.
     /// `inv_scale` is 1 / the robot's length scale, for the agreement's tolerance.
     Completed {
-        /// The fixed wheel whose sliding row fixes omega.
-        wheel: WheelName,
+        /// The sliding constraint that fixes omega.
+        constraint: Constraint,
         /// omega as a form of (u, v) (its w coefficient is zero).
         form: Lin<F>,
         /// 1 / length scale (1/m).
@@ -239,8 +239,8 @@ pub enum Omega<F = f64> {
     /// Origin on the fixed axle: the velocity has no component `lateral`(u, v) along the
     /// axle (eq. 11), and omega is an input (eqs. 28, 33).
     OnAxle {
-        /// The fixed wheel whose axle it is.
-        wheel: WheelName,
+        /// Whose axle it is.
+        constraint: Constraint,
         /// The component along the axle, as a form of (u, v).
         lateral: Lin<F>,
     },
@@ -259,12 +259,14 @@ impl<F: Float> Omega<F> {
     fn cast<G: Float>(&self) -> Omega<G> {
         match *self {
             Omega::Given => Omega::Given,
-            Omega::Completed { wheel, form, inv_scale } => Omega::Completed {
-                wheel,
+            Omega::Completed { constraint, form, inv_scale } => Omega::Completed {
+                constraint,
                 form: form.cast(),
                 inv_scale: G::from_f64(inv_scale.to_f64()),
             },
-            Omega::OnAxle { wheel, lateral } => Omega::OnAxle { wheel, lateral: lateral.cast() },
+            Omega::OnAxle { constraint, lateral } => {
+                Omega::OnAxle { constraint, lateral: lateral.cast() }
+            }
         }
     }
 }

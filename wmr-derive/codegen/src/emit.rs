@@ -13,7 +13,7 @@ use wmr_runtime::plan::{
     Branch, Condition, Equation, Equations, Folded, ForwardPlan, Lin, Manoeuvre, Motion, Omega,
     Plan, Term, Trig, TrigLin, WheelPlan,
 };
-use wmr_runtime::{AxleCase, LimitKey, RobotType, WheelKind};
+use wmr_runtime::{AxleCase, Constraint, LimitKey, RobotType, WheelKind};
 
 /// The printer: the float type and the path to the runtime.
 pub(crate) struct Gen {
@@ -479,11 +479,11 @@ fn limits_tokens(g: &Gen, plan: &Plan) -> TokenStream {
 fn inverse_doc(plan: &Plan) -> String {
     let mut s = String::from(" Inverse kinematics: the velocity in R (eq. 4)");
     match plan.omega {
-        Omega::Completed { wheel, .. } => {
-            s.push_str(&format!(", omega from fixed wheel `{wheel}` (eq. 12)"))
+        Omega::Completed { constraint, .. } => {
+            s.push_str(&format!(", omega from the sliding constraint of {constraint} (eq. 12)"))
         }
-        Omega::OnAxle { wheel, .. } => {
-            s.push_str(&format!(", no velocity along the axle of `{wheel}` (eq. 11)"))
+        Omega::OnAxle { constraint, .. } => {
+            s.push_str(&format!(", no velocity along the axle of {constraint} (eq. 11)"))
         }
         Omega::Given => {}
     }
@@ -516,30 +516,42 @@ fn omega_code(g: &Gen, plan: &Plan) -> TokenStream {
         quote!((#au + #av))
     };
     match plan.omega {
-        Omega::Completed { wheel, form, inv_scale } => {
+        Omega::Completed { constraint, form, inv_scale } => {
             let required = g.lin(&form);
-            let name = wheel.as_str();
+            let constraint = constraint_tokens(g, constraint);
             let inv_scale = g.lit(inv_scale);
             quote! {
                 // Eq. (12): the fixed wheels fix omega; a given one must agree.
                 let w = #required;
                 if let #rt::core::option::Option::Some(given) = velocity.omega {
-                    const WHEEL: #rt::WheelName = #rt::WheelName::new(#name);
-                    #rt::check_omega(WHEEL, #rt::core::option::Option::Some(given), w, #abs_uv * #inv_scale)?;
+                    const CONSTRAINT: #rt::Constraint = #constraint;
+                    #rt::check_omega(CONSTRAINT, #rt::core::option::Option::Some(given), w, #abs_uv * #inv_scale)?;
                 }
             }
         }
-        Omega::OnAxle { wheel, lateral } => {
+        Omega::OnAxle { constraint, lateral } => {
             let lateral = g.lin(&lateral);
-            let name = wheel.as_str();
+            let constraint = constraint_tokens(g, constraint);
             quote! {
                 // Eq. (11): no velocity along the fixed axle at the origin.
-                const WHEEL: #rt::WheelName = #rt::WheelName::new(#name);
-                #rt::check_lateral(WHEEL, #lateral, #abs_uv)?;
+                const CONSTRAINT: #rt::Constraint = #constraint;
+                #rt::check_lateral(CONSTRAINT, #lateral, #abs_uv)?;
                 #given
             }
         }
         Omega::Given => given,
+    }
+}
+
+/// A constraint as a constant expression.
+fn constraint_tokens(g: &Gen, c: Constraint) -> TokenStream {
+    let rt = &g.rt;
+    match c {
+        Constraint::Wheel(name) => {
+            let name = name.as_str();
+            quote!(#rt::Constraint::Wheel(#rt::WheelName::new(#name)))
+        }
+        Constraint::SkidAxle => quote!(#rt::Constraint::SkidAxle),
     }
 }
 
