@@ -2,7 +2,10 @@ name: car
 description: >
   Car-like (Ackermann) robot, rear-wheel drive, X forward, R at the midpoint of the
   rear axle (type 4 on axle: tracks paths of continuous curvature). Wheelbase 2.6 m,
-  track 1.5 m, front steering +/-35 degrees about straight ahead (beta = 90).
+  track 1.5 m, front steering +/-35 degrees about straight ahead (beta = 90). Each rear
+  wheel has a hub motor behind a 10:1 gear commanded in rpm, the right one mounted
+  mirrored (inverted); the front wheels' angles are read on the steering column
+  (16:1), in degrees from straight ahead.
 angles: degrees
 wheels:
   - name: rear_left
@@ -10,11 +13,13 @@ wheels:
     position: {x: 0.0, y: 0.75}
     beta: 90
     radius: 0.31
+    actuator: {drive: {ratio: 10, unit: rpm}}
   - name: rear_right
     kind: fixed
     position: {x: 0.0, y: -0.75}
     beta: 90
     radius: 0.31
+    actuator: {drive: {ratio: 10, unit: rpm, inverted: true}}
   - name: front_left
     kind: orientable
     position: {x: 2.6, y: 0.75}
@@ -22,6 +27,7 @@ wheels:
     radius: 0.31
     steering_range: [55, 125]
     driven: false
+    actuator: {steer: {zero: 90, ratio: 16, unit: deg}}
   - name: front_right
     kind: orientable
     position: {x: 2.6, y: -0.75}
@@ -29,6 +35,7 @@ wheels:
     radius: 0.31
     steering_range: [55, 125]
     driven: false
+    actuator: {steer: {zero: 90, ratio: 16, unit: deg}}
 limits:
   wheel_speed: 30.0          # rad/s, about 33 km/h on 0.31 m tyres
   wheel_acceleration: 12.0   # rad/s^2

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use wmr::model::constraints::{Motion, residual_scale, residuals};
+use wmr::model::constraints::{Motion, residual_scale, residuals, skid_residuals};
 use wmr::model::{KindParams, Model, Solution};
 use wmr::{AxleCase, Posture, Velocity, WheelCommand};
 
@@ -38,12 +38,10 @@ pub fn repo_root() -> PathBuf {
 /// full maneuverability, (vx, vy) with omega left to complete off axle, and a velocity
 /// along the rolling direction with a free omega on axle.
 pub fn admissible(model: &Model, theta: f64, a: f64, b: f64, w: f64) -> Velocity {
-    let c = &model.class;
-    match (c.axle, c.constraint_wheel) {
-        (AxleCase::OnAxle, Some(i)) => {
-            let beta = model.description.wheels[i].beta;
-            // In R, the velocity must be along (-sin beta, cos beta) (eq. 11).
-            let (u, v) = (-a * beta.sin(), a * beta.cos());
+    match (model.class.axle, model.rolling_direction()) {
+        (AxleCase::OnAxle, Some(dir)) => {
+            // In R, the velocity must be along the rolling direction (eq. 11).
+            let (u, v) = (a * dir.cos(), a * dir.sin());
             let (s, co) = theta.sin_cos();
             Velocity::new(u * co - v * s, u * s + v * co, w)
         }
@@ -67,6 +65,23 @@ pub fn worst_residual(model: &Model, solution: &Solution, theta: f64) -> f64 {
 
 /// Largest relative no-slip residual of wheel commands for a body velocity (u, v, w).
 pub fn no_slip(model: &Model, commands: &[WheelCommand], eta: [f64; 3]) -> f64 {
+    // A skid-steer base's ground truth is its ICR model, whose wheels skid by design.
+    if let Some(axle) = &model.class.skid {
+        return model
+            .description
+            .wheels
+            .iter()
+            .zip(commands)
+            .map(|(w, c)| {
+                let [r1, r2] = skid_residuals(axle, w, eta, c.phi_dot());
+                let scale = eta[0].abs()
+                    + eta[1].abs()
+                    + w.x.hypot(w.y) * axle.icr_factor * eta[2].abs()
+                    + w.radius * c.phi_dot().abs();
+                r1.abs().max(r2.abs()) / scale.max(1e-300)
+            })
+            .fold(0.0, f64::max);
+    }
     model
         .description
         .wheels
@@ -92,9 +107,20 @@ pub fn start_heading(m: &Model, s: &wmr::Sample) -> f64 {
     if m.class.robot_type.full_maneuverability() {
         return s.theta;
     }
+    // The fixed wheels' axle: its direction, and its middle (for a skid-steer base, the
+    // virtual axle through the mean of the wheels).
+    let fixed: Vec<_> =
+        m.description.wheels.iter().filter(|w| w.params == KindParams::Fixed).collect();
     let c = &m.description.wheels[m.class.constraint_wheel.unwrap_or(0)];
+    let (mx, my) = match &m.class.skid {
+        Some(_) => {
+            let n = fixed.len() as f64;
+            (fixed.iter().map(|w| w.x).sum::<f64>() / n, fixed.iter().map(|w| w.y).sum::<f64>() / n)
+        }
+        None => (c.x, c.y),
+    };
     let d = c.beta + std::f64::consts::FRAC_PI_2;
-    let toward = d.cos() * c.x + d.sin() * c.y;
+    let toward = d.cos() * mx + d.sin() * my;
     s.chi - if toward > 0.0 { d + std::f64::consts::PI } else { d }
 }
 

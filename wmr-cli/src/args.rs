@@ -42,6 +42,10 @@ pub struct RunArgs {
     /// controller sees the odometry's estimate; the summary adds its final drift.
     #[arg(long)]
     pub odometry: bool,
+    /// Simulate the plant with another description of the same wheels (another
+    /// icr_factor, radius or position): what a model error costs the controller.
+    #[arg(long)]
+    pub plant: Option<String>,
 }
 
 #[derive(Clone, Copy)]

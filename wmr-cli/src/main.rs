@@ -46,6 +46,14 @@ enum Command {
         /// Sensed castor angle or previous steering angle, WHEEL=ANGLE (radians).
         #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
         betas: Vec<(String, f64)>,
+        /// Also print every motor's set-points in its own units (the description's
+        /// `actuator`): drive rates, steering positions and rates.
+        #[arg(long)]
+        actuators: bool,
+        /// With --actuators: an orientable wheel's steering rate, WHEEL=RATE (rad/s),
+        /// for the coupling of a coaxial module (default 0).
+        #[arg(long = "steering-rate", allow_hyphen_values = true, value_parser = parse_named)]
+        steering_rates: Vec<(String, f64)>,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -66,9 +74,14 @@ enum Command {
         /// default: the file's initial angle).
         #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
         betas: Vec<(String, f64)>,
-        /// Measured steering rate of a castor, WHEEL=RATE (rad/s).
+        /// Measured steering rate of a castor, WHEEL=RATE (rad/s); with --encoders, of
+        /// any steered wheel's steering motor.
         #[arg(long = "beta-dot", allow_hyphen_values = true, value_parser = parse_named)]
         beta_dots: Vec<(String, f64)>,
+        /// Read --phi-dot, --beta and --beta-dot as encoder values in the motors' own
+        /// units (the description's `actuator`): drive rate, steering position and rate.
+        #[arg(long)]
+        encoders: bool,
         /// Print JSON instead of a line.
         #[arg(long)]
         json: bool,
@@ -141,7 +154,7 @@ fn main() -> ExitCode {
 }
 
 /// Loads a description; every diagnostic on its own line, with the offending line.
-fn load(file: &str) -> Result<Model, String> {
+pub(crate) fn load(file: &str) -> Result<Model, String> {
     Model::load(file).map_err(|errors| {
         let shown: Vec<String> = errors
             .0
@@ -162,11 +175,13 @@ fn load(file: &str) -> Result<Model, String> {
 fn execute(command: Command) -> Result<String, String> {
     match command {
         Command::Inspect { file, json } => kinematics::inspect(&load(&file)?, json),
-        Command::Ik { file, posture, velocity, betas, json } => {
-            kinematics::ik(&load(&file)?, &posture, &velocity, &betas, json)
+        Command::Ik { file, posture, velocity, betas, actuators, steering_rates, json } => {
+            let rates = actuators.then_some(steering_rates.as_slice());
+            kinematics::ik(&load(&file)?, &posture, &velocity, &betas, rates, json)
         }
-        Command::Fk { file, theta, rates, betas, beta_dots, json } => {
-            kinematics::fk(&load(&file)?, theta, &rates, &betas, &beta_dots, json)
+        Command::Fk { file, theta, rates, betas, beta_dots, encoders, json } => {
+            let read = kinematics::Readings { rates: &rates, betas: &betas, beta_dots: &beta_dots };
+            kinematics::fk(&load(&file)?, theta, &read, encoders, json)
         }
         Command::Simulate { file, run, poles, plan_stops, csv, svg } => simulate::simulate(
             &load(&file)?,

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 use wmr::model::{Model, Solution};
-use wmr::{AxleCase, Odometry};
+use wmr::{AxleCase, Motor, Odometry};
 
 /// Pretty JSON and a newline.
 pub fn to_json<T: Serialize>(value: &T) -> String {
@@ -121,11 +121,80 @@ pub fn inspect(model: &Model) -> String {
             plan.equations.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(" ")
         );
     }
+    if let Some(axle) = &model.class.skid {
+        let _ = writeln!(
+            out,
+            "\nskid steer: instantaneous-centre-of-rotation model (Mandow et al. 2007), icr_factor CHI = {}; the wheels' levers are c + CHI (s - c) about c = {:.4} m along the axle",
+            axle.icr_factor, axle.centre
+        );
+    }
+    let motors: Vec<String> = p
+        .wheels()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| {
+            let a = &d.wheels[*i].actuator;
+            a.drive.is_some() || a.steer.is_some() || a.coupling != 0.0
+        })
+        .map(|(i, w)| format!("  {}: {}", w.name, motor_line(w, units(model, i))))
+        .collect();
+    if !motors.is_empty() {
+        let _ = writeln!(out, "\nmotors and encoders:\n{}", motors.join("\n"));
+    }
     out
 }
 
-/// `wmr ik`'s table.
-pub fn ik(model: &Model, s: &Solution, completed: bool) -> String {
+/// `wmr ik --json`: the solution, each wheel entry with its motors' set-points where
+/// asked (`drive`, and `steer` and `steer_rate` for steered wheels, in their units).
+pub struct IkJson(serde_json::Value);
+
+impl IkJson {
+    pub fn new(model: &Model, solution: &Solution, motors: Option<&[Motor]>) -> Self {
+        let mut v = serde_json::to_value(solution).unwrap_or_default();
+        if let (Some(motors), Some(wheels)) = (motors, v["wheels"].as_array_mut()) {
+            for ((entry, m), w) in wheels.iter_mut().zip(motors).zip(model.plan.wheels()) {
+                if w.actuator.drive != 0.0 {
+                    entry["drive"] = m.drive.into();
+                }
+                if w.actuator.steer != 0.0 {
+                    entry["steer"] = m.steer.into();
+                    entry["steer_rate"] = m.steer_rate.into();
+                }
+            }
+        }
+        IkJson(v)
+    }
+}
+
+impl Serialize for IkJson {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.0.serialize(s)
+    }
+}
+
+/// The motors of a wheel in words: what one unit of the wheel's motion is for them.
+fn motor_line(w: &wmr::plan::WheelPlan, unit: (&str, &str)) -> String {
+    let a = &w.actuator;
+    let mut parts = Vec::new();
+    if a.drive != 0.0 {
+        let coupling = if a.coupling != 0.0 {
+            format!(" (phi_dot - {:.6} beta_dot)", a.coupling)
+        } else {
+            String::new()
+        };
+        parts.push(format!("drive {:.6} {}{coupling} per rad/s", a.drive, unit.0));
+    }
+    if a.steer != 0.0 {
+        parts.push(format!(
+            "steering {:.6} {} per rad from beta = {:.6} rad",
+            a.steer, unit.1, a.zero
+        ));
+    }
+    parts.join("; ")
+}
+
+/// `wmr ik`'s table, and the motors' set-points where asked.
+pub fn ik(model: &Model, s: &Solution, completed: bool, motors: Option<&[Motor]>) -> String {
     use std::fmt::Write;
     let mut out = String::new();
     let v = s.velocity;
@@ -171,7 +240,37 @@ pub fn ik(model: &Model, s: &Solution, completed: bool) -> String {
             );
         }
     }
+    if let Some(motors) = motors {
+        let _ = writeln!(
+            out,
+            "\nmotor set-points:\n{:<14} {:>22} {:>22} {:>22}",
+            "wheel", "drive", "steer", "steer_rate"
+        );
+        for (i, (w, m)) in model.plan.wheels().iter().zip(motors).enumerate() {
+            if !w.actuator.has_motor() {
+                continue;
+            }
+            let (du, su) = units(model, i);
+            let show = |on: bool, x: f64, u: &str| {
+                if on { format!("{x:.6} {u}") } else { "-".to_string() }
+            };
+            let _ = writeln!(
+                out,
+                "{:<14} {:>22} {:>22} {:>22}",
+                w.name,
+                show(w.actuator.drive != 0.0, m.drive, du),
+                show(w.actuator.steer != 0.0, m.steer, su),
+                show(w.actuator.steer != 0.0, m.steer_rate, &format!("{su}/s")),
+            );
+        }
+    }
     out
+}
+
+/// The units of wheel `i`'s drive rate and steering position.
+fn units(model: &Model, i: usize) -> (&'static str, &'static str) {
+    let a = &model.description.wheels[i].actuator;
+    (a.drive.unwrap_or_default().unit.name(), a.steer.unwrap_or_default().unit.name())
 }
 
 /// `wmr fk`'s line.

@@ -141,6 +141,25 @@ pub fn references(
     Ok(out)
 }
 
+/// The plant's description, where its wheels are the controller's (names and kinds, in
+/// order): the commands of one must drive the other.
+fn same_wheels(model: &Model, plant: Model, file: &str) -> Result<Model, String> {
+    let name_kind = |m: &Model| -> Vec<(String, &'static str)> {
+        m.description.wheels.iter().map(|w| (w.name.clone(), w.kind().as_str())).collect()
+    };
+    if name_kind(model) != name_kind(&plant) {
+        let list = |m: &Model| {
+            name_kind(m).iter().map(|(n, k)| format!("{n} ({k})")).collect::<Vec<_>>().join(", ")
+        };
+        return Err(format!(
+            "error: --plant {file}: its wheels [{}] are not the controller's [{}]: give the same wheels, in the same order, of the same kinds",
+            list(&plant),
+            list(model)
+        ));
+    }
+    Ok(plant)
+}
+
 /// Runs one closed loop on the model.
 fn closed_loop(
     model: &Model,
@@ -163,7 +182,11 @@ fn closed_loop(
     }
     let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
     let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
-    let mut plant = Plant::new(model, act, start);
+    let plant_model = match &r.plant {
+        Some(file) => same_wheels(model, crate::load(file)?, file)?,
+        None => model.clone(),
+    };
+    let mut plant = Plant::new(&plant_model, act, start);
     if r.odometry {
         plant = plant.with_odometry();
     }

@@ -8,10 +8,10 @@ use crate::constraints::{Row, rolling, sliding};
 use crate::description::{Description, KindParams, Wheel};
 use nalgebra::{DMatrix, SymmetricEigen};
 use wmr_runtime::plan::{
-    Branch, Condition, Equation, FkRow, Folded, ForwardPlan, Lin, MAX_ROWS, Manoeuvre, Motion,
-    Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
+    ActuatorPlan, Branch, Condition, Equation, FkRow, Folded, ForwardPlan, Lin, MAX_ROWS,
+    Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
 };
-use wmr_runtime::{AxleCase, Constraint, RobotType, WheelName, WheelSpec};
+use wmr_runtime::{AxleCase, Constraint, RobotType, WheelKind, WheelName, WheelSpec};
 
 /// Singular values below this fraction of the largest count as zero in the fold.
 const FOLD_RANK_TOLERANCE: f64 = 1.0e-9;
@@ -25,8 +25,10 @@ pub fn plan(d: &Description, class: &Classification) -> Plan {
     p.limits = d.limits;
     p.omega = omega_rule(d, class);
     p.tracking = tracking(class);
-    p.rolling_direction = match (class.axle, class.constraint_wheel) {
-        (AxleCase::OnAxle, Some(i)) => Some(d.wheels[i].beta + std::f64::consts::FRAC_PI_2),
+    // On the axle, the origin moves only along the axle's rolling direction (eq. 11).
+    p.rolling_direction = match (class.axle, &class.skid, class.constraint_wheel) {
+        (AxleCase::OnAxle, Some(axle), _) => Some(axle.beta + std::f64::consts::FRAC_PI_2),
+        (AxleCase::OnAxle, None, Some(i)) => Some(d.wheels[i].beta + std::f64::consts::FRAC_PI_2),
         _ => None,
     };
     p.wheel_count = d.wheels.len().min(wmr_runtime::MAX_WHEELS) as u8;
@@ -36,11 +38,27 @@ pub fn plan(d: &Description, class: &Classification) -> Plan {
             spec: spec(w),
             motion: clean_motion(motion(w, class, &p.omega)),
             equations: equations(w, class),
+            actuator: actuator(w),
         };
     }
     p.forward = forward(d, class);
     p.skid_steer = class.skid.is_some();
     p
+}
+
+/// The conversions of a wheel's motors and encoders (the description's `actuator`):
+/// a drive where the wheel is driven, a steering axis where it steers or is a castor
+/// (whose angle is always sensed).
+fn actuator(w: &Wheel) -> ActuatorPlan {
+    let (drive, coupling) = w.actuator.drive_conversion();
+    let (steer, zero) = w.actuator.steer_conversion();
+    let steers = matches!(w.kind(), WheelKind::Orientable | WheelKind::Castor);
+    ActuatorPlan {
+        drive: if w.driven { drive } else { 0.0 },
+        coupling: if w.driven && steers { coupling } else { 0.0 },
+        steer: if steers { steer } else { 0.0 },
+        zero: if steers { zero } else { 0.0 },
+    }
 }
 
 /// What the loop needs of a wheel.

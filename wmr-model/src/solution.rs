@@ -133,6 +133,9 @@ impl Kinematics for $t {
     fn forward_from(&self, theta: f64, wheels: &[WheelCommand]) -> Result<Odometry, FkError> {
         eval::forward_from(&self.plan, theta, wheels)
     }
+    fn actuator(&self, i: usize) -> wmr_runtime::plan::ActuatorPlan<f64> {
+        (&*self.plan).actuator(i)
+    }
 }
     )*};
 }

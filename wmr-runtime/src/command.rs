@@ -55,6 +55,21 @@ pub struct SwedishCommand<F = f64> {
     pub roller_phi_dot: F,
 }
 
+/// A wheel's motor set-points, or its encoder readings, in the motors' own units (the
+/// description's `actuator`): the drive motor's rate, the steering motor's position and
+/// its rate. A wheel uses what it has: a fixed or Swedish wheel only `drive`; a steered
+/// wheel `steer` and `steer_rate` (and `drive` where driven); the others stay zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Motor<F = f64> {
+    /// Drive motor rate (the drive's unit: rad/s, rpm or counts/s).
+    pub drive: F,
+    /// Steering motor position (rad, deg or counts).
+    pub steer: F,
+    /// Steering motor rate (the steering unit per second).
+    pub steer_rate: F,
+}
+
 /// Any wheel's command, for reading wheels generically.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WheelCommand<F = f64> {

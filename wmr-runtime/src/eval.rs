@@ -240,3 +240,57 @@ fn finish<F: Float>(theta: F, [u, v, w, residual]: [F; 4]) -> Result<Odometry<F>
     }
     Ok(Odometry { velocity, residual })
 }
+
+/// Motor set-points of a wheel command (the plan's [`crate::plan::ActuatorPlan`]):
+/// `steering_rate` is the wheel's steering rate (rad/s) for the coupling of a coaxial
+/// module; a castor's own `beta_dot` is used for it.
+#[inline]
+pub fn motor<F: Float>(
+    actuator: &crate::plan::ActuatorPlan<F>,
+    command: &WheelCommand<F>,
+    steering_rate: F,
+) -> crate::command::Motor<F> {
+    let rate = command.beta_dot().unwrap_or(steering_rate);
+    let beta = command.beta().unwrap_or(actuator.zero);
+    crate::command::Motor {
+        drive: actuator.drive * (command.phi_dot() - actuator.coupling * rate),
+        steer: actuator.steer * (beta - actuator.zero),
+        steer_rate: actuator.steer * rate,
+    }
+}
+
+/// The wheel readings (the forward kinematics' input shape, `like` gives the kind and
+/// the fixed angle) of a wheel's encoder values: the inverse of [`motor`]. Where the
+/// wheel has no drive motor, its rotation rate reads zero; with no steering axis, its
+/// angle is `like`'s.
+#[inline]
+pub fn reading_of_motor<F: Float>(
+    actuator: &crate::plan::ActuatorPlan<F>,
+    encoders: &crate::command::Motor<F>,
+    like: WheelCommand<F>,
+) -> WheelCommand<F> {
+    let a = actuator;
+    let (beta, rate) = if a.steer != F::ZERO {
+        (a.zero + encoders.steer / a.steer, encoders.steer_rate / a.steer)
+    } else {
+        (like.beta().unwrap_or(F::ZERO), F::ZERO)
+    };
+    let phi =
+        if a.drive != F::ZERO { encoders.drive / a.drive + a.coupling * rate } else { F::ZERO };
+    match like {
+        WheelCommand::Fixed(_) => WheelCommand::Fixed(FixedCommand { phi_dot: phi }),
+        WheelCommand::Swedish(_) => {
+            WheelCommand::Swedish(SwedishCommand { phi_dot: phi, roller_phi_dot: F::ZERO })
+        }
+        WheelCommand::Orientable(_) => {
+            WheelCommand::Orientable(crate::command::OrientableCommand {
+                beta,
+                phi_dot: phi,
+                reorient: false,
+            })
+        }
+        WheelCommand::Castor(_) => {
+            WheelCommand::Castor(CastorCommand { beta, beta_dot: rate, phi_dot: phi })
+        }
+    }
+}

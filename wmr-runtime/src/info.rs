@@ -1,7 +1,7 @@
 //! What a description says of a robot and its wheels, as constants of derived code.
 
 use crate::limits::Limits;
-use crate::plan::{Equation, Tracking};
+use crate::plan::{ActuatorPlan, Equation, Tracking};
 use crate::types::{AxleCase, RobotType, WheelKind};
 
 /// What a description says of one wheel, as a constant.
@@ -23,6 +23,8 @@ pub struct WheelInfo {
     pub initial_angle: f64,
     /// Position in R (m): the wheel centre, or a castor's steering axis.
     pub position: (f64, f64),
+    /// Its motors' and encoders' conversions (the description's `actuator`).
+    pub actuator: ActuatorPlan<f64>,
 }
 
 /// What the classification says of a robot, as a constant.

@@ -3,11 +3,11 @@
 //! both. Wheel data travel as slices of [`WheelCommand`] in file order, at most
 //! [`MAX_WHEELS`] long.
 
-use crate::command::{Commands, Odometry, Rates, WheelCommand};
+use crate::command::{Commands, Motor, Odometry, Rates, WheelCommand};
 use crate::error::{FkError, IkError};
 use crate::limits::Limits;
 use crate::math::Float;
-use crate::plan::{Plan, Tracking};
+use crate::plan::{ActuatorPlan, Plan, Tracking};
 use crate::robot::Robot;
 use crate::types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
 
@@ -85,6 +85,61 @@ pub trait Kinematics {
         theta: Self::Float,
         wheels: &[WheelCommand<Self::Float>],
     ) -> Result<Odometry<Self::Float>, FkError>;
+    /// The conversions of wheel `i`'s motors and encoders (the description's
+    /// `actuator`); `i` must be below `wheel_count`.
+    fn actuator(&self, i: usize) -> ActuatorPlan<Self::Float>;
+    /// Every wheel's motor set-points for commands (one entry per wheel, file order,
+    /// [`crate::eval::motor`]); `steering_rates` holds per wheel its steering rate
+    /// (rad/s), read for orientable wheels with a coupling (a shorter slice counts as
+    /// zeros).
+    fn motors_into(
+        &self,
+        commands: &[WheelCommand<Self::Float>],
+        steering_rates: &[Self::Float],
+        out: &mut [Motor<Self::Float>],
+    ) -> Result<(), FkError> {
+        let n = self.wheel_count();
+        if commands.len() < n || out.len() < n {
+            return Err(FkError::ReadingCount {
+                expected: n,
+                found: commands.len().min(out.len()),
+            });
+        }
+        for i in 0..n {
+            if commands[i].kind() != self.wheel(i).kind {
+                return Err(FkError::WrongKind { wheel: i });
+            }
+            let rate = steering_rates.get(i).copied().unwrap_or(Self::Float::ZERO);
+            out[i] = crate::eval::motor(&self.actuator(i), &commands[i], rate);
+        }
+        Ok(())
+    }
+    /// Every wheel's readings (the input of [`Kinematics::forward_from`]) from encoder
+    /// values in the motors' units: the inverse of [`Kinematics::motors_into`];
+    /// non-finite values are refused.
+    fn readings_from_motors(
+        &self,
+        encoders: &[Motor<Self::Float>],
+        out: &mut [WheelCommand<Self::Float>],
+    ) -> Result<(), FkError> {
+        let n = self.wheel_count();
+        if encoders.len() < n || out.len() < n {
+            return Err(FkError::ReadingCount {
+                expected: n,
+                found: encoders.len().min(out.len()),
+            });
+        }
+        for i in 0..n {
+            let e = &encoders[i];
+            if !(e.drive.is_finite() && e.steer.is_finite() && e.steer_rate.is_finite()) {
+                return Err(FkError::NonFinite("an encoder reading"));
+            }
+            let spec = self.wheel(i);
+            let like = WheelCommand::rest(spec.kind, spec.initial_angle);
+            out[i] = crate::eval::reading_of_motor(&self.actuator(i), e, like);
+        }
+        Ok(())
+    }
 }
 
 impl<R: Robot> Kinematics for R {
@@ -175,6 +230,21 @@ impl<R: Robot> Kinematics for R {
         }
         R::forward(theta, &cmd)
     }
+    fn actuator(&self, i: usize) -> ActuatorPlan<R::Float> {
+        let f = R::Float::from_f64;
+        match R::INFO.wheels.get(i) {
+            Some(w) => {
+                let a = w.actuator;
+                ActuatorPlan {
+                    drive: f(a.drive),
+                    coupling: f(a.coupling),
+                    steer: f(a.steer),
+                    zero: f(a.zero),
+                }
+            }
+            None => ActuatorPlan::NONE,
+        }
+    }
 }
 
 /// Plans evaluated at run time ([`crate::eval`]): no allocation per call. Both the
@@ -225,6 +295,9 @@ impl<F: Float> Kinematics for $t {
     #[inline]
     fn forward_from(&self, theta: F, wheels: &[WheelCommand<F>]) -> Result<Odometry<F>, FkError> {
         crate::eval::forward_from(self, theta, wheels)
+    }
+    fn actuator(&self, i: usize) -> ActuatorPlan<F> {
+        self.wheels().get(i).map_or(ActuatorPlan::NONE, |w| w.actuator)
     }
 }
     )*};

@@ -27,7 +27,7 @@ mod types;
 #[cfg(feature = "serde")]
 pub use command::NamedWheel;
 pub use command::{
-    CastorCommand, Commands, FixedCommand, Odometry, OrientableCommand, Rates, Solution,
+    CastorCommand, Commands, FixedCommand, Motor, Odometry, OrientableCommand, Rates, Solution,
     SwedishCommand, WheelCommand, WheelIter,
 };
 pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
@@ -54,13 +54,13 @@ pub mod __private {
         READINGS_TOO_LARGE, check_lateral, check_omega, missing_omega_message, non_finite,
     };
     pub use crate::lsq::{least_squares_in, norm};
-    pub use crate::plan::{Condition, Equation, Manoeuvre, Tracking};
+    pub use crate::plan::{ActuatorPlan, Condition, Equation, Manoeuvre, Tracking};
     pub use crate::steer::{steer_free, steer_narrow, steer_rare, steer_two_quadrant, steer_wide};
     pub use crate::types::{to_global, to_robot};
     pub use crate::{
         AxleCase, CastorCommand, Commands, Constraint, FixedCommand, FkError, Float, IkError,
-        Limits, Odometry, OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType, Solution,
-        SwedishCommand, Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
+        Limits, Motor, Odometry, OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType,
+        Solution, SwedishCommand, Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
     };
     pub use core;
 }

@@ -398,6 +398,47 @@ impl<F: Float> Motion<F> {
     }
 }
 
+/// How a wheel's motors and encoders see its motions (the description's `actuator`),
+/// as the numbers of the conversions, each exact and invertible:
+/// drive motor rate = `drive` (phi_dot - `coupling` beta_dot), steering motor position
+/// = `steer` (beta - `zero`), steering motor rate = `steer` beta_dot; and back,
+/// phi_dot = rate / `drive` + `coupling` beta_dot, beta = `zero` + position / `steer`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorPlan<F = f64> {
+    /// Drive motor rate per rad/s of the wheel (sign, gear ratio and unit folded); 0
+    /// where the wheel has no drive motor.
+    pub drive: F,
+    /// Wheel revolutions per steering revolution with the drive motor held (coaxial
+    /// swerve modules).
+    pub coupling: F,
+    /// Steering motor position per radian of the wheel (sign, ratio, unit); 0 where the
+    /// wheel does not steer.
+    pub steer: F,
+    /// The wheel's angle (rad) where the steering encoder reads zero.
+    pub zero: F,
+}
+
+impl<F: Float> ActuatorPlan<F> {
+    /// No motor.
+    pub const NONE: ActuatorPlan<F> =
+        ActuatorPlan { drive: F::ZERO, coupling: F::ZERO, steer: F::ZERO, zero: F::ZERO };
+
+    /// Whether the wheel has a motor or an encoder (a drive, or a steering axis).
+    pub fn has_motor(&self) -> bool {
+        self.drive != F::ZERO || self.steer != F::ZERO
+    }
+
+    fn cast<G: Float>(&self) -> ActuatorPlan<G> {
+        let c = |x: F| G::from_f64(x.to_f64());
+        ActuatorPlan {
+            drive: c(self.drive),
+            coupling: c(self.coupling),
+            steer: c(self.steer),
+            zero: c(self.zero),
+        }
+    }
+}
+
 /// One wheel of a plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelPlan<F = f64> {
@@ -409,6 +450,8 @@ pub struct WheelPlan<F = f64> {
     pub motion: Motion<F>,
     /// The paper's equations that give it.
     pub equations: &'static [Equation],
+    /// Its motors' and encoders' conversions.
+    pub actuator: ActuatorPlan<F>,
 }
 
 impl<F: Float> WheelPlan<F> {
@@ -425,6 +468,7 @@ impl<F: Float> WheelPlan<F> {
         },
         motion: Motion::Fixed { phi: Lin { u: F::ZERO, v: F::ZERO, w: F::ZERO } },
         equations: &[],
+        actuator: ActuatorPlan::NONE,
     };
 }
 
@@ -702,6 +746,7 @@ impl<F: Float> Plan<F> {
                 spec: w.spec.cast(),
                 motion: w.motion.cast(),
                 equations: w.equations,
+                actuator: w.actuator.cast(),
             };
         }
         let fw = &self.forward;

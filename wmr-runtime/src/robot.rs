@@ -14,6 +14,9 @@ pub trait Robot {
     type Command: Commands<Self::Float> + Copy + Default + core::fmt::Debug;
     /// Sensed castor angles and previous steering angles, one field per steerable wheel.
     type Sensed: Default + Copy + core::fmt::Debug;
+    /// Motor set-points or encoder readings in the motors' units, one [`Motor`](crate::Motor) field
+    /// per wheel with a motor or an encoder (driven wheels, steered wheels, castors).
+    type Motors: Default + Copy + core::fmt::Debug;
     /// The classification and wheels.
     const INFO: RobotInfo;
     /// Inverse kinematics: every wheel's motion for a robot velocity at a posture,
@@ -30,6 +33,14 @@ pub trait Robot {
         theta: Self::Float,
         readings: &Self::Command,
     ) -> Result<Odometry<Self::Float>, FkError>;
+    /// The motor set-points of a command (the description's `actuator` conversions,
+    /// constants folded): drive rates, steering positions and rates in the motors'
+    /// units. `steering_rates` holds per steerable wheel its steering rate (rad/s), for
+    /// the coupling of coaxial modules (a castor's command carries its own).
+    fn to_motors(command: &Self::Command, steering_rates: &Self::Sensed) -> Self::Motors;
+    /// The wheel readings (the input of [`Robot::forward`]) of encoder values in the
+    /// motors' units: the inverse of [`Robot::to_motors`].
+    fn from_encoders(encoders: &Self::Motors) -> Self::Command;
     /// Updates the previous steering angles from the last command (orientable wheels).
     fn remember(sensed: &mut Self::Sensed, command: &Self::Command);
     /// Sets the sensed (castor) or previous (orientable) angle of wheel `index`, in file

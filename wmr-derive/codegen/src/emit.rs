@@ -208,6 +208,7 @@ struct Names {
     ident: Ident,
     cmd: Ident,
     sensed: Ident,
+    motors: Ident,
     wheels: Vec<Ident>,
 }
 
@@ -227,10 +228,12 @@ pub fn expand_model(
         ident: ident.clone(),
         cmd: format_ident!("{}Command", ident),
         sensed: format_ident!("{}Sensed", ident),
+        motors: format_ident!("{}Motors", ident),
         wheels: plan.wheels().iter().map(|w| format_ident!("{}", w.name.as_str())).collect(),
     };
     let command = command_struct(&g, plan, &names, vis, path);
     let sensed = sensed_struct(&g, plan, &names, vis);
+    let motors = motors_struct(&g, plan, &names, vis);
     let sensed_default = sensed_default(&g, plan, &names);
     let commands = commands_impl(&g, plan, &names);
     let robot = robot_impl(&g, model, &names);
@@ -238,6 +241,7 @@ pub fn expand_model(
     quote! {
         #command
         #sensed
+        #motors
         // Folded constants (pi/2, 1/sqrt 2, ...) and straight-line code trip style lints
         // that are no concern of the user's crate.
         #[allow(clippy::all, clippy::pedantic)]
@@ -288,6 +292,117 @@ fn steerable<'a>(
         .enumerate()
         .filter(|(_, (w, _))| matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor))
         .map(|(i, (w, f))| (i, w, f))
+}
+
+/// The wheels with a motor or an encoder, in file order.
+fn motorized<'a>(plan: &'a Plan, n: &'a Names) -> impl Iterator<Item = (&'a WheelPlan, &'a Ident)> {
+    plan.wheels().iter().zip(&n.wheels).filter(|(w, _)| w.actuator.has_motor())
+}
+
+/// `<Name>Motors`: motor set-points or encoder readings, one field per wheel with a
+/// motor or an encoder, documented with its conversion.
+fn motors_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let fields = motorized(plan, n).map(|(w, field)| {
+        let a = &w.actuator;
+        let mut parts = Vec::new();
+        if a.drive != 0.0 {
+            parts.push(format!("drive = {} (phi_dot - {} beta_dot)", a.drive, a.coupling));
+        }
+        if a.steer != 0.0 {
+            parts.push(format!(
+                "steer = {} (beta - {} rad), steer_rate = {} beta_dot",
+                a.steer, a.zero, a.steer
+            ));
+        }
+        let doc = format!(" Wheel `{}`: {}.", w.name, parts.join("; "));
+        quote!(#[doc = #doc] pub #field: #rt::Motor<#f>)
+    });
+    let doc = format!(
+        " Motor set-points or encoder readings of `{}`, in the motors' units (the description's `actuator`).",
+        n.ident
+    );
+    let motors = &n.motors;
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #vis struct #motors {
+            #(#fields,)*
+        }
+    }
+}
+
+/// The body of `to_motors`: the conversions with their constants folded.
+fn to_motors_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let motors = &n.motors;
+    let z = g.lit(0.0);
+    let fields = motorized(plan, n).map(|(w, field)| {
+        let a = &w.actuator;
+        // A castor's command carries its steering rate; others take the given one.
+        let rate = match w.spec.kind {
+            WheelKind::Castor => quote!(command.#field.beta_dot),
+            _ => quote!(steering_rates.#field),
+        };
+        let drive = if a.drive != 0.0 {
+            g.sum(&[
+                (a.drive, Some(quote!(command.#field.phi_dot))),
+                (-a.drive * a.coupling, Some(rate.clone())),
+            ])
+        } else {
+            z.clone()
+        };
+        let (steer, steer_rate) = if a.steer != 0.0 {
+            (
+                g.sum(&[(a.steer, Some(quote!(command.#field.beta))), (-a.steer * a.zero, None)]),
+                g.sum(&[(a.steer, Some(rate))]),
+            )
+        } else {
+            (z.clone(), z.clone())
+        };
+        quote!(#field: #rt::Motor { drive: #drive, steer: #steer, steer_rate: #steer_rate })
+    });
+    quote!(#motors { #(#fields,)* })
+}
+
+/// The body of `from_encoders`: the inverse conversions, constants folded.
+fn from_encoders_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let cmd = &n.cmd;
+    let z = g.lit(0.0);
+    let fields = plan.wheels().iter().zip(&n.wheels).map(|(w, field)| {
+        let a = &w.actuator;
+        let e = quote!(encoders.#field);
+        let (beta, rate) = if a.steer != 0.0 {
+            (
+                g.sum(&[(a.zero, None), (1.0 / a.steer, Some(quote!(#e.steer)))]),
+                g.sum(&[(1.0 / a.steer, Some(quote!(#e.steer_rate)))]),
+            )
+        } else {
+            (g.lit(w.spec.initial_angle), z.clone())
+        };
+        let phi = if a.drive != 0.0 {
+            let mut terms = vec![(1.0 / a.drive, Some(quote!(#e.drive)))];
+            if a.steer != 0.0 {
+                terms.push((a.coupling / a.steer, Some(quote!(#e.steer_rate))));
+            }
+            g.sum(&terms)
+        } else {
+            z.clone()
+        };
+        let value = match w.spec.kind {
+            WheelKind::Fixed => quote!(#rt::FixedCommand { phi_dot: #phi }),
+            WheelKind::Swedish => quote!(#rt::SwedishCommand { phi_dot: #phi, roller_phi_dot: #z }),
+            WheelKind::Orientable => {
+                quote!(#rt::OrientableCommand { beta: #beta, phi_dot: #phi, reorient: false })
+            }
+            WheelKind::Castor => {
+                quote!(#rt::CastorCommand { beta: #beta, beta_dot: #rate, phi_dot: #phi })
+            }
+        };
+        quote!(#field: #value)
+    });
+    quote!(#cmd { #(#fields,)* })
 }
 
 /// `<Name>Sensed`: one angle per orientable or castor wheel.
@@ -344,6 +459,9 @@ fn commands_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
         let initial = Gen::lit64(w.spec.initial_angle);
         let (x, y) = (Gen::lit64(w.spec.position.0), Gen::lit64(w.spec.position.1));
         let eqs = equation_tokens(g, w.equations);
+        let a = &w.actuator;
+        let (ad, ac, ast, az) =
+            (Gen::lit64(a.drive), Gen::lit64(a.coupling), Gen::lit64(a.steer), Gen::lit64(a.zero));
         quote!(#rt::WheelInfo {
             name: #name,
             kind: #rt::WheelKind::#kind,
@@ -353,6 +471,7 @@ fn commands_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
             steering_range: #range,
             initial_angle: #initial,
             position: (#x, #y),
+            actuator: #rt::ActuatorPlan { drive: #ad, coupling: #ac, steer: #ast, zero: #az },
         })
     });
     let get = n.wheels.iter().zip(plan.wheels()).enumerate().map(|(i, (field, w))| {
@@ -390,7 +509,9 @@ fn commands_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
 fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
     let (f, rt) = (&g.f, &g.rt);
     let plan = &model.plan;
-    let (ident, cmd, sensed) = (&n.ident, &n.cmd, &n.sensed);
+    let (ident, cmd, sensed, motors) = (&n.ident, &n.cmd, &n.sensed, &n.motors);
+    let to_motors = to_motors_body(g, plan, n);
+    let from_encoders = from_encoders_body(g, plan, n);
     let doc = robot_doc(model);
     let name = &model.description.name;
     let type_tokens = robot_type_tokens(g, plan.robot_type);
@@ -414,6 +535,7 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
             type Float = #f;
             type Command = #cmd;
             type Sensed = #sensed;
+            type Motors = #motors;
             const INFO: #rt::RobotInfo = #rt::RobotInfo {
                 name: #name,
                 robot_type: #type_tokens,
@@ -444,6 +566,18 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
                 readings: &#cmd,
             ) -> #rt::core::result::Result<#rt::Odometry<#f>, #rt::FkError> {
                 #forward
+            }
+
+            #[inline]
+            #[allow(unused_variables)]
+            fn to_motors(command: &#cmd, steering_rates: &#sensed) -> #motors {
+                #to_motors
+            }
+
+            #[inline]
+            #[allow(unused_variables)]
+            fn from_encoders(encoders: &#motors) -> #cmd {
+                #from_encoders
             }
 
             #[inline]
@@ -911,11 +1045,14 @@ pub fn skeleton(
     let (f, rt) = (&g.f, &g.rt);
     let cmd = format_ident!("{}Command", ident);
     let sensed = format_ident!("{}Sensed", ident);
+    let motors = format_ident!("{}Motors", ident);
     quote! {
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #cmd {}
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #sensed {}
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #vis struct #motors {}
         #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
             impl #rt::Commands<#f> for #cmd {
@@ -931,6 +1068,7 @@ pub fn skeleton(
                 type Float = #f;
                 type Command = #cmd;
                 type Sensed = #sensed;
+                type Motors = #motors;
                 const INFO: #rt::RobotInfo = #rt::RobotInfo {
                     name: "",
                     robot_type: #rt::RobotType::Type1,
@@ -954,6 +1092,12 @@ pub fn skeleton(
                 }
                 fn forward(_: #f, _: &#cmd) -> #rt::core::result::Result<#rt::Odometry<#f>, #rt::FkError> {
                     #rt::core::result::Result::Err(#rt::FkError::Rejected)
+                }
+                fn to_motors(_: &#cmd, _: &#sensed) -> #motors {
+                    #motors {}
+                }
+                fn from_encoders(_: &#motors) -> #cmd {
+                    #cmd {}
                 }
                 fn remember(_: &mut #sensed, _: &#cmd) {}
                 fn set_angle(_: &mut #sensed, _: usize, _: #f) -> bool {

@@ -1,0 +1,22 @@
+name: skid_steer
+description: >
+  Four-wheel skid-steer base of the Clearpath Husky class (type 2 by the ICR model): X
+  forward, R at the centre of the four wheels; wheelbase 0.512 m, track 0.5708 m,
+  wheels of 0.1651 m (13 in tyres), positions as in the Husky's URDF. It turns by
+  skidding: the treads' instantaneous centres of rotation lie further out than the
+  wheels (Mandow et al., IROS 2007), icr_factor CHI = 1.823: Clearpath's husky_control
+  multiplies its 0.555 m wheel separation by 1.875 (an effective 1.041 m track), which
+  relative to the wheels' 0.5708 m track is 1.823. Calibrate it on your own floor.
+angles: degrees
+skid_steer: {icr_factor: 1.823}
+wheels:
+  - {name: front_left, kind: fixed, position: {x: 0.256, y: 0.2854}, beta: 90, radius: 0.1651}
+  - {name: front_right, kind: fixed, position: {x: 0.256, y: -0.2854}, beta: 90, radius: 0.1651}
+  - {name: rear_left, kind: fixed, position: {x: -0.256, y: 0.2854}, beta: 90, radius: 0.1651}
+  - {name: rear_right, kind: fixed, position: {x: -0.256, y: -0.2854}, beta: 90, radius: 0.1651}
+limits:
+  linear_speed: 1.0     # m/s, the Husky's top speed
+  angular_speed: 2.0    # rad/s
+  linear_acceleration: 3.0
+  angular_acceleration: 6.0
+  timeout: 0.25
