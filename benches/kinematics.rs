@@ -204,6 +204,23 @@ mod inverse {
             }
         });
     }
+
+    /// The model loaded at run time through `Kinematics` (its plan evaluated into a
+    /// caller's buffer): what an application that reads its YAML at start-up runs.
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
+    fn loaded<R: Robot<Float = f64>>(b: Bencher) {
+        use wmr::Kinematics;
+        let m = model(R::INFO.name);
+        let angles = m.initial_angles();
+        let mut out = vec![wmr::WheelCommand::rest(wmr::WheelKind::Fixed, 0.0); angles.len()];
+        let xs = inputs::<R>(N);
+        assert!(xs.iter().all(|(p, v)| m.inverse_into(p, v, &angles, &mut out).is_ok()));
+        b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
+            for (p, v) in &xs {
+                let _ = black_box(m.inverse_into(black_box(p), v, &angles, &mut out));
+            }
+        });
+    }
 }
 
 mod forward {
@@ -211,7 +228,7 @@ mod forward {
 
     const N: usize = 1024;
 
-    #[divan::bench(types = [Forklift, Mecanum, Swerve])]
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
     fn derived<R: Robot<Float = f64>>(b: Bencher) {
         let sensed = R::Sensed::default();
         let cmds: Vec<(f64, R::Command)> = inputs::<R>(N)
@@ -226,7 +243,29 @@ mod forward {
         });
     }
 
-    #[divan::bench(types = [Forklift, Mecanum, Swerve])]
+    /// The loaded model through `Kinematics::forward_from`, on the commands as readings.
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
+    fn loaded<R: Robot<Float = f64>>(b: Bencher) {
+        use wmr::Kinematics;
+        let m = model(R::INFO.name);
+        let angles = m.initial_angles();
+        let n = angles.len();
+        let reads: Vec<(f64, Vec<wmr::WheelCommand>)> = inputs::<R>(N)
+            .iter()
+            .filter_map(|(p, v)| {
+                let mut out = vec![wmr::WheelCommand::rest(wmr::WheelKind::Fixed, 0.0); n];
+                m.inverse_into(p, v, &angles, &mut out).ok().map(|_| (p.theta, out))
+            })
+            .collect();
+        assert_eq!(reads.len(), N);
+        b.counter(divan::counter::ItemsCount::new(reads.len())).bench_local(|| {
+            for (theta, r) in &reads {
+                let _ = black_box(m.forward_from(black_box(*theta), r));
+            }
+        });
+    }
+
+    #[divan::bench(types = [Forklift, Car, Mecanum, Swerve])]
     fn generic<R: Robot<Float = f64>>(b: Bencher) {
         let m = model(R::INFO.name);
         let angles = m.initial_angles();
