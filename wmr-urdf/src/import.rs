@@ -93,38 +93,34 @@ pub fn import(file: &str, text: &str, options: &ImportOptions) -> Result<Import,
     let tree = Tree::new(file, &urdf, options)?;
     let mut cx = Importer { file, urdf: &urdf, tree: &tree, options, notes: Vec::new() };
     let robot = cx.robot()?;
-    let full = robot.render(file, &urdf, &tree, &cx.notes, true);
-    if robot.skid_steer.is_none() {
-        // Whatever the contract's version 1.1 keys say, the geometry must be a robot wmr
-        // accepts: read it back without them (the parser may predate them).
-        let plain = robot.render(file, &urdf, &tree, &cx.notes, false);
-        if let Err(errors) = wmr_model::Model::parse(file, &plain) {
-            let what: Vec<String> = errors
-                .0
-                .iter()
-                .map(|d| {
-                    let s = d.subject.as_ref().map_or(String::new(), |s| format!("{s}: "));
-                    format!("{s}{}", d.message)
-                })
-                .collect();
-            return Err(ImportError {
-                file: file.to_string(),
-                line: 0,
-                column: 0,
-                subject: None,
-                message: format!(
-                    "the imported wheels make no robot wmr accepts: {}{}",
-                    what.join("; "),
-                    if cx.notes.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" (import notes: {})", cx.notes.join(" "))
-                    }
-                ),
-            });
-        }
+    let yaml = robot.render(file, &urdf, &tree, &cx.notes);
+    // The description must be one wmr accepts, read back as `wmr` reads it.
+    if let Err(errors) = wmr_model::Model::parse(file, &yaml) {
+        let what: Vec<String> = errors
+            .0
+            .iter()
+            .map(|d| {
+                let s = d.subject.as_ref().map_or(String::new(), |s| format!("{s}: "));
+                format!("{s}{}", d.message)
+            })
+            .collect();
+        return Err(ImportError {
+            file: file.to_string(),
+            line: 0,
+            column: 0,
+            subject: None,
+            message: format!(
+                "the imported wheels make no robot wmr accepts: {}{}",
+                what.join("; "),
+                if cx.notes.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (import notes: {})", cx.notes.join(" "))
+                }
+            ),
+        });
     }
-    Ok(Import { yaml: full, notes: std::mem::take(&mut cx.notes) })
+    Ok(Import { yaml, notes: std::mem::take(&mut cx.notes) })
 }
 
 /// The joint tree posed at zero, in the base frame.
@@ -1027,8 +1023,8 @@ impl<'a> Importer<'a> {
 }
 
 impl Robot {
-    /// The description; `full` adds the version 1.1 keys (`actuator`, `skid_steer`).
-    fn render(&self, file: &str, urdf: &Urdf, tree: &Tree, notes: &[String], full: bool) -> String {
+    /// The description (version 1.1: with `actuator` and `skid_steer` where they apply).
+    fn render(&self, file: &str, urdf: &Urdf, tree: &Tree, notes: &[String]) -> String {
         let mut o = String::new();
         let base = &urdf.links[tree.base].name;
         o.push_str(&format!(
@@ -1044,7 +1040,7 @@ impl Robot {
             "description: {}\n",
             emit::quoted(&format!("URDF robot \"{}\" ({file}), base link \"{base}\"", urdf.name))
         ));
-        if full && let Some(chi) = self.skid_steer {
+        if let Some(chi) = self.skid_steer {
             o.push_str("skid_steer:\n");
             o.push_str(&format!(
                 "  icr_factor: {}  # the ideal model: calibrate it (Mandow et al. 2007)\n",
@@ -1098,21 +1094,19 @@ impl Robot {
             if w.driven != default_driven {
                 o.push_str(&format!("    driven: {}\n", w.driven));
             }
-            if full {
-                let drive = w.driven && w.drive_inverted;
-                match (drive, w.steer_actuator) {
-                    (false, None) => {}
-                    (true, None) => o.push_str("    actuator: {drive: {inverted: true}}\n"),
-                    (drive, Some((inverted, zero))) => {
-                        o.push_str("    actuator:\n");
-                        if drive {
-                            o.push_str("      drive: {inverted: true}\n");
-                        }
-                        o.push_str(&format!(
-                            "      steer: {{inverted: {inverted}, zero: {}}}\n",
-                            emit::angle(zero)
-                        ));
+            let drive = w.driven && w.drive_inverted;
+            match (drive, w.steer_actuator) {
+                (false, None) => {}
+                (true, None) => o.push_str("    actuator: {drive: {inverted: true}}\n"),
+                (drive, Some((inverted, zero))) => {
+                    o.push_str("    actuator:\n");
+                    if drive {
+                        o.push_str("      drive: {inverted: true}\n");
                     }
+                    o.push_str(&format!(
+                        "      steer: {{inverted: {inverted}, zero: {}}}\n",
+                        emit::angle(zero)
+                    ));
                 }
             }
         }
@@ -1121,7 +1115,7 @@ impl Robot {
 }
 
 /// `drive "J" (continuous, line N) mimics "L", steer "S" (revolute, line M)`: the
-/// joints a wheel came from, in a form [`crate::extras`] reads back.
+/// joints a wheel came from, in a form `crate::joints` reads back.
 fn joints_comment(urdf: &Urdf, w: &Wheel) -> String {
     let one = |role: &str, j: usize| {
         let joint = &urdf.joints[j];
