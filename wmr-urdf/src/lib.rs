@@ -21,7 +21,7 @@ pub use import::{
 pub use nav2::{MotionModel, Nav2Bounds, nav2, nav2_bounds};
 pub use ros2_control::ros2_control;
 
-mod extras;
+mod joints;
 mod nav2;
 mod ros2_control;
 mod rows;

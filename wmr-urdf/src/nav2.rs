@@ -13,8 +13,7 @@
 
 use crate::emit;
 use crate::error::ExportError;
-use crate::extras::Extras;
-use crate::rows::{Rate, rate, skid_levers};
+use crate::rows::{Rate, rate};
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use wmr_model::{KindParams, Model};
 use wmr_runtime::{AxleCase, RobotType};
@@ -68,6 +67,10 @@ fn error(model: &Model, message: String) -> ExportError {
 ///    and Swedish wheels; for steered wheels the same bound holds between two
 ///    velocities on the same steering branch).
 ///
+/// A skid-steer base (`skid_steer`) is `DiffDrive`, its wheels' rates those of the ICR
+/// model (each wheel's lever along the axle scaled by `icr_factor` about the axle's
+/// centre), as wmr commands them.
+///
 /// `min_turning_r` (Ackermann) is the smallest turning radius of the origin of R such
 /// that every larger radius, to either side, needs steering angles inside every
 /// `steering_range` (one of beta + k pi, as wmr chooses its branch), raised by 1e-6
@@ -75,7 +78,6 @@ fn error(model: &Model, message: String) -> ExportError {
 pub fn nav2_bounds(model: &Model) -> Result<Nav2Bounds, ExportError> {
     let d = &model.description;
     let class = &model.class;
-    let extras = Extras::read(d);
     let motion = match class.robot_type {
         RobotType::Type1 | RobotType::Type3 | RobotType::Type5 => MotionModel::Omni,
         RobotType::Type2 | RobotType::Type4 => {
@@ -100,12 +102,10 @@ pub fn nav2_bounds(model: &Model) -> Result<Nav2Bounds, ExportError> {
             }
         }
     };
-    let levers = match extras.skid_steer {
-        Some(chi) => skid_levers(&d.wheels, chi),
-        None => vec![None; d.wheels.len()],
-    };
-    let rates: Vec<Rate> =
-        d.wheels.iter().zip(&levers).filter(|(w, _)| w.driven).map(|(w, l)| rate(w, *l)).collect();
+    // A skid-steer base's wheels turn by the ICR model (its virtual axle), not by their
+    // own no-slip rows.
+    let skid = model.class.skid.as_ref();
+    let rates: Vec<Rate> = d.wheels.iter().filter(|w| w.driven).map(|w| rate(w, skid)).collect();
     let worst = |eta: [f64; 3]| rates.iter().map(|r| r.speed(eta)).fold(0.0, f64::max);
     let omni = motion == MotionModel::Omni;
     let l = &d.limits;
@@ -280,6 +280,13 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
         MotionModel::Omni => {
             ("Omni", format!("type {}: (vx, vy, wz) free", model.class.robot_type.number()))
         }
+        MotionModel::DiffDrive if model.plan.skid_steer => (
+            "DiffDrive",
+            format!(
+                "type 2, skid steer (icr_factor {}): along X, turning in place allowed",
+                emit::number(d.skid_steer.unwrap_or_default().icr_factor)
+            ),
+        ),
         MotionModel::DiffDrive => (
             "DiffDrive",
             format!("type {}: along X, turning in place allowed", model.class.robot_type.number()),

@@ -16,15 +16,17 @@
 
 use crate::emit;
 use crate::error::ExportError;
-use crate::extras::{Extras, WheelExtras};
-use crate::rows::{Rate, rate, skid_levers};
+use crate::joints::{self, Joints};
+use crate::rows::{Rate, rate};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
-use wmr_model::{KindParams, Model, Wheel};
+use wmr_model::description::{DriveUnit, SteerUnit};
+use wmr_model::{Description, KindParams, Model, Wheel};
 use wmr_runtime::{AxleCase, RobotType};
 
 struct Cx<'a> {
     model: &'a Model,
-    extras: Extras,
+    /// Per wheel, the URDF joints of its `# urdf:` comment.
+    joints: Vec<Option<Joints>>,
     scale: f64,
 }
 
@@ -37,31 +39,34 @@ impl<'a> Cx<'a> {
         }
     }
 
-    fn extra(&self, i: usize) -> WheelExtras {
-        self.extras.wheels.get(i).cloned().unwrap_or_default()
+    fn joints(&self, i: usize) -> Joints {
+        self.joints.get(i).cloned().flatten().unwrap_or_default()
     }
 
     /// The URDF joint that spins wheel `i` (the import's comment, else its name).
     fn drive_joint(&self, i: usize) -> String {
-        self.extra(i)
-            .joints
-            .and_then(|j| j.drive)
-            .unwrap_or_else(|| self.model.description.wheels[i].name.clone())
+        self.joints(i).drive.unwrap_or_else(|| self.model.description.wheels[i].name.clone())
     }
 
     /// The URDF joint that steers wheel `i` (the import's comment, else `<name>_steering`).
     fn steer_joint(&self, i: usize) -> String {
-        self.extra(i)
-            .joints
-            .and_then(|j| j.steer)
+        self.joints(i)
+            .steer
             .unwrap_or_else(|| format!("{}_steering", self.model.description.wheels[i].name))
     }
 
-    /// Joint velocity per body velocity: the drive motor's sign times phi_dot's row.
-    fn joint_rate(&self, i: usize, lever: Option<f64>) -> Option<[f64; 3]> {
+    /// Whether wheel `i`'s drive joint turns against `phi_dot`
+    /// (`actuator.drive.inverted`).
+    fn drive_inverted(&self, i: usize) -> bool {
+        self.model.description.wheels[i].actuator.drive.is_some_and(|a| a.inverted)
+    }
+
+    /// Joint velocity per body velocity: the drive joint's sign times phi_dot's row (a
+    /// skid-steer base's by the ICR model).
+    fn joint_rate(&self, i: usize) -> Option<[f64; 3]> {
         let w = &self.model.description.wheels[i];
-        let s = if self.extra(i).drive_inverted { -1.0 } else { 1.0 };
-        match rate(w, lever) {
+        let s = if self.drive_inverted(i) { -1.0 } else { 1.0 };
+        match rate(w, self.model.class.skid.as_ref()) {
             Rate::Linear(r) => Some(r.map(|x| s * x)),
             Rate::Point { .. } => None,
         }
@@ -142,7 +147,7 @@ fn header(model: &Model, controller: &str, kind: &str, notes: &[String]) -> Stri
 /// uses its own name for the drive joint and `<name>_steering` for the steering joint.
 pub fn ros2_control(model: &Model) -> Result<String, ExportError> {
     let d = &model.description;
-    let cx = Cx { model, extras: Extras::read(d), scale: model.class.scale.max(1e-3) };
+    let cx = Cx { model, joints: joints::read(d), scale: model.class.scale.max(1e-3) };
     let ty = model.class.robot_type;
     let count = |f: fn(&KindParams) -> bool| d.wheels.iter().filter(|w| f(&w.params)).count();
     let swedish = count(|p| matches!(p, KindParams::Swedish { .. }));
@@ -182,10 +187,12 @@ pub fn ros2_control(model: &Model) -> Result<String, ExportError> {
 
 fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
     let d = &cx.model.description;
-    let chi = cx.extras.skid_steer.unwrap_or(1.0);
-    let geometric = skid_levers(&d.wheels, 1.0);
-    let levers = skid_levers(&d.wheels, chi);
-    let mut notes = Vec::new();
+    // A skid-steer base: the controller's wheel_separation_multiplier is the ICR factor
+    // (the effective track over the geometric one), which is how Clearpath configures
+    // its skid-steer bases.
+    let skid = d.skid_steer.filter(|_| cx.model.plan.skid_steer);
+    let chi = skid.map_or(1.0, |s| s.icr_factor);
+    let mut notes = transmission_notes(d);
     let mut left: Vec<(usize, f64)> = Vec::new();
     let mut right: Vec<(usize, f64)> = Vec::new();
     for (i, w) in d.wheels.iter().enumerate() {
@@ -194,8 +201,9 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
                 if w.beta.cos().abs() > 1e-6 {
                     return Err(cx.err(Some(w), format!("its axle is at beta = {}; diff_drive_controller's wheels roll along the base frame's X axis (beta = pi/2)", emit::angle(w.beta))));
                 }
-                // The wheel's lateral coordinate as the controller sees it.
-                let e = w.beta.sin() * geometric[i].unwrap_or(0.0);
+                // The wheel's lateral coordinate as the controller sees it: its signed
+                // distance along its axle (beta = +/-pi/2), on the base frame's Y.
+                let e = w.beta.sin() * (w.x * w.beta.cos() + w.y * w.beta.sin());
                 if e > 0.0 { left.push((i, e)) } else { right.push((i, e)) }
             }
             KindParams::Fixed => notes
@@ -232,13 +240,13 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
         let side_r = if e > 0.0 { 1.0 } else { right_multiplier };
         let ros =
             [1.0 / (rl * side_r), 0.0, -(e.signum() * separation * chi / 2.0) / (rl * side_r)];
-        let wmr = cx.joint_rate(i, levers[i]).unwrap_or([0.0; 3]);
+        let wmr = cx.joint_rate(i).unwrap_or([0.0; 3]);
         cx.same(i, wmr, ros, "diff_drive_controller")?;
     }
-    if cx.model.class.axle == AxleCase::OffAxle && cx.extras.skid_steer.is_none() {
+    if cx.model.class.axle == AxleCase::OffAxle && skid.is_none() {
         notes.push("the origin of R is off the wheels' axle: the controller's odometry is that of the point on the axle below it; publish base_frame_id there.".to_string());
     }
-    if cx.extras.skid_steer.is_some() {
+    if skid.is_some() {
         notes.push(format!(
             "skid steer: wheel_separation_multiplier is the description's icr_factor {}.",
             emit::number(chi)
@@ -256,6 +264,26 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
     o.push_str("    left_wheel_radius_multiplier: 1.0\n");
     o.push_str(&format!("    right_wheel_radius_multiplier: {}\n", float(right_multiplier)));
     Ok(o)
+}
+
+/// Notes for the wheels whose `actuator` has a gear ratio or a unit: the controllers
+/// command and read the URDF's wheel and steering joints (rad/s, rad), and the motors
+/// behind them are the hardware interface's.
+fn transmission_notes(d: &Description) -> Vec<String> {
+    let mut notes = Vec::new();
+    for w in &d.wheels {
+        if let Some(a) = w.actuator.drive
+            && (a.ratio != 1.0 || a.unit != DriveUnit::RadPerSecond)
+        {
+            notes.push(format!("`{}`'s drive motor turns {} times its wheel, in {}: the controller commands the wheel joint in rad/s, the hardware interface converts.", w.name, emit::number(a.ratio), a.unit.name()));
+        }
+        if let Some(a) = w.actuator.steer
+            && (a.ratio != 1.0 || a.unit != SteerUnit::Radian)
+        {
+            notes.push(format!("`{}`'s steering motor turns {} times its wheel's steering, in {}: the controller commands the steering joint in rad, the hardware interface converts.", w.name, emit::number(a.ratio), a.unit.name()));
+        }
+    }
+    notes
 }
 
 /// A float that YAML reads as a double (ROS parameters are typed).
@@ -313,11 +341,15 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
         for (k, &i) in slot.iter().enumerate() {
             let (sv, sw) = signs[k];
             let ros = [1.0 / r0, sv / r0, (oy + sv * -ox + sw * sum) / r0];
-            let wmr = cx.joint_rate(i, None).unwrap_or([0.0; 3]);
+            let wmr = cx.joint_rate(i).unwrap_or([0.0; 3]);
             cx.same(i, wmr, ros, "mecanum_drive_controller")?;
         }
-        let mut o =
-            header(cx.model, "mecanum_drive_controller", "mecanum_drive_controller.yaml", &[]);
+        let mut o = header(
+            cx.model,
+            "mecanum_drive_controller",
+            "mecanum_drive_controller.yaml",
+            &transmission_notes(d),
+        );
         for (k, key) in ["front_left", "front_right", "rear_right", "rear_left"].iter().enumerate()
         {
             o.push_str(&format!(
@@ -349,14 +381,14 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
             let theta = offset + step * k as f64;
             // omni_wheel_drive_controller.cpp: (sin(theta) vx - cos(theta) vy - R wz) / r.
             let ros = [theta.sin() / r0, -theta.cos() / r0, -radius / r0];
-            let wmr = cx.joint_rate(i, None).unwrap_or([0.0; 3]);
+            let wmr = cx.joint_rate(i).unwrap_or([0.0; 3]);
             cx.same(i, wmr, ros, "omni_wheel_drive_controller")?;
         }
         let mut o = header(
             cx.model,
             "omni_wheel_drive_controller",
             "omni_wheel_drive_controller_parameters.yaml, Kilted and later",
-            &[],
+            &transmission_notes(d),
         );
         o.push_str(&format!(
             "    wheel_names: {}\n",
@@ -380,7 +412,7 @@ fn float_len(x: f64) -> String {
 
 fn steering(cx: &Cx) -> Result<String, ExportError> {
     let d = &cx.model.description;
-    let mut notes = Vec::new();
+    let mut notes = transmission_notes(d);
     let fixed: Vec<usize> =
         (0..d.wheels.len()).filter(|&i| matches!(d.wheels[i].params, KindParams::Fixed)).collect();
     let steered: Vec<usize> = (0..d.wheels.len())
@@ -406,18 +438,30 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
     let mut wheelbase: Option<f64> = None;
     for &i in &steered {
         let w = &d.wheels[i];
-        let e = cx.extra(i);
-        let zero = e.steer_zero.unwrap_or(0.0);
+        // The steering joint's position q turns the wheel to beta = zero + q (inverted:
+        // zero - q). A wheel without `actuator.steer` has no URDF joint behind it (its
+        // joint is named after it): it is taken as the controllers expect it.
+        let (zero, inverted) = match w.actuator.steer {
+            Some(a) => (a.zero, a.inverted),
+            None => {
+                notes.push(format!(
+                    "`{}` has no actuator.steer: its steering joint \"{}\" is taken to read 0 straight ahead and positive to the left (REP-103), as the steering controllers expect.",
+                    w.name,
+                    cx.steer_joint(i)
+                ));
+                (FRAC_PI_2, false)
+            }
+        };
         if (zero - FRAC_PI_2).rem_euclid(PI).min(PI - (zero - FRAC_PI_2).rem_euclid(PI)) > 2e-3 {
             return Err(cx.err(Some(w), format!(
                 "its steering position 0 is beta = {} (actuator.steer.zero), not straight ahead (pi/2): the steering controllers command 0 to drive straight",
                 emit::angle(zero)
             )));
         }
-        if e.steer_inverted {
+        if inverted {
             return Err(cx.err(Some(w), "its steering joint turns clockwise seen from above for a positive position (actuator.steer.inverted: the URDF axis points down); the steering controllers expect positive to the left (REP-103): flip the steering joint's axis in the URDF".to_string()));
         }
-        if w.driven && zero.sin() * if e.drive_inverted { -1.0 } else { 1.0 } < 0.0 {
+        if w.driven && zero.sin() * if cx.drive_inverted(i) { -1.0 } else { 1.0 } < 0.0 {
             return Err(cx.err(Some(w), "its joint turns backwards when the wheel rolls forward: flip the joint's axis in the URDF".to_string()));
         }
         let l = w.x - mx;
@@ -443,7 +487,7 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
     for &i in &traction {
         let w = &d.wheels[i];
         let ros = [1.0 / w.radius, 0.0, -w.y / w.radius];
-        cx.same(i, cx.joint_rate(i, None).unwrap_or([0.0; 3]), ros, "the steering controller")?;
+        cx.same(i, cx.joint_rate(i).unwrap_or([0.0; 3]), ros, "the steering controller")?;
     }
     let driven_steered: Vec<usize> =
         steered.iter().copied().filter(|&i| d.wheels[i].driven).collect();
@@ -478,7 +522,8 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
         let l: Vec<Option<String>> = list
             .iter()
             .map(|&i| {
-                cx.extra(i).joints.and_then(|j| if drive { j.drive_mimics } else { j.steer_mimics })
+                let j = cx.joints(i);
+                if drive { j.drive_mimics } else { j.steer_mimics }
             })
             .collect();
         let first = l.first()?.clone()?;

@@ -1,6 +1,7 @@
 //! Each wheel's rotation rate as a function of the body velocity (u, v, w) of R
 //! (equations.md sections 2 and 3), for the bounds of the exports.
 
+use wmr_model::constraints::SkidAxle;
 use wmr_model::{KindParams, Wheel};
 
 /// How a wheel's `phi_dot` follows the body velocity eta = (u, v, w).
@@ -24,29 +25,21 @@ impl Rate {
     }
 }
 
-/// Skid steer (robot-description.md): each fixed wheel's lever along its axle is
-/// c + chi (s_i - c), s_i = x cos(beta) + y sin(beta), c the mean s_i.
-pub(crate) fn skid_levers(wheels: &[Wheel], chi: f64) -> Vec<Option<f64>> {
-    let s: Vec<Option<f64>> = wheels
-        .iter()
-        .map(|w| {
-            matches!(w.params, KindParams::Fixed).then(|| w.x * w.beta.cos() + w.y * w.beta.sin())
-        })
-        .collect();
-    let fixed: Vec<f64> = s.iter().flatten().copied().collect();
-    let c = fixed.iter().sum::<f64>() / fixed.len().max(1) as f64;
-    s.into_iter().map(|s| s.map(|s| c + chi * (s - c))).collect()
-}
-
-/// The rate of wheel `w`; `lever` replaces the fixed wheel's l cos(beta - alpha) (skid
-/// steer).
-pub(crate) fn rate(w: &Wheel, lever: Option<f64>) -> Rate {
+/// The rate of wheel `w`. `skid` is a skid-steer base's virtual axle
+/// (`Model.class.skid`): its fixed wheels roll by the ICR model's row
+/// ([`SkidAxle::rolling`], robot-description.md "Skid steer"), whose lever along the
+/// axle is c + CHI (s - c) instead of the wheel's own l cos(beta - alpha).
+pub(crate) fn rate(w: &Wheel, skid: Option<&SkidAxle>) -> Rate {
     let (x, y, r, b) = (w.x, w.y, w.radius, w.beta);
     match w.params {
-        // -s(b) u + c(b) v + l c(b - a) w + r phi_dot = 0, l c(b - a) = x c(b) + y s(b).
+        // -s(b) u + c(b) v + l c(b - a) w + r phi_dot = 0, l c(b - a) = x c(b) + y s(b):
+        // phi_dot = -(row . eta) / r for the row (-s(b), c(b), lever).
         KindParams::Fixed => {
-            let l = lever.unwrap_or(x * b.cos() + y * b.sin());
-            Rate::Linear([b.sin() / r, -b.cos() / r, -l / r])
+            let row = match skid {
+                Some(axle) => axle.rolling(w),
+                None => [-b.sin(), b.cos(), x * b.cos() + y * b.sin()],
+            };
+            Rate::Linear(row.map(|c| -c / r))
         }
         // c(b+g) u + s(b+g) v + l s(b+g-a) w + r s(g) phi_dot = 0,
         // l s(b+g-a) = x s(b+g) - y c(b+g).

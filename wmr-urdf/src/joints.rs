@@ -1,9 +1,11 @@
-//! What a [`wmr_model::Model`] does not carry (yet) but the exports need, read from the
-//! description's own text: the version 1.1 keys `skid_steer.icr_factor` and
-//! `actuator` (the model on this branch predates them), and the URDF joint names that
-//! [`crate::import`] writes in each wheel's comment (`# urdf: drive "J", steer "S"`).
+//! The URDF joints each wheel came from, as the import names them in the wheel's comment
+//! (`- name: W  # urdf: drive "J" (continuous, line N), steer "S" (revolute, line M)`).
+//!
+//! This is the only thing the exports read from the description's text: a wmr
+//! description has no key for URDF joint names (robot-description.md describes the
+//! robot, not the URDF it came from), so the comment is the only place they are kept.
+//! Everything else (`actuator`, `skid_steer`, the geometry) comes from the typed model.
 
-use serde_yaml::Value;
 use wmr_model::Description;
 
 /// A wheel's URDF joints, as the import's comment names them.
@@ -15,64 +17,16 @@ pub(crate) struct Joints {
     pub steer_mimics: Option<String>,
 }
 
-/// One wheel's extras.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct WheelExtras {
-    /// `actuator.drive.inverted`.
-    pub drive_inverted: bool,
-    /// `actuator.steer.inverted`.
-    pub steer_inverted: bool,
-    /// `actuator.steer.zero`, radians, where given.
-    pub steer_zero: Option<f64>,
-    /// From the import's comment; `None` for a wheel with no such comment.
-    pub joints: Option<Joints>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct Extras {
-    /// `skid_steer.icr_factor` (default 1) where `skid_steer` is present.
-    pub skid_steer: Option<f64>,
-    /// In the description's wheel order.
-    pub wheels: Vec<WheelExtras>,
-}
-
-impl Extras {
-    pub fn read(d: &Description) -> Extras {
-        let root: Value = serde_yaml::from_str(&d.text).unwrap_or(Value::Null);
-        let degrees = root.get("angles").and_then(Value::as_str) == Some("degrees");
-        let angle = |v: &Value| v.as_f64().map(|x| if degrees { x.to_radians() } else { x });
-        let skid_steer = root
-            .get("skid_steer")
-            .map(|s| s.get("icr_factor").and_then(Value::as_f64).unwrap_or(1.0));
-        let list = root.get("wheels").and_then(Value::as_sequence);
-        let wheels = d
-            .wheels
-            .iter()
-            .enumerate()
-            .map(|(i, w)| {
-                let entry = list.and_then(|l| l.get(i));
-                let actuator = entry.and_then(|e| e.get("actuator"));
-                let flag = |part: &str| {
-                    actuator
-                        .and_then(|a| a.get(part))
-                        .and_then(|p| p.get("inverted"))
-                        .and_then(Value::as_bool)
-                        .unwrap_or(false)
-                };
-                let line = d.text.lines().nth(w.at.0.saturating_sub(1)).unwrap_or("");
-                WheelExtras {
-                    drive_inverted: flag("drive"),
-                    steer_inverted: flag("steer"),
-                    steer_zero: actuator
-                        .and_then(|a| a.get("steer"))
-                        .and_then(|s| s.get("zero"))
-                        .and_then(angle),
-                    joints: line.find("# urdf:").map(|k| parse_comment(&line[k + 7..])),
-                }
-            })
-            .collect();
-        Extras { skid_steer, wheels }
-    }
+/// Per wheel, in the description's order: the joints of its `# urdf:` comment, on the
+/// line where its entry starts; `None` for a wheel written without one.
+pub(crate) fn read(d: &Description) -> Vec<Option<Joints>> {
+    d.wheels
+        .iter()
+        .map(|w| {
+            let line = d.text.lines().nth(w.at.0.saturating_sub(1)).unwrap_or("");
+            line.find("# urdf:").map(|k| parse_comment(&line[k + 7..]))
+        })
+        .collect()
 }
 
 /// Reads `drive "J" (...) mimics "L", steer "S" (...)`.
