@@ -145,7 +145,7 @@ fn reachable(x: f64, y: f64, (lo, hi): (f64, f64), [u, v, w]: [f64; 3]) -> bool 
 #[test]
 fn ackermann_min_turning_radius_is_the_inner_wheels_limit() {
     let out = imported("car", &ImportOptions::default());
-    let m = model("car.yaml", &out.yaml);
+    let m = round_trip("car.yaml", &out.yaml);
     let b = nav2_bounds(&m).unwrap();
     // Inner front wheel at (1, 0.3) at its 0.5 rad limit: the ICR at 0.3 + 1 / tan(0.5)
     // from the rear axle's midpoint, R's origin.
@@ -192,7 +192,7 @@ fn ackermann_min_turning_radius_is_the_inner_wheels_limit() {
 #[test]
 fn a_tricycle_whose_steering_axis_points_down_is_refused_by_ros2_control() {
     let out = imported("tricycle", &ImportOptions::default());
-    let m = model("tricycle.yaml", &out.yaml);
+    let m = round_trip("tricycle.yaml", &out.yaml);
     // Single front wheel at (1.2, 0), range pi/2 + [-0.9, 0.6]: turning left is limited
     // by 0.6 (radius 1.2 / tan 0.6), right by 0.9 (1.2 / tan 0.9, smaller).
     let MotionModel::Ackermann(r) = nav2_bounds(&m).unwrap().model else { panic!() };
@@ -208,7 +208,7 @@ fn a_tricycle_whose_steering_axis_points_down_is_refused_by_ros2_control() {
             "<origin rpy=\"-1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/>",
         );
     let out = wmr_urdf::import("tricycle.urdf", &upright, &ImportOptions::default()).unwrap();
-    let t = tree(&ros2_control(&model("tricycle.yaml", &out.yaml)).unwrap());
+    let t = tree(&ros2_control(&round_trip("tricycle.yaml", &out.yaml)).unwrap());
     let p = &t["tricycle_controller"]["ros__parameters"];
     assert_eq!(p["traction_joint_name"].as_str(), Some("front_wheel_joint"));
     assert_eq!(p["steering_joint_name"].as_str(), Some("steer_joint"));
@@ -218,7 +218,7 @@ fn a_tricycle_whose_steering_axis_points_down_is_refused_by_ros2_control() {
 
 #[test]
 fn diff_drive_controller_from_the_castor_robot() {
-    let m = model("castor.yaml", &imported("castor", &ImportOptions::default()).yaml);
+    let m = round_trip("castor.yaml", &imported("castor", &ImportOptions::default()).yaml);
     let text = ros2_control(&m).unwrap();
     assert!(text.contains("# Note: castor `caster_wheel_joint` is passive: not listed.\n"));
     let t = tree(&text);
@@ -284,29 +284,19 @@ fn three_omni_wheels_are_omni_wheel_drive_controller() {
     close(num(&p["wheel_offset"]), 0.0, "offset");
 }
 
-/// A skid-steer model before the parser accepts `skid_steer`: the four wheels'
-/// description parsed alone, classified as the two-wheel differential drive on the same
-/// axle direction through R (the virtual axle), and the full text put back.
-/// TODO(after merging the version 1.1 parser): use `Model::parse` of the full text.
-fn skid_model(chi: f64) -> Model {
-    let wheels = "wheels:
+const SKID: &str = "wheels:
   - {name: fl, kind: fixed, position: {x: 0.25, y: 0.3}, beta: 1.5707963267948966, radius: 0.12}
   - {name: fr, kind: fixed, position: {x: 0.25, y: -0.3}, beta: 1.5707963267948966, radius: 0.12}
   - {name: rl, kind: fixed, position: {x: -0.25, y: 0.3}, beta: 1.5707963267948966, radius: 0.12}
   - {name: rr, kind: fixed, position: {x: -0.25, y: -0.3}, beta: 1.5707963267948966, radius: 0.12}
 limits: {wheel_speed: 10.0}
 ";
-    let full = format!("name: skid\nskid_steer: {{icr_factor: {chi:?}}}\n{wheels}");
-    if let Ok(m) = Model::parse("skid.yaml", &full) {
-        return m;
-    }
-    let plain = format!("name: skid\n# skid_steer\n{wheels}");
-    let mut description = wmr_model::description::parse("skid.yaml", &plain).unwrap();
-    description.text = full;
-    let two =
-        Model::parse("skid.yaml", &format!("name: skid\n{}", DIFF.replacen("name: diff\n", "", 1)))
-            .unwrap();
-    Model { description, class: two.class, plan: two.plan }
+
+/// A four-wheel skid-steer base (track 0.6 m, wheelbase 0.5 m, r = 0.12 m).
+fn skid_model(chi: f64) -> Model {
+    let m = parse(&format!("name: skid\nskid_steer: {{icr_factor: {chi:?}}}\n{SKID}"));
+    assert!(m.plan.skid_steer && m.class.robot_type.number() == 2);
+    m
 }
 
 #[test]
@@ -331,4 +321,146 @@ fn skid_steer_is_diff_drive_with_the_icr_factor() {
     assert_eq!(b.model, MotionModel::DiffDrive);
     close(b.velocity[0].unwrap(), 0.6, "vx");
     close(b.velocity[2].unwrap(), 0.6 / 0.45, "wz");
+}
+
+/// |phi_dot| of a skid-steer wheel by the ICR model (robot-description.md, skid steer;
+/// Mandow et al. 2007), written again here: the wheel at lateral y turns at
+/// (u - CHI y w) / r about a virtual axle through y = 0.
+fn skid_phi(y: f64, chi: f64, r: f64, [u, _, w]: [f64; 3]) -> f64 {
+    ((u - chi * y * w) / r).abs()
+}
+
+#[test]
+fn skid_steer_wheels_facing_either_way_turn_by_the_icr_model() {
+    // The right wheels' axles point the other way (beta = -pi/2): the same line, so the
+    // same virtual axle; each rolls backwards for phi_dot > 0, which its drive's
+    // `inverted` turns forward again for the controller's joints.
+    let flipped = SKID
+        .replace(
+            "{x: 0.25, y: -0.3}, beta: 1.5707963267948966, radius: 0.12}",
+            "{x: 0.25, y: -0.3}, beta: -1.5707963267948966, radius: 0.12, actuator: {drive: {inverted: true}}}",
+        )
+        .replace(
+            "{x: -0.25, y: -0.3}, beta: 1.5707963267948966, radius: 0.12}",
+            "{x: -0.25, y: -0.3}, beta: -1.5707963267948966, radius: 0.12, actuator: {drive: {inverted: true}}}",
+        );
+    assert_eq!(flipped.matches("inverted: true").count(), 2);
+    let chi = 1.5;
+    let m = parse(&format!("name: skid\nskid_steer: {{icr_factor: {chi}}}\n{flipped}"));
+    assert!(m.plan.skid_steer);
+    let b = nav2_bounds(&m).unwrap();
+    assert_eq!(b.model, MotionModel::DiffDrive);
+    // As with every axle along +Y: half of u = 1.2 and of w = 1.2 / 0.45 alone.
+    let (vx, wz) = (b.velocity[0].unwrap(), b.velocity[2].unwrap());
+    close(vx, 0.6, "vx");
+    close(wz, 0.6 / 0.45, "wz");
+    let mut peak: f64 = 0.0;
+    for eta in [[vx, 0.0, wz], [vx, 0.0, -wz], [-vx, 0.0, wz], [-vx, 0.0, -wz]] {
+        for y in [0.3, -0.3] {
+            peak = peak.max(skid_phi(y, chi, 0.12, eta));
+        }
+    }
+    close(peak, 10.0, "the wheel_speed bound is reached, not exceeded");
+    let t = tree(&ros2_control(&m).unwrap());
+    let p = &t["diff_drive_controller"]["ros__parameters"];
+    assert_eq!(p["left_wheel_names"], tree("[fl, rl]"));
+    assert_eq!(p["right_wheel_names"], tree("[fr, rr]"));
+    close(num(&p["wheel_separation"]), 0.6, "geometric track");
+    close(num(&p["wheel_separation_multiplier"]), chi, "icr factor");
+    // Without `inverted`, the right joints would turn backwards under the controller.
+    let bare = flipped.replace(", actuator: {drive: {inverted: true}}", "");
+    let m = parse(&format!("name: skid\nskid_steer: {{icr_factor: {chi}}}\n{bare}"));
+    assert_eq!(
+        ros2_control(&m).unwrap_err().to_string(),
+        "t.yaml: wheel \"fr\": its joint turns the other way (actuator.drive.inverted, or the URDF joint axis): flip the joint's axis in the URDF"
+    );
+}
+
+#[test]
+fn an_imported_skid_steer_base_with_a_calibrated_icr_factor() {
+    // skid.urdf imported, then calibrated as Clearpath calibrates the Husky (1.875).
+    let out = imported("skid", &ImportOptions::default());
+    let from = "icr_factor: 1  # the ideal model: calibrate it";
+    assert!(out.yaml.contains(from), "{}", out.yaml);
+    let yaml = out.yaml.replace(from, "icr_factor: 1.875  # measured");
+    let m = round_trip("skid.yaml", &yaml);
+    assert_eq!(m.description.skid_steer.map(|s| s.icr_factor), Some(1.875));
+    let text = ros2_control(&m).unwrap();
+    assert!(
+        text.contains(
+            "# Note: skid steer: wheel_separation_multiplier is the description's icr_factor 1.875.\n"
+        ),
+        "{text}"
+    );
+    let t = tree(&text);
+    let p = &t["diff_drive_controller"]["ros__parameters"];
+    // The URDF's joints (from the import's comments), left = +Y in base_link.
+    assert_eq!(p["left_wheel_names"], tree("[front_left_wheel_joint, rear_left_wheel_joint]"));
+    assert_eq!(p["right_wheel_names"], tree("[front_right_wheel_joint, rear_right_wheel_joint]"));
+    close(num(&p["wheel_separation"]), 0.6, "track: 2 x 0.3");
+    close(num(&p["wheel_radius"]), 0.12, "radius");
+    close(num(&p["wheel_separation_multiplier"]), 1.875, "icr_factor");
+    let nav = nav2(&m).unwrap();
+    assert!(
+        nav.contains(
+            "      motion_model: \"DiffDrive\"  # type 2, skid steer (icr_factor 1.875): along X, turning in place allowed\n"
+        ),
+        "{nav}"
+    );
+}
+
+/// A car in degrees (wheelbase 2.6 m, track 1.5 m, steering 90 +/- 35 degrees); `STEER`
+/// is replaced by each front wheel's extra keys.
+const CAR: &str = "name: car
+angles: degrees
+wheels:
+  - {name: rl, kind: fixed, position: {x: 0, y: 0.75}, beta: 90, radius: 0.31}
+  - {name: rr, kind: fixed, position: {x: 0, y: -0.75}, beta: 90, radius: 0.31}
+  - {name: fl, kind: orientable, position: {x: 2.6, y: 0.75}, beta: 90, radius: 0.31, steering_range: [55, 125], driven: false FL}
+  - {name: fr, kind: orientable, position: {x: 2.6, y: -0.75}, beta: 90, radius: 0.31, steering_range: [55, 125], driven: false FR}
+";
+
+fn car(fl: &str, fr: &str) -> Model {
+    parse(&CAR.replace(" FL}", &format!("{fl}}}")).replace(" FR}", &format!("{fr}}}")))
+}
+
+#[test]
+fn steering_joints_follow_the_typed_actuator() {
+    // No actuator.steer: the joints are taken as the controllers expect, and said.
+    let text = ros2_control(&car("", "")).unwrap();
+    assert!(text.contains("# Note: `fl` has no actuator.steer: its steering joint \"fl_steering\" is taken to read 0 straight ahead and positive to the left (REP-103), as the steering controllers expect.\n"), "{text}");
+    let t = tree(&text);
+    let p = &t["ackermann_steering_controller"]["ros__parameters"];
+    assert_eq!(p["steering_joints_names"], tree("[fr_steering, fl_steering]"));
+    assert_eq!(p["traction_joints_names"], tree("[rr, rl]"));
+    close(num(&p["wheelbase"]), 2.6, "wheelbase");
+    close(num(&p["traction_track_width"]), 1.5, "traction track");
+    close(num(&p["steering_track_width"]), 1.5, "steering track");
+    close(num(&p["traction_wheels_radius"]), 0.31, "radius");
+    // zero: 90 (degrees, read as pi/2 by the parser): the joints say so themselves.
+    let zero = ", actuator: {steer: {zero: 90}}";
+    let text = ros2_control(&car(zero, zero)).unwrap();
+    assert!(!text.contains("REP-103"), "{text}");
+    assert!(text.contains("# Note: `fl` steers within [-0.610865238198, 0.610865238198] rad of straight ahead; the controller has no steering limit: keep the commands inside.\n"), "{text}");
+    // Position 0 at beta = 0 (the axle along X) is not straight ahead.
+    assert_eq!(
+        ros2_control(&car(", actuator: {steer: {zero: 0}}", zero)).unwrap_err().to_string(),
+        "t.yaml: wheel \"fl\": its steering position 0 is beta = 0 (actuator.steer.zero), not straight ahead (pi/2): the steering controllers command 0 to drive straight"
+    );
+    assert_eq!(
+        ros2_control(&car(zero, ", actuator: {steer: {zero: 90, inverted: true}}"))
+            .unwrap_err()
+            .to_string(),
+        "t.yaml: wheel \"fr\": its steering joint turns clockwise seen from above for a positive position (actuator.steer.inverted: the URDF axis points down); the steering controllers expect positive to the left (REP-103): flip the steering joint's axis in the URDF"
+    );
+    // A gear ratio and a unit are the hardware's: the controller commands the joint.
+    let geared = ", actuator: {steer: {zero: 90, ratio: 50, unit: deg}}";
+    let text = ros2_control(&car(geared, zero)).unwrap();
+    assert!(text.contains("# Note: `fl`'s steering motor turns 50 times its wheel's steering, in deg: the controller commands the steering joint in rad, the hardware interface converts.\n"), "{text}");
+    let diff = DIFF.replace(
+        "radius: 0.1}\n  - {name: right",
+        "radius: 0.1, actuator: {drive: {ratio: 12.5, unit: rpm}}}\n  - {name: right",
+    );
+    let text = ros2_control(&parse(&diff)).unwrap();
+    assert!(text.contains("# Note: `left`'s drive motor turns 12.5 times its wheel, in rpm: the controller commands the wheel joint in rad/s, the hardware interface converts.\n"), "{text}");
 }

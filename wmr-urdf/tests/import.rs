@@ -7,6 +7,7 @@ mod common;
 use common::*;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use wmr_model::KindParams;
+use wmr_runtime::AxleCase;
 use wmr_urdf::{ImportOptions, import};
 
 #[test]
@@ -47,9 +48,22 @@ fn wheels_two_and_three_links_down_through_turned_and_tilted_frames() {
         out.yaml
     );
     assert!(out.notes.iter().any(|n| n.contains("no <ros2_control> or <transmission>")));
-    if let Some(m) = round_trip("deep_chain.yaml", &out.yaml) {
-        assert_eq!(m.class.robot_type.number(), 2);
-    }
+    // Read back by wmr: a differential drive whose axle is 0.05 ahead of R (off axle),
+    // the right wheel's joint turning against phi_dot (its axis is -Y): the drive
+    // conversion is -1, so a wheel rolling forward turns its joint negatively.
+    let m = round_trip("deep_chain.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 2);
+    assert_eq!(m.class.axle, AxleCase::OffAxle);
+    assert_eq!(names(&m), ["left_wheel_joint", "right_wheel_joint"]);
+    let (l, r) = (model_wheel(&m, "left_wheel_joint"), model_wheel(&m, "right_wheel_joint"));
+    close(l.x, 0.05, "left x");
+    close(l.y, 0.21, "left y");
+    close(r.y, -0.2 - 0.01 * 0.02f64.sin(), "right y");
+    close(l.radius, 0.08, "left radius");
+    actuator(l, None, None);
+    actuator(r, Some(true), None);
+    assert_eq!(r.actuator.drive_conversion(), (-1.0, 0.0));
+    assert_eq!(m.description.skid_steer, None);
 }
 
 #[test]
@@ -91,11 +105,21 @@ fn a_castor_swivel_with_an_offset_wheel_is_a_castor_at_its_swivel() {
     assert!(out.notes.iter().any(|n| n.starts_with("link \"front_ball\" (a sphere of radius 0.02 at x = 0.3, y = 0, on a fixed joint) touches the ground")));
     assert!(out.yaml.contains("# Note: link \"front_ball\""));
     assert_eq!(t["wheels"].as_sequence().map(Vec::len), Some(3));
-    let m = round_trip("castor.yaml", &out.yaml).expect("no version 1.1 key in this one");
+    let m = round_trip("castor.yaml", &out.yaml);
     assert_eq!(m.class.robot_type.number(), 2);
-    assert!(
-        matches!(m.description.wheels[2].params, KindParams::Castor { offset, steered: false, .. } if (offset - 0.03).abs() < 1e-12)
-    );
+    assert_eq!(m.class.axle, AxleCase::OnAxle, "both drive wheels at x = 0");
+    assert_eq!(names(&m), ["left_wheel_joint", "right_wheel_joint", "caster_wheel_joint"]);
+    let c = model_wheel(&m, "caster_wheel_joint");
+    let KindParams::Castor { offset, delta, steered } = c.params else { panic!("{:?}", c.params) };
+    close(offset, 0.03, "typed offset");
+    assert_eq!((delta, steered, c.driven), (0.0, false, false));
+    // The steering link points from the swivel to the wheel, at pi + 0.5: beta = that
+    // minus pi/2.
+    close(c.beta, FRAC_PI_2 + 0.5, "typed beta");
+    // Joints (0, 0, 1) after Rx(-pi/2): +Y, rolling forward with phi_dot > 0.
+    for w in &m.description.wheels {
+        actuator(w, None, None);
+    }
 }
 
 #[test]
@@ -121,9 +145,71 @@ fn a_limited_steering_joint_whose_axis_points_down() {
     // The rear wheels have no interface: passive.
     assert_eq!(wheel(&t, "rear_left_joint")["driven"].as_bool(), Some(false));
     assert!(out.yaml.contains("steer \"steer_joint\" (revolute, line 18)"));
-    if let Some(m) = round_trip("tricycle.yaml", &out.yaml) {
-        assert_eq!(m.class.robot_type.number(), 4);
+    let m = round_trip("tricycle.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 4);
+    assert_eq!(names(&m), ["rear_left_joint", "rear_right_joint", "front_wheel_joint"]);
+    let f = model_wheel(&m, "front_wheel_joint");
+    let KindParams::Orientable { steering_range: Some((lo, hi)) } = f.params else {
+        panic!("{:?}", f.params)
+    };
+    close(lo, FRAC_PI_2 - 0.9, "typed range min");
+    close(hi, FRAC_PI_2 + 0.6, "typed range max");
+    assert!(f.driven);
+    actuator(f, None, Some((true, FRAC_PI_2)));
+    // The steering conversion maps the range's ends back to the joint's URDF limits:
+    // beta = pi/2 - q, so the range's min is q = 0.9 (upper) and its max q = -0.6.
+    let (k, zero) = f.actuator.steer_conversion();
+    close(k * (lo - zero), 0.9, "range min at the upper limit");
+    close(k * (hi - zero), -0.6, "range max at the lower limit");
+    for rear in ["rear_left_joint", "rear_right_joint"] {
+        assert!(!model_wheel(&m, rear).driven, "{rear}");
+        actuator(model_wheel(&m, rear), None, None);
     }
+}
+
+#[test]
+fn a_car_with_limited_steering_joints_above_its_front_wheels() {
+    let out = imported("car", &ImportOptions::default());
+    let m = round_trip("car.yaml", &out.yaml);
+    // Rear wheels at (0, +/-0.3), their joints commanded: driven. Front knuckles at
+    // (1, +/-0.3), axes up: beta = pi/2 + q, so the limits +/-0.5 are the range
+    // pi/2 +/- 0.5 and the steering zero is pi/2; their spin joints have no interface:
+    // rolling passively.
+    assert_eq!(m.class.robot_type.number(), 4);
+    assert_eq!(m.class.axle, AxleCase::OnAxle);
+    assert_eq!(
+        names(&m),
+        [
+            "rear_left_wheel_joint",
+            "rear_right_wheel_joint",
+            "front_left_wheel_joint",
+            "front_right_wheel_joint"
+        ]
+    );
+    for (name, x, y) in [("rear_left_wheel_joint", 0.0, 0.3), ("rear_right_wheel_joint", 0.0, -0.3)]
+    {
+        let w = model_wheel(&m, name);
+        assert!(w.driven && matches!(w.params, KindParams::Fixed), "{name}");
+        close(w.x, x, name);
+        close(w.y, y, name);
+        actuator(w, None, None);
+    }
+    for (name, y) in [("front_left_wheel_joint", 0.3), ("front_right_wheel_joint", -0.3)] {
+        let w = model_wheel(&m, name);
+        let KindParams::Orientable { steering_range: Some((lo, hi)) } = w.params else {
+            panic!("{name}: {:?}", w.params)
+        };
+        close(lo, FRAC_PI_2 - 0.5, name);
+        close(hi, FRAC_PI_2 + 0.5, name);
+        close(w.x, 1.0, name);
+        close(w.y, y, name);
+        close(w.radius, 0.2, name);
+        assert!(!w.driven, "{name}");
+        actuator(w, None, Some((false, FRAC_PI_2)));
+    }
+    assert!(out.yaml.contains(
+        "- name: front_left_wheel_joint  # urdf: drive \"front_left_wheel_joint\" (continuous, line 16), steer \"front_left_steering_joint\" (revolute, line 14)\n"
+    ));
 }
 
 #[test]
@@ -144,8 +230,30 @@ fn skid_steer_base_under_a_turned_chassis() {
     close(num(&rr["position"]["x"]), -0.25, "rr x");
     close(num(&rr["position"]["y"]), -0.3, "rr y");
     assert!(out.notes.iter().any(|n| n.contains("on 2 parallel axles: a skid-steer robot") && n.contains("--gamma")));
-    if let Some(m) = round_trip("skid.yaml", &out.yaml) {
-        assert_eq!(m.class.robot_type.number(), 2);
+    // wmr reads it as a skid-steer base: type 2 by the ICR model, its virtual axle
+    // along Y through the wheels' centre (0, 0), the origin on it.
+    let m = round_trip("skid.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 2);
+    assert_eq!(m.description.skid_steer.map(|s| s.icr_factor), Some(1.0));
+    assert!(m.plan.skid_steer);
+    let axle = m.class.skid.expect("the virtual axle");
+    close(axle.beta, FRAC_PI_2, "virtual axle angle");
+    close(axle.centre, 0.0, "virtual axle centre");
+    assert_eq!(m.class.axle, AxleCase::OnAxle);
+    assert_eq!(
+        names(&m),
+        [
+            "front_left_wheel_joint",
+            "front_right_wheel_joint",
+            "rear_left_wheel_joint",
+            "rear_right_wheel_joint"
+        ]
+    );
+    // Every axis -Y of a chassis turned by pi: +Y, none inverted.
+    for w in &m.description.wheels {
+        assert!(w.driven && matches!(w.params, KindParams::Fixed), "{}", w.name);
+        close(w.radius, 0.12, &w.name);
+        actuator(w, None, None);
     }
 }
 
@@ -178,6 +286,11 @@ fn a_mecanum_base_needs_its_roller_angles() {
     )
     .unwrap();
     assert!(skid.yaml.contains("skid_steer:\n  icr_factor: 1"));
+    let m = round_trip("mecanum.yaml", &skid.yaml);
+    assert_eq!(m.class.robot_type.number(), 2);
+    assert!(m.plan.skid_steer);
+    // The rocker at x = 0.3 and the rear wheels at -0.3: the wheels' centre is R.
+    close(m.class.skid.expect("the virtual axle").centre, 0.0, "centre");
 }
 
 #[test]
@@ -192,8 +305,25 @@ fn mecanum_wheels_on_a_rocker_with_gamma() {
     close(num(&fl["gamma"]), FRAC_PI_4, "fl gamma");
     close(num(&fl["roller_radius"]), 0.05 * wmr_urdf::DEFAULT_ROLLER_FRACTION, "roller radius");
     close(num(&wheel(&t, "rr_wheel")["position"]["x"]), -0.3, "rr x");
-    let m = round_trip("mecanum.yaml", &out.yaml).expect("no version 1.1 key in this one");
+    let m = round_trip("mecanum.yaml", &out.yaml);
     assert_eq!(m.class.robot_type.number(), 1);
+    assert_eq!(names(&m), ["fl_wheel", "fr_wheel", "rl_wheel", "rr_wheel"]);
+    for (name, g, x, y) in [
+        ("fl_wheel", FRAC_PI_4, 0.3, 0.25),
+        ("fr_wheel", -FRAC_PI_4, 0.3, -0.25),
+        ("rl_wheel", -FRAC_PI_4, -0.3, 0.25),
+        ("rr_wheel", FRAC_PI_4, -0.3, -0.25),
+    ] {
+        let w = model_wheel(&m, name);
+        let KindParams::Swedish { gamma, roller_radius } = w.params else { panic!("{name}") };
+        assert_eq!(gamma, g, "{name}: the --gamma given");
+        close(roller_radius, 0.0125, name);
+        close(w.x, x, name);
+        close(w.y, y, name);
+        close(w.beta, FRAC_PI_2, name);
+        actuator(w, None, None);
+    }
+    assert_eq!(m.description.skid_steer, None);
 }
 
 #[test]
@@ -210,7 +340,10 @@ fn a_mesh_wheel_asks_for_its_radius() {
     let t = tree(&out.yaml);
     close(num(&wheel(&t, "left_joint")["radius"]), 0.1, "given radius");
     assert!(out.yaml.contains("radius: 0.1  # --radius"));
-    round_trip("mesh_wheel.yaml", &out.yaml).expect("plain diff drive");
+    let m = round_trip("mesh_wheel.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 2);
+    close(model_wheel(&m, "left_joint").radius, 0.1, "--radius");
+    close(model_wheel(&m, "right_joint").radius, 0.1, "collision cylinder");
     // A radius for a joint that does not exist is refused.
     let bad = ImportOptions { radii: vec![("nope".into(), 0.1)], ..ImportOptions::default() };
     assert_eq!(
@@ -284,7 +417,9 @@ fn names_become_wmr_identifiers() {
     assert_eq!(t["wheels"][0]["name"].as_str(), Some("move_wheel"));
     assert!(out.yaml.contains("- name: move_wheel  # urdf: drive \"Move\""));
     assert!(out.notes.iter().any(|n| n == "joint \"Move\" is wheel `move_wheel` (wmr names are [a-z][a-z0-9_]*, unique, no Rust keyword)."));
-    round_trip("x.yaml", &out.yaml).expect("parses");
+    let m = round_trip("x.yaml", &out.yaml);
+    assert_eq!(m.description.name, "robot_9_lives");
+    assert_eq!(names(&m), ["move_wheel", "right_wheel_joint", "caster_wheel_joint"]);
 }
 
 #[test]
@@ -352,6 +487,23 @@ fn a_wheel_hanging_on_its_steering_joint_and_virtual_wheels() {
             .iter()
             .all(|w| w["name"].as_str() != Some("ghost_joint"))
     );
+    // A car whose left front wheel rolls passively: type 4 with four wheels; both
+    // steering joints' axes up (not inverted), at pi/2 at zero.
+    let m = round_trip("car.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 4);
+    assert_eq!(
+        names(&m),
+        [
+            "rear_left_wheel_joint",
+            "rear_right_wheel_joint",
+            "front_left_steering_joint",
+            "front_right_wheel_joint"
+        ]
+    );
+    let fl = model_wheel(&m, "front_left_steering_joint");
+    assert!(!fl.driven);
+    actuator(fl, None, Some((false, FRAC_PI_2)));
+    actuator(model_wheel(&m, "front_right_wheel_joint"), None, Some((false, FRAC_PI_2)));
 }
 
 #[test]
@@ -373,7 +525,13 @@ fn a_steered_castor_drives_delta_and_inversion_from_its_axle() {
     assert_eq!(c["actuator"]["drive"]["inverted"].as_bool(), Some(true));
     close(num(&c["actuator"]["steer"]["zero"]), FRAC_PI_2 + 0.5, "steer zero");
     assert_eq!(c["actuator"]["steer"]["inverted"].as_bool(), Some(false));
-    let _ = PI;
+    // wmr reads the same: a steered, driven castor whose drive turns against phi_dot.
+    let m = round_trip("castor.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 2);
+    let c = model_wheel(&m, "caster_wheel_joint");
+    assert!(c.driven && c.steering_actuated());
+    close(c.beta, PI / 2.0 + 0.5, "typed beta");
+    actuator(c, Some(true), Some((false, FRAC_PI_2 + 0.5)));
 }
 
 #[test]
@@ -384,6 +542,11 @@ fn an_axle_a_hair_off_a_quarter_turn_is_kept_and_said() {
         .replace("rpy=\"3.141592653589793 0 0\"", "rpy=\"3.141592653589793 0 0.001\"");
     let out = import("tricycle.urdf", &text, &ImportOptions::default()).unwrap();
     close(num(&wheel(&tree(&out.yaml), "front_wheel_joint")["beta"]), FRAC_PI_2 + 0.001, "beta");
+    let m = round_trip("tricycle.yaml", &out.yaml);
+    assert_eq!(m.class.robot_type.number(), 4);
+    let f = model_wheel(&m, "front_wheel_joint");
+    close(f.beta, FRAC_PI_2 + 0.001, "typed beta");
+    actuator(f, None, Some((true, FRAC_PI_2 + 0.001)));
     assert!(
         out.notes.iter().any(|n| n.starts_with(
             "the axle of joint \"front_wheel_joint\" is 0.001 rad off a quarter turn"

@@ -1,6 +1,7 @@
 //! No input panics: thousands of seeded byte and line mutations of the fixtures (broken
 //! XML, non-numbers, huge and non-finite numbers, lost or swapped lines) each import or
-//! fail with an error naming the file, and whatever imports exports or refuses to.
+//! fail with an error naming the file, and whatever imports is a description wmr reads
+//! back, which exports or is refused with a message.
 
 mod common;
 
@@ -154,16 +155,17 @@ proptest! {
             Ok(out) => {
                 let tree: serde_yaml::Value = serde_yaml::from_str(&out.yaml).expect("the output is YAML");
                 prop_assert!(tree["wheels"].as_sequence().is_some_and(|w| !w.is_empty()));
-                // Whatever the parser accepts exports, or refuses with a message.
-                if let Ok(model) = wmr_model::Model::parse("m.yaml", &out.yaml) {
+                // The import validated it: wmr reads it back, and it exports or is
+                // refused with a message naming the description.
+                let model = wmr_model::Model::parse("m.yaml", &out.yaml);
+                prop_assert!(model.is_ok(), "{:?}\n{}", model.err(), out.yaml);
+                if let Ok(model) = model {
                     for r in [nav2(&model), ros2_control(&model)] {
                         match r {
                             Ok(text) => prop_assert!(serde_yaml::from_str::<serde_yaml::Value>(&text).is_ok(), "{text}"),
                             Err(e) => prop_assert!(e.to_string().starts_with("m.yaml: ") && !e.message.is_empty()),
                         }
                     }
-                } else {
-                    prop_assert!(out.yaml.contains("actuator:") || out.yaml.contains("skid_steer:"), "the import validated it:\n{}", out.yaml);
                 }
             }
             Err(e) => {

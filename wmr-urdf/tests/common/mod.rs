@@ -1,5 +1,5 @@
-//! Shared by the tests: fixtures, reading outputs back, and models of outputs that use
-//! the description's version 1.1 keys before the parser accepts them.
+//! Shared by the tests: fixtures, and reading outputs back (as YAML trees, and as wmr
+//! models).
 #![allow(dead_code)]
 
 use serde_yaml::Value;
@@ -38,50 +38,39 @@ pub fn close(a: f64, b: f64, what: &str) {
     assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{what}: {a} != {b}");
 }
 
-/// Whether a parse error is only the parser not knowing the version 1.1 keys yet.
-pub fn only_new_keys(e: &wmr_model::Errors) -> bool {
-    !e.0.is_empty()
-        && e.0.iter().all(|d| {
-            d.message.starts_with("unknown key `actuator`")
-                || d.message.starts_with("unknown key `skid_steer`")
-        })
+/// The description read back by wmr: `Model::parse` must accept every import.
+pub fn round_trip(file: &str, yaml: &str) -> Model {
+    Model::parse(file, yaml).unwrap_or_else(|e| panic!("{file} does not parse: {e}\n{yaml}"))
 }
 
-/// Round trip through `Model::parse`: the model, or `None` (with a note on stderr)
-/// when the parser on this branch does not know `actuator` / `skid_steer` yet.
-/// TODO(after merging the version 1.1 parser): remove the skip.
-pub fn round_trip(file: &str, yaml: &str) -> Option<Model> {
-    match Model::parse(file, yaml) {
-        Ok(m) => Some(m),
-        Err(e) if only_new_keys(&e) => {
-            eprintln!(
-                "SKIPPED round trip of {file}: the parser does not accept the version 1.1 keys yet ({e})"
-            );
-            None
-        }
-        Err(e) => panic!("{file} does not parse: {e}\n{yaml}"),
-    }
+/// Wheel `name` of a model.
+pub fn model_wheel<'a>(m: &'a Model, name: &str) -> &'a wmr_model::Wheel {
+    m.description
+        .wheels
+        .iter()
+        .find(|w| w.name == name)
+        .unwrap_or_else(|| panic!("no wheel {name} in {}", m.description.file))
 }
 
-/// A model of `yaml` for the export tests: parsed as is where the parser can, else with
-/// the `actuator` lines commented out (same line numbers) and the full text put back as
-/// the description's text, which is where the exports read the version 1.1 keys from.
-pub fn model(file: &str, yaml: &str) -> Model {
-    if let Ok(m) = Model::parse(file, yaml) {
-        return m;
+/// The wheel names of a model, in file order.
+pub fn names(m: &Model) -> Vec<&str> {
+    m.description.wheels.iter().map(|w| w.name.as_str()).collect()
+}
+
+/// Checks a wheel's `actuator` as the import writes it (a sign and a zero, ratio 1, no
+/// unit, no coupling): `drive` is `Some(inverted)` for a drive block, `steer`
+/// `Some((inverted, zero))` for a steer block.
+pub fn actuator(w: &wmr_model::Wheel, drive: Option<bool>, steer: Option<(bool, f64)>) {
+    use wmr_model::description::{DriveUnit, SteerUnit};
+    let a = &w.actuator;
+    assert_eq!(a.drive.map(|d| d.inverted), drive, "{}: actuator.drive", w.name);
+    if let Some(d) = a.drive {
+        assert_eq!((d.ratio, d.unit), (1.0, DriveUnit::RadPerSecond), "{}: drive", w.name);
     }
-    let plain: String = yaml
-        .lines()
-        .map(|l| {
-            let t = l.trim_start();
-            if t.starts_with("actuator") || t.starts_with("drive:") || t.starts_with("steer:") {
-                format!("# {l}\n")
-            } else {
-                format!("{l}\n")
-            }
-        })
-        .collect();
-    let mut m = Model::parse(file, &plain).unwrap_or_else(|e| panic!("{e}\n{plain}"));
-    m.description.text = yaml.to_string();
-    m
+    assert_eq!(a.steer.map(|s| s.inverted), steer.map(|s| s.0), "{}: actuator.steer", w.name);
+    if let (Some(s), Some((_, zero))) = (a.steer, steer) {
+        close(s.zero, zero, &format!("{}: actuator.steer.zero", w.name));
+        assert_eq!((s.ratio, s.unit), (1.0, SteerUnit::Radian), "{}: steer", w.name);
+    }
+    assert_eq!(a.coupling, 0.0, "{}: coupling", w.name);
 }
