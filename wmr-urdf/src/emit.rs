@@ -51,6 +51,20 @@ pub(crate) fn number(x: f64) -> String {
     s.strip_suffix(".0").map_or(s.clone(), str::to_string)
 }
 
+/// A ROS parameter of type double: [`number`] with its `.0` kept (`8.0`, not `8`,
+/// which YAML reads as an integer, a type a double parameter refuses), and -0 as 0.0.
+pub(crate) fn float(x: f64) -> String {
+    let s = number(if x == 0.0 { 0.0 } else { x });
+    if s.contains(['.', 'e', 'n', 'N']) { s } else { format!("{s}.0") }
+}
+
+/// A length as a ROS double parameter: [`length`] (transform residues rounded away),
+/// with its `.0` kept.
+pub(crate) fn float_length(x: f64) -> String {
+    let s = length(x);
+    if s.contains(['.', 'e']) { s } else { format!("{s}.0") }
+}
+
 /// A YAML double-quoted string.
 pub(crate) fn quoted(s: &str) -> String {
     let mut out = String::with_capacity(s.len() + 2);
@@ -154,6 +168,22 @@ mod tests {
         assert_eq!(identifier("--", "robot"), "robot");
         assert_eq!(identifier("ünï", "wheel"), "wheel_n");
         assert_eq!(unique("a".into(), &["a".into(), "a_2".into()]), "a_3");
+    }
+
+    #[test]
+    fn ros_doubles_keep_their_point() {
+        assert_eq!(float(8.0), "8.0");
+        assert_eq!(float(-0.0), "0.0");
+        assert_eq!(float(0.8), "0.8");
+        assert_eq!(float(2.7054545454545456), "2.7054545454545456");
+        assert_eq!(float(1e20), "1e20");
+        assert_eq!(float_length(2.0), "2.0");
+        assert_eq!(float_length(-0.0), "0.0");
+        assert_eq!(float_length(0.14399999999999996), "0.144");
+        for s in [float(8.0), float(1e20), float_length(2.0)] {
+            let v: serde_yaml::Value = serde_yaml::from_str(&s).unwrap();
+            assert!(v.as_f64().is_some() && v.as_i64().is_none(), "{s} reads as a float");
+        }
     }
 
     #[test]

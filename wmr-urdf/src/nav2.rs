@@ -296,7 +296,8 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
             "type 4: along X, turning radius limited by the steering ranges".to_string(),
         ),
     };
-    let num = |x: f64| emit::number(x);
+    // ROS parameters are typed: every bound a double (`8.0`, not `8`).
+    let num = |x: f64| emit::float(x);
     o.push_str("controller_server:\n  ros__parameters:\n    FollowPath:\n");
     o.push_str("      plugin: \"nav2_mppi_controller::MPPIController\"\n");
     o.push_str(&format!("      motion_model: \"{name}\"  # {why}\n"));

@@ -258,11 +258,11 @@ fn diff_drive(cx: &Cx) -> Result<String, ExportError> {
         |l: &[(usize, f64)]| names(&l.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>());
     o.push_str(&format!("    left_wheel_names: {}\n", joints(&left)));
     o.push_str(&format!("    right_wheel_names: {}\n", joints(&right)));
-    o.push_str(&format!("    wheel_separation: {}\n", emit::length(separation)));
-    o.push_str(&format!("    wheel_radius: {}\n", emit::length(rl)));
-    o.push_str(&format!("    wheel_separation_multiplier: {}\n", float(chi)));
+    o.push_str(&format!("    wheel_separation: {}\n", emit::float_length(separation)));
+    o.push_str(&format!("    wheel_radius: {}\n", emit::float_length(rl)));
+    o.push_str(&format!("    wheel_separation_multiplier: {}\n", emit::float(chi)));
     o.push_str("    left_wheel_radius_multiplier: 1.0\n");
-    o.push_str(&format!("    right_wheel_radius_multiplier: {}\n", float(right_multiplier)));
+    o.push_str(&format!("    right_wheel_radius_multiplier: {}\n", emit::float(right_multiplier)));
     Ok(o)
 }
 
@@ -284,12 +284,6 @@ fn transmission_notes(d: &Description) -> Vec<String> {
         }
     }
     notes
-}
-
-/// A float that YAML reads as a double (ROS parameters are typed).
-fn float(x: f64) -> String {
-    let s = emit::number(x);
-    if s.contains(['.', 'e', 'n', 'N']) { s } else { format!("{s}.0") }
 }
 
 fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
@@ -360,13 +354,13 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
         o.push_str("    kinematics:\n");
         o.push_str(&format!(
             "      base_frame_offset: {{x: {}, y: {}, theta: 0.0}}\n",
-            float_len(ox),
-            float_len(oy)
+            emit::float_length(ox),
+            emit::float_length(oy)
         ));
-        o.push_str(&format!("      wheels_radius: {}\n", float_len(r0)));
+        o.push_str(&format!("      wheels_radius: {}\n", emit::float_length(r0)));
         o.push_str(&format!(
             "      sum_of_robot_center_projection_on_X_Y_axis: {}\n",
-            float_len(sum)
+            emit::float_length(sum)
         ));
         return Ok(o);
     }
@@ -394,20 +388,15 @@ fn omnidirectional(cx: &Cx) -> Result<String, ExportError> {
             "    wheel_names: {}\n",
             names(&order.iter().map(|&(i, _)| cx.drive_joint(i)).collect::<Vec<_>>())
         ));
-        o.push_str(&format!("    wheel_offset: {}\n", float(offset)));
-        o.push_str(&format!("    robot_radius: {}\n", float_len(radius)));
-        o.push_str(&format!("    wheel_radius: {}\n", float_len(r0)));
+        o.push_str(&format!("    wheel_offset: {}\n", emit::float(offset)));
+        o.push_str(&format!("    robot_radius: {}\n", emit::float_length(radius)));
+        o.push_str(&format!("    wheel_radius: {}\n", emit::float_length(r0)));
         return Ok(o);
     }
     Err(cx.err(None, format!(
         "ros2_controllers has controllers for four mecanum wheels (gamma = +/-pi/4) and for omni wheels (gamma = pi/2) evenly spaced on a circle; this robot's {n} Swedish wheels have gamma {}",
         gammas.iter().map(|g| emit::angle(*g)).collect::<Vec<_>>().join(", ")
     )))
-}
-
-fn float_len(x: f64) -> String {
-    let s = emit::length(x);
-    if s.contains(['.', 'e']) { s } else { format!("{s}.0") }
 }
 
 fn steering(cx: &Cx) -> Result<String, ExportError> {
@@ -543,8 +532,11 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
         );
         o.push_str(&format!("    traction_joints_names: {}\n", names(&[t])));
         o.push_str(&format!("    steering_joints_names: {}\n", names(&[s])));
-        o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));
-        o.push_str(&format!("    traction_wheel_radius: {}\n", float_len(radius_of(&traction)?)));
+        o.push_str(&format!("    wheelbase: {}\n", emit::float_length(wheelbase)));
+        o.push_str(&format!(
+            "    traction_wheel_radius: {}\n",
+            emit::float_length(radius_of(&traction)?)
+        ));
         return Ok(o);
     }
     match (steered.len(), driven_steered.len(), traction.len()) {
@@ -554,8 +546,8 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
             let mut o = header(cx.model, "tricycle_controller", "tricycle_controller_parameter.yaml", &notes);
             o.push_str(&format!("    traction_joint_name: {}\n", emit::quoted(&cx.drive_joint(i))));
             o.push_str(&format!("    steering_joint_name: {}\n", emit::quoted(&cx.steer_joint(i))));
-            o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));
-            o.push_str(&format!("    wheel_radius: {}\n", float_len(d.wheels[i].radius)));
+            o.push_str(&format!("    wheelbase: {}\n", emit::float_length(wheelbase)));
+            o.push_str(&format!("    wheel_radius: {}\n", emit::float_length(d.wheels[i].radius)));
             Ok(o)
         }
         (1, 0, 1) => {
@@ -564,8 +556,8 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
             let mut o = header(cx.model, "bicycle_steering_controller", "bicycle_steering_controller.yaml", &notes);
             o.push_str(&format!("    traction_joints_names: {}\n", names(&[cx.drive_joint(traction[0])])));
             o.push_str(&format!("    steering_joints_names: {}\n", names(&[cx.steer_joint(steered[0])])));
-            o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));
-            o.push_str(&format!("    traction_wheel_radius: {}\n", float_len(d.wheels[traction[0]].radius)));
+            o.push_str(&format!("    wheelbase: {}\n", emit::float_length(wheelbase)));
+            o.push_str(&format!("    traction_wheel_radius: {}\n", emit::float_length(d.wheels[traction[0]].radius)));
             Ok(o)
         }
         (1, 0, 2) => {
@@ -574,9 +566,9 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
             let mut o = header(cx.model, "tricycle_steering_controller", "tricycle_steering_controller.yaml", &notes);
             o.push_str(&format!("    traction_joints_names: {}  # right, left\n", names(&t.iter().map(|&i| cx.drive_joint(i)).collect::<Vec<_>>())));
             o.push_str(&format!("    steering_joints_names: {}\n", names(&[cx.steer_joint(steered[0])])));
-            o.push_str(&format!("    traction_track_width: {}\n", float_len(d.wheels[t[1]].y - d.wheels[t[0]].y)));
-            o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));
-            o.push_str(&format!("    traction_wheels_radius: {}\n", float_len(radius_of(&t)?)));
+            o.push_str(&format!("    traction_track_width: {}\n", emit::float_length(d.wheels[t[1]].y - d.wheels[t[0]].y)));
+            o.push_str(&format!("    wheelbase: {}\n", emit::float_length(wheelbase)));
+            o.push_str(&format!("    traction_wheels_radius: {}\n", emit::float_length(radius_of(&t)?)));
             Ok(o)
         }
         (2, 0, 2) => {
@@ -588,10 +580,10 @@ fn steering(cx: &Cx) -> Result<String, ExportError> {
             let mut o = header(cx.model, "ackermann_steering_controller", "ackermann_steering_controller.yaml", &notes);
             o.push_str(&format!("    traction_joints_names: {}  # right, left\n", names(&t.iter().map(|&i| cx.drive_joint(i)).collect::<Vec<_>>())));
             o.push_str(&format!("    steering_joints_names: {}  # right, left\n", names(&s.iter().map(|&i| cx.steer_joint(i)).collect::<Vec<_>>())));
-            o.push_str(&format!("    traction_track_width: {}\n", float_len(d.wheels[t[1]].y - d.wheels[t[0]].y)));
-            o.push_str(&format!("    steering_track_width: {}\n", float_len(d.wheels[s[1]].y - d.wheels[s[0]].y)));
-            o.push_str(&format!("    wheelbase: {}\n", float_len(wheelbase)));
-            o.push_str(&format!("    traction_wheels_radius: {}\n", float_len(radius_of(&t)?)));
+            o.push_str(&format!("    traction_track_width: {}\n", emit::float_length(d.wheels[t[1]].y - d.wheels[t[0]].y)));
+            o.push_str(&format!("    steering_track_width: {}\n", emit::float_length(d.wheels[s[1]].y - d.wheels[s[0]].y)));
+            o.push_str(&format!("    wheelbase: {}\n", emit::float_length(wheelbase)));
+            o.push_str(&format!("    traction_wheels_radius: {}\n", emit::float_length(radius_of(&t)?)));
             Ok(o)
         }
         (s, ds, t) => Err(cx.err(None, format!(
