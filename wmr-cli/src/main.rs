@@ -4,6 +4,7 @@
 mod args;
 mod kinematics;
 mod render;
+mod ros;
 mod simulate;
 
 use args::{
@@ -121,6 +122,16 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         theta0: f64,
     },
+    /// Import a robot description from another format (URDF).
+    Import {
+        #[command(subcommand)]
+        from: ros::Import,
+    },
+    /// Export a description's parameters for ROS 2 (nav2, ros2_control).
+    Export {
+        #[command(subcommand)]
+        to: ros::Export,
+    },
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -182,5 +193,7 @@ fn execute(command: Command) -> Result<String, String> {
         Command::References { file, reference, duration, theta0 } => {
             simulate::references(&load(&file)?, &reference, duration, theta0)
         }
+        Command::Import { from } => ros::import(from),
+        Command::Export { to } => ros::export(&to, &load(to.file())?),
     }
 }
