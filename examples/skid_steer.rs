@@ -1,5 +1,5 @@
 //! A Husky-class skid-steer base (robots/skid_steer.yaml, the ICR model with
-//! icr_factor 1.823) tracking a lemniscate, and the cost of a wrong icr_factor: the same
+//! icr_factor 1.875) tracking a lemniscate, and the cost of a wrong icr_factor: the same
 //! controller on a plant whose treads skid more (true CHI 2.3) or less (1.4).
 
 use wmr::model::Model;
@@ -32,17 +32,18 @@ fn main() -> Result<(), String> {
         trace.envelope(0.0, end + 1.0, false),
         trace.envelope(end - 10.0, end + 1.0, false)
     );
-    // The controller believes CHI = 1.823; the plant's treads skid otherwise.
+    // The controller believes CHI = 1.875; the plant's treads skid otherwise.
     let text = std::fs::read_to_string("robots/skid_steer.yaml").map_err(|e| e.to_string())?;
     for chi in [1.4, 2.3] {
         let plant_model = Model::parse(
             "plant.yaml",
-            &text.replace("icr_factor: 1.823", &format!("icr_factor: {chi}")),
+            &text.replace("icr_factor: 1.875", &format!("icr_factor: {chi}")),
         )
         .map_err(|e| e.to_string())?;
         let mut ctrl = Controller::new(&model, &[1.0], 1e-3).map_err(|e| e.to_string())?;
         let mut plant = Plant::new(&plant_model, Actuators::IDEAL, start);
-        let t = run(&mut ctrl, &mut plant, &figure8, 60.0, 10, |_| {}).map_err(|e| e.to_string())?;
+        let t =
+            run(&mut ctrl, &mut plant, &figure8, 60.0, 10, |_| {}).map_err(|e| e.to_string())?;
         println!(
             "  plant CHI {chi}: peak error {:.3} m, over the last 10 s {:.3} m (the position loop absorbs the turn-rate error)",
             t.envelope(0.0, end + 1.0, false),

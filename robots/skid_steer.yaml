@@ -4,11 +4,11 @@ description: >
   forward, R at the centre of the four wheels; wheelbase 0.512 m, track 0.5708 m,
   wheels of 0.1651 m (13 in tyres), positions as in the Husky's URDF. It turns by
   skidding: the treads' instantaneous centres of rotation lie further out than the
-  wheels (Mandow et al., IROS 2007), icr_factor CHI = 1.823: Clearpath's husky_control
-  multiplies its 0.555 m wheel separation by 1.875 (an effective 1.041 m track), which
-  relative to the wheels' 0.5708 m track is 1.823. Calibrate it on your own floor.
+  wheels (Mandow et al., IROS 2007), icr_factor CHI = 1.875: the multiplier Clearpath's
+  husky_control (ROS 1 branches) applies to the track read from the URDF, i.e. an
+  effective track of 1.07 m. Calibrate it on your own floor.
 angles: degrees
-skid_steer: {icr_factor: 1.823}
+skid_steer: {icr_factor: 1.875}
 wheels:
   - {name: front_left, kind: fixed, position: {x: 0.256, y: 0.2854}, beta: 90, radius: 0.1651}
   - {name: front_right, kind: fixed, position: {x: 0.256, y: -0.2854}, beta: 90, radius: 0.1651}

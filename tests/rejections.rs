@@ -407,25 +407,25 @@ fn none_of_the_five_types() {
     let t = "name: t\nwheels:\n  - {name: a, kind: fixed, position: {x: 0, y: 1}, beta: 0, radius: 0.1}\n  - {name: b, kind: fixed, position: {x: 1, y: 0}, beta: 0, radius: 0.1}\n  - {name: c, kind: fixed, position: {x: 0, y: -1}, beta: 0.3, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:5:5: wheel \"c\": the fixed wheels allow no motion (rank C1f = 3, m = 0): with this wheel, no single point lies on every fixed wheel's axle, so there is no instantaneous centre of rotation; make some fixed wheels orientable or castor"
+        "x.yaml:5:5: wheel \"c\": the fixed wheels allow no motion (rank C1f = 3, m = 0); make some fixed wheels orientable or castor"
     );
     // Skid steer: four fixed wheels on two parallel axles.
     let t = "name: t\nwheels:\n  - {name: fl, kind: fixed, position: {x: 0.3, y: 0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: fr, kind: fixed, position: {x: 0.3, y: -0.3}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: rl, kind: fixed, position: {x: -0.3, y: 0.3}, beta: 1.5707963267948966, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:5:5: wheel \"rl\": this fixed wheel's axle is not the axle of fixed wheel \"fl\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
+        "x.yaml:5:5: wheel \"rl\": this fixed wheel's axle is not the axle of fixed wheel \"fl\" (rank C1f = 2: none of the five types); put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
     );
     // Axles that cross: no skid-steer hint.
     let t = "name: t\nwheels:\n  - {name: a, kind: fixed, position: {x: 0, y: 1}, beta: 0, radius: 0.1}\n  - {name: b, kind: fixed, position: {x: 1, y: 0}, beta: 1.5707963267948966, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:4:5: wheel \"b\": this fixed wheel's axle is not the axle of fixed wheel \"a\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor"
+        "x.yaml:4:5: wheel \"b\": this fixed wheel's axle is not the axle of fixed wheel \"a\" (rank C1f = 2: none of the five types); put every fixed wheel on one common axle, or make this one orientable or castor"
     );
     // Parallel axles a half turn apart (beta = 90 and 270 degrees) are parallel too.
     let t = "name: t\nangles: degrees\nwheels:\n  - {name: l, kind: fixed, position: {x: 0.3, y: 0.3}, beta: 90, radius: 0.1}\n  - {name: r, kind: fixed, position: {x: -0.3, y: -0.3}, beta: 270, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:5:5: wheel \"r\": this fixed wheel's axle is not the axle of fixed wheel \"l\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
+        "x.yaml:5:5: wheel \"r\": this fixed wheel's axle is not the axle of fixed wheel \"l\" (rank C1f = 2: none of the five types); put every fixed wheel on one common axle, or make this one orientable or castor; for a skid-steer base (fixed wheels on parallel axles) add `skid_steer: {icr_factor: 1}`"
     );
 }
 
@@ -435,11 +435,13 @@ fn under_actuated() {
     let t = "name: t\nwheels:\n  - {name: a, kind: fixed, position: {x: 1, y: 0}, beta: 0, radius: 0.1, driven: false}\n  - {name: b, kind: fixed, position: {x: -1, y: 0}, beta: 0, radius: 0.1}\n";
     assert_eq!(
         error(t),
-        "x.yaml:2:1: under-actuated: a type 2 robot has mobility m = 2 and needs at least 2 independent actuated wheel motions to determine its velocity, but its driven wheels and steered castors give only 1 (adequate actuation criterion, paper section III.B); set `driven: true` on more wheels (or `steered: true` on a castor)"
+        "x.yaml:2:1: under-actuated: a type 2 robot needs 2 independent actuated wheel motions, but its driven wheels and steered castors give only 1; set `driven: true` on more wheels (or `steered: true` on a castor)"
     );
     // Three passive castors: type 1 with nothing actuated.
     let t = "name: t\nwheels:\n  - {name: a, kind: castor, position: {l: 1, alpha: 0}, offset: 0.1, radius: 0.1}\n  - {name: b, kind: castor, position: {l: 1, alpha: 2}, offset: 0.1, radius: 0.1}\n";
-    assert!(error(t).starts_with("x.yaml:2:1: under-actuated: a type 1 robot has mobility m = 3 and needs at least 3 independent actuated wheel motions"));
+    assert!(error(t).starts_with(
+        "x.yaml:2:1: under-actuated: a type 1 robot needs 3 independent actuated wheel motions"
+    ));
 }
 
 #[test]
@@ -1019,5 +1021,28 @@ fn skid_steer_rejections() {
                 at(t, 7, "swedish")
             ),
         ]
+    );
+}
+
+/// Classification rejections say what is wrong and what to do in a sentence or two; why
+/// the rule exists is a note, shown after the quoted line (as the derive and the command
+/// line show them).
+#[test]
+fn classification_notes_say_why() {
+    let note = |text: &str| match Model::parse("x.yaml", text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.0[0].note.clone().unwrap_or_default(),
+    };
+    let pinned = "name: p\nwheels:\n  - {name: a, kind: fixed, position: {x: 0, y: 0.2}, beta: 0, radius: 0.1}\n  - {name: b, kind: fixed, position: {x: 0.5, y: 0}, beta: 1.5707963267948966, radius: 0.1}\n";
+    assert_eq!(
+        note(pinned),
+        "fixed wheels on two different axles pin the instantaneous centre of rotation (m = 1, s = 0): the robot could only spin about the point where the axles cross, or only translate if they are parallel"
+    );
+    let shown = Model::parse("x.yaml", pinned).unwrap_err().0[0].with_source();
+    assert!(shown.ends_with("  = note: fixed wheels on two different axles pin the instantaneous centre of rotation (m = 1, s = 0): the robot could only spin about the point where the axles cross, or only translate if they are parallel"), "{shown}");
+    let lazy = "name: d\nwheels:\n  - {name: l, kind: fixed, position: {x: 0, y: 0.2}, beta: 1.5707963267948966, radius: 0.1}\n  - {name: r, kind: fixed, position: {x: 0, y: -0.2}, beta: 1.5707963267948966, radius: 0.1, driven: false}\n";
+    assert_eq!(
+        note(lazy),
+        "its mobility is m = 2: 2 independent actuated motions determine its velocity (the adequate actuation criterion, paper section III.B)"
     );
 }

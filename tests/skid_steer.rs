@@ -71,7 +71,7 @@ fn six_wheels_turn_as_four() {
 fn commands_satisfy_the_icr_rows() {
     let m = Model::load("robots/skid_steer.yaml").unwrap();
     let axle = SkidAxle::of(&m.description).unwrap();
-    assert_eq!(axle.icr_factor, 1.823);
+    assert_eq!(axle.icr_factor, 1.875);
     for (theta, v, w) in [(0.3, 0.8, 0.4), (-2.0, -0.5, 1.1), (1.0, 0.0, -0.7)] {
         let (s, c) = f64::sin_cos(theta);
         let vel = Velocity::new(v * c, v * s, w);

@@ -117,16 +117,20 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         let (line, column) = d.wheels_at;
         Errors(vec![diagnostic(&d.file, &d.text, line, column, None, message)])
     };
-    let wheel_error = |i: usize, message: String| -> Errors {
+    // A rejection in a sentence or two, and why in a note.
+    let wheel_error = |i: usize, message: String, note: &str| -> Errors {
         let w = &d.wheels[i];
-        Errors(vec![diagnostic(
-            &d.file,
-            &d.text,
-            w.at.0,
-            w.at.1,
-            Some(format!("wheel \"{}\"", w.name)),
-            message,
-        )])
+        Errors(vec![
+            diagnostic(
+                &d.file,
+                &d.text,
+                w.at.0,
+                w.at.1,
+                Some(format!("wheel \"{}\"", w.name)),
+                message,
+            )
+            .with_note(note),
+        ])
     };
     let failed = || {
         robot_error("the geometry is numerically degenerate (non-finite products): check the lengths and angles".to_string())
@@ -155,7 +159,8 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     if let Some(i) = raised_at[3] {
         return Err(wheel_error(
             i,
-            "the fixed wheels allow no motion (rank C1f = 3, m = 0): with this wheel, no single point lies on every fixed wheel's axle, so there is no instantaneous centre of rotation; make some fixed wheels orientable or castor".to_string(),
+            "the fixed wheels allow no motion (rank C1f = 3, m = 0); make some fixed wheels orientable or castor".to_string(),
+            "with this wheel, no single point lies on every fixed wheel's axle, so the robot has no instantaneous centre of rotation",
         ));
     }
     if let Some(i) = raised_at[2] {
@@ -171,8 +176,9 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         return Err(wheel_error(
             i,
             format!(
-                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\": fixed wheels on two different axles pin the instantaneous centre of rotation (rank C1f = 2: m = 1, s = 0, none of the five types), so the robot could only spin about the point where the axles cross, or only translate if they are parallel; put every fixed wheel on one common axle, or make this one orientable or castor{skid_steer}"
+                "this fixed wheel's axle is not the axle of fixed wheel \"{first}\" (rank C1f = 2: none of the five types); put every fixed wheel on one common axle, or make this one orientable or castor{skid_steer}"
             ),
+            "fixed wheels on two different axles pin the instantaneous centre of rotation (m = 1, s = 0): the robot could only spin about the point where the axles cross, or only translate if they are parallel",
         ));
     }
     let rank_f = if fixed.is_empty() { 0 } else { 1 };
@@ -219,7 +225,14 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
         }
     };
 
-    actuation(d, robot_type, &c1f, skid.as_ref(), scale).map_err(robot_error)?;
+    actuation(d, robot_type, &c1f, skid.as_ref(), scale).map_err(|message| {
+        let mut e = robot_error(message);
+        let m = robot_type.mobility();
+        e.0[0].note = Some(format!(
+            "its mobility is m = {m}: {m} independent actuated motions determine its velocity (the adequate actuation criterion, paper section III.B)"
+        ));
+        e
+    })?;
 
     let axle = if fixed.is_empty() {
         AxleCase::NoFixedWheel
@@ -319,7 +332,7 @@ fn actuation(
     }
     if best < m {
         return Err(format!(
-            "under-actuated: a type {} robot has mobility m = {m} and needs at least {m} independent actuated wheel motions to determine its velocity, but its driven wheels and steered castors give only {best} (adequate actuation criterion, paper section III.B); set `driven: true` on more wheels (or `steered: true` on a castor)",
+            "under-actuated: a type {} robot needs {m} independent actuated wheel motions, but its driven wheels and steered castors give only {best}; set `driven: true` on more wheels (or `steered: true` on a castor)",
             t.number()
         ));
     }

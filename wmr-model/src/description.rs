@@ -202,7 +202,7 @@ pub(crate) fn diagnostic(
     message: String,
 ) -> Diagnostic {
     let source_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("").to_string();
-    Diagnostic { file: file.to_string(), line, column, subject, message, source_line }
+    Diagnostic { file: file.to_string(), line, column, subject, message, source_line, note: None }
 }
 
 struct Problem {

@@ -17,6 +17,9 @@ pub struct Diagnostic {
     pub message: String,
     /// The text of the offending line, for reports that quote it.
     pub source_line: String,
+    /// Why the rule exists, where the message alone would be a paragraph: shown after
+    /// the quoted line, as compilers show a note.
+    pub note: Option<String>,
 }
 
 impl fmt::Display for Diagnostic {
@@ -40,11 +43,18 @@ impl Diagnostic {
         let width = self.line.to_string().len();
         let pad = " ".repeat(width);
         let caret = " ".repeat(self.column.saturating_sub(1));
+        let note = self.note.as_ref().map_or(String::new(), |n| format!("\n{pad} = note: {n}"));
         format!(
-            "{self}\n{pad} |\n{line} | {src}\n{pad} | {caret}^",
+            "{self}\n{pad} |\n{line} | {src}\n{pad} | {caret}^{note}",
             line = self.line,
             src = self.source_line
         )
+    }
+
+    /// The same diagnostic with a note.
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        self.note = Some(note.into());
+        self
     }
 }
 

@@ -60,6 +60,7 @@ impl Model {
                 subject: None,
                 message: format!("cannot read the description: {e}"),
                 source_line: String::new(),
+                note: None,
             }])),
         }
     }
