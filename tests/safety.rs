@@ -5,6 +5,7 @@
 mod common;
 
 use std::f64::consts::FRAC_PI_2;
+use wmr::safety::Inputs;
 use wmr::{Circle, Controller, Limits, Posture, Reference, Safe, Status, WheelCommand};
 use wmr_sim::sim::{Actuators, Plant, Rng};
 
@@ -50,7 +51,7 @@ fn limits_hold_and_keep_the_no_slip_equations() {
             } else {
                 1.0
             };
-            let mut safe = Safe::new(Controller::new(&m, &[a], DT).unwrap(), Some(l));
+            let mut safe = Safe::new(Controller::new(&m, &[a], DT).unwrap(), Some(l)).unwrap();
             let mut plant = Plant::new(&m, Actuators::IDEAL, start);
             let n = m.description.wheels.len();
             let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
@@ -60,7 +61,10 @@ fn limits_hold_and_keep_the_no_slip_equations() {
             for k in 0..4000 {
                 plant.measured_angles(&mut angles[..n]);
                 let p = plant.posture;
-                let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &p, &angles[..n]);
+                let s = r.sample(k as f64 * DT);
+                let out = safe
+                    .step(Inputs { sensed: &angles[..n], ..Inputs::new(Some(&s), &p) })
+                    .unwrap();
                 let eta = body(&out.velocity, p.theta);
                 if matches!(out.status, Status::Scaled(_)) {
                     scaled += 1;
@@ -143,8 +147,8 @@ fn scaling_keeps_the_curvature() {
         let p = Posture::new(s0.x, s0.y, common::start_heading(&m, &s0));
         let mut free = Controller::new(&m, &[1.0], DT).unwrap();
         let want = free.step(&s0, &p, &[]).unwrap().velocity;
-        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(tight));
-        let out = safe.step(Some(&s0), 0.0, &p, &[]);
+        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(tight)).unwrap();
+        let out = safe.step(Inputs::new(Some(&s0), &p)).unwrap();
         let Status::Scaled(s) = out.status else { panic!("{name}: {:?}", out.status) };
         assert!(s < 1.0, "{name}: {s}");
         let (a, b) = (body(&want, p.theta), body(&out.velocity, p.theta));
@@ -165,21 +169,24 @@ fn timeout_stops_within_the_deceleration_limit() {
         .unwrap();
     let l = Limits { linear_acceleration: Some(0.5), timeout: Some(0.1), ..Limits::NONE };
     let r = wmr::Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: 0.4, duration: 100.0 };
-    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l));
+    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
     let mut plant = Plant::new(&m, Actuators::IDEAL, Posture::new(0.0, 0.0, 0.0));
     for k in 0..3000 {
-        let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &plant.posture.clone(), &[]);
-        let w = out.wheels.to_vec();
+        let (s, p) = (r.sample(k as f64 * DT), plant.posture);
+        let w = safe.step(Inputs::new(Some(&s), &p)).unwrap().wheels.to_vec();
         plant.step(&w, DT).unwrap();
     }
-    let last = safe.step(Some(&r.sample(3.0)), 0.0, &plant.posture.clone(), &[]).velocity;
+    let (s, p) = (r.sample(3.0), plant.posture);
+    let last = safe.step(Inputs::new(Some(&s), &p)).unwrap().velocity;
     let mut speed = last.vx.hypot(last.vy);
     let v0 = speed;
     let start = plant.posture;
     let mut steps = 0;
     for k in 0..2000 {
         let p = plant.posture;
-        let out = safe.step(Some(&r.sample(3.0)), 0.2 + k as f64 * DT, &p, &[]);
+        let out =
+            safe.step(Inputs { reference_age: 0.2 + k as f64 * DT, ..Inputs::new(Some(&s), &p) });
+        let out = out.unwrap();
         assert_eq!(out.status, Status::Decelerating);
         let v = out.velocity.vx.hypot(out.velocity.vy);
         assert!(speed - v <= 0.5 * DT + 1e-9 && v <= speed + 1e-12, "step {k}: {speed} -> {v}");
@@ -207,9 +214,9 @@ fn halt_zeroes_every_driven_wheel() {
         let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
         let s0 = r.sample(0.0);
         let p = Posture::new(s0.x, s0.y, common::start_heading(&m, &s0));
-        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), None);
-        let before: Vec<Option<f64>> =
-            safe.step(Some(&s0), 0.0, &p, &[]).wheels.iter().map(|w| w.beta()).collect();
+        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), None).unwrap();
+        let out = safe.step(Inputs::new(Some(&s0), &p)).unwrap();
+        let before: Vec<Option<f64>> = out.wheels.iter().map(|w| w.beta()).collect();
         let out = safe.halt();
         assert_eq!(out.status, Status::Halted);
         for (w, b) in out.wheels.iter().zip(&before) {
@@ -232,7 +239,7 @@ fn injected_faults_never_reach_a_wheel() {
     let r = Circle { cx: 0.0, cy: 0.0, radius: 4.0, speed: 0.5, phase: -FRAC_PI_2 };
     let start = Posture::new(0.0, -4.0, -FRAC_PI_2);
     let l = Limits { timeout: Some(0.05), linear_acceleration: Some(2.0), ..Limits::NONE };
-    let mut safe = Safe::new(Controller::new(&m, &[2.0], DT).unwrap(), Some(l));
+    let mut safe = Safe::new(Controller::new(&m, &[2.0], DT).unwrap(), Some(l)).unwrap();
     let mut plant = Plant::new(&m, Actuators::IDEAL, start);
     let mut rng = Rng::new(2024);
     let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
@@ -253,7 +260,16 @@ fn injected_faults_never_reach_a_wheel() {
                 _ => age = if x.is_nan() { x } else { 1.0 },
             }
         }
-        let out = safe.step(Some(&s), age, &p, &[]);
+        let out = safe.step(Inputs { reference_age: age, ..Inputs::new(Some(&s), &p) });
+        if age.is_nan() {
+            // Not an age: refused, nothing commanded; the loop halts.
+            assert!(out.is_err(), "step {k}");
+            let w = safe.halt().wheels.to_vec();
+            faults += 1;
+            plant.step(&w, DT).unwrap();
+            continue;
+        }
+        let out = out.unwrap();
         assert!(out.wheels.iter().all(|w| w.is_finite()), "step {k}");
         match out.status {
             Status::Fault(_) => {
@@ -292,12 +308,13 @@ fn jerk_limits_hold() {
         let r = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.8, phase: 0.0 };
         let s0 = r.sample(0.0);
         let start = Posture::new(s0.x + 0.3, s0.y, common::start_heading(&m, &s0));
-        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l));
+        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
         let mut plant = Plant::new(&m, Actuators::IDEAL, start);
         let mut history: Vec<[f64; 3]> = Vec::new();
         for k in 0..5000 {
             let p = plant.posture;
-            let out = safe.step(Some(&r.sample(k as f64 * DT)), 0.0, &p, &[]);
+            let s = r.sample(k as f64 * DT);
+            let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
             assert!(
                 matches!(out.status, Status::Tracking | Status::Scaled(_)),
                 "{name} step {k}: {:?}",
@@ -326,4 +343,205 @@ fn jerk_limits_hold() {
         let e = (s.x - plant.posture.x).hypot(s.y - plant.posture.y);
         assert!(e < 0.05, "{name}: still tracking ({e} m)");
     }
+}
+
+fn robot(name: &str) -> wmr::model::Model {
+    common::catalogue().into_iter().find(|(_, m)| m.description.name == name).unwrap().1
+}
+
+/// Issue 17, item 3: limits given at run time are checked as the description's parser
+/// checks them, with its message; the descriptions' own limits pass.
+#[test]
+fn run_time_limits_are_validated_like_the_description() {
+    let m = robot("car");
+    let text = std::fs::read_to_string(common::repo_root().join("robots/car.yaml")).unwrap();
+    for key in wmr::LimitKey::ALL {
+        for bad in [0.0, -1.5, f64::NAN, f64::INFINITY] {
+            let mut l = Limits::NONE;
+            l.set(key, Some(bad));
+            let c = Controller::new(&m, &[0.5], DT).unwrap();
+            let err = Safe::new(c, Some(l)).unwrap_err();
+            assert_eq!(err.key, key);
+            let want = format!("limit `{key}` must be positive, found {bad}; omit it for no limit");
+            assert_eq!(err.to_string(), want);
+            if bad.is_finite() {
+                // The same value in the file: the parser says the same.
+                let head = &text[..text.find("limits:").unwrap()];
+                let yaml = format!("{head}limits:\n  {key}: {bad}\n");
+                let parsed = wmr::model::Model::parse("car.yaml", &yaml).unwrap_err().to_string();
+                assert!(parsed.contains(&want), "{key} = {bad}: {parsed}");
+            }
+        }
+    }
+    for (path, m) in common::catalogue() {
+        let c = Controller::new(&m, &[0.5], DT).unwrap();
+        assert!(Safe::new(c, None).is_ok(), "{}", path.display());
+    }
+}
+
+/// Issue 17, item 4: a negative or NaN age and a measured dt that is not positive and
+/// finite are refused with an error, and nothing changes: the next good step is the
+/// one an untouched copy takes.
+#[test]
+fn bad_times_are_refused_and_change_nothing() {
+    use wmr::safety::TimeError;
+    let m = robot("forklift");
+    let r = Circle { cx: 0.0, cy: 0.0, radius: 4.0, speed: 0.5, phase: -FRAC_PI_2 };
+    let l = Limits { timeout: Some(0.1), linear_acceleration: Some(1.0), ..Limits::NONE };
+    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
+    let p = Posture::new(0.1, -4.0, -FRAC_PI_2);
+    for k in 0..50 {
+        safe.step(Inputs::new(Some(&r.sample(k as f64 * DT)), &p)).unwrap();
+    }
+    let s = r.sample(0.05);
+    let good = Inputs::new(Some(&s), &p);
+    for age in [-1e308, -1.0, -1e-300, f64::NAN] {
+        for bad in [Inputs { reference_age: age, ..good }, Inputs { posture_age: age, ..good }] {
+            let before = format!("{safe:?}");
+            let err = safe.step(bad).unwrap_err();
+            let which = match err {
+                TimeError::ReferenceAge(_) if bad.reference_age != 0.0 => "reference",
+                TimeError::PostureAge(_) if bad.posture_age != 0.0 => "posture",
+                other => panic!("{other:?} for {bad:?}"),
+            };
+            assert_eq!(
+                err.to_string(),
+                format!(
+                    "{which} age {age} s is no age: give the seconds since it was measured, 0 or more (infinity if never)"
+                )
+            );
+            assert_eq!(format!("{safe:?}"), before, "the state is unchanged");
+        }
+    }
+    for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        let before = format!("{safe:?}");
+        let err = safe.step(Inputs { dt: Some(dt), ..good }).unwrap_err();
+        assert!(matches!(err, TimeError::SampleTime(_)), "{err:?}");
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "measured sample time {dt} s must be positive and finite (the seconds since the previous step)"
+            )
+        );
+        assert_eq!(format!("{safe:?}"), before, "the state is unchanged");
+    }
+    let mut copy = safe.clone();
+    let (a, b) = (safe.step(good).unwrap(), copy.step(good).unwrap());
+    assert_eq!(a, b);
+    assert!(matches!(a.status, Status::Tracking | Status::Scaled(_)), "{:?}", a.status);
+    // An infinite age is a reference never received: the robot brakes.
+    let out = safe.step(Inputs { reference_age: f64::INFINITY, ..good }).unwrap();
+    assert_eq!(out.status, Status::Decelerating);
+}
+
+/// Issue 17, item 4: every per-step limit uses the measured sample time. A loop that
+/// alternates 0.5 ms and 1.5 ms steps (1 ms nominal) accelerates a mecanum robot and
+/// turns a swerve's modules from rest at exactly the limits per measured step:
+/// speed a t and angle rate t, t the measured time.
+#[test]
+fn per_step_limits_use_the_measured_sample_time() {
+    let (a, rate) = (1.0, 2.0);
+    let l = Limits { linear_acceleration: Some(a), steering_rate: Some(rate), ..Limits::NONE };
+    for name in ["mecanum", "swerve"] {
+        let m = robot(name);
+        // Along G's Y axis: the swerve's modules (at 90 degrees, rolling along X) turn.
+        let r = wmr::Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 100.0 };
+        let r = wmr::WithHeading { path: r, theta: 0.0 };
+        let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
+        let mut plant = Plant::new(&m, Actuators::IDEAL, Posture::new(0.0, 0.0, 0.0));
+        let start: Vec<Option<f64>> = plant.wheels().iter().map(|w| w.beta()).collect();
+        let mut t = 0.0;
+        for k in 0..200 {
+            let dt = if k % 2 == 0 { 0.5e-3 } else { 1.5e-3 };
+            let (s, p) = (r.sample(t), plant.posture);
+            let out = safe.step(Inputs { dt: Some(dt), ..Inputs::new(Some(&s), &p) }).unwrap();
+            t += dt;
+            let v = out.velocity.vx.hypot(out.velocity.vy);
+            for (w, b) in out.wheels.iter().zip(&start) {
+                if let (Some(beta), Some(b)) = (w.beta(), b) {
+                    // The modules must turn a quarter turn: at the rate limit meanwhile.
+                    let turned = (beta - b).abs();
+                    assert!((turned - rate * t).abs() < 1e-9, "{name} step {k}: {turned}");
+                }
+            }
+            if name == "mecanum" {
+                assert!((v - a * t).abs() < 1e-9, "{name} step {k}: {v} m/s at {t} s");
+            }
+            let w = out.wheels.to_vec();
+            plant.step(&w, dt).unwrap();
+        }
+    }
+}
+
+/// Issue 17, item 5: a posture estimate older than the timeout brakes the robot as a
+/// stale reference does, within the deceleration limit, and tracking resumes when it is
+/// fresh again; a posture or reference beyond any physical size is a fault.
+#[test]
+fn a_posture_dropout_times_out_and_a_huge_posture_is_a_fault() {
+    let m = robot("mecanum");
+    let (a, timeout) = (0.5, 0.1);
+    let l = Limits { linear_acceleration: Some(a), timeout: Some(timeout), ..Limits::NONE };
+    let r = wmr::Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: 0.4, duration: 100.0 };
+    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
+    let mut plant = Plant::new(&m, Actuators::IDEAL, Posture::new(0.0, 0.0, 0.0));
+    let mut frozen = plant.posture;
+    let (mut t_stop, mut v0) = (None, 0.0);
+    for k in 0..10_000 {
+        let t = k as f64 * DT;
+        let s = r.sample(t);
+        // The localization drops out from 2 s to 3.5 s: its estimate stays the last.
+        let dropout = (2000..3500).contains(&k);
+        if !dropout {
+            frozen = plant.posture;
+        }
+        let age = if dropout { (k - 1999) as f64 * DT } else { 0.0 };
+        let out = safe.step(Inputs { posture_age: age, ..Inputs::new(Some(&s), &frozen) }).unwrap();
+        let v = out.velocity.vx.hypot(out.velocity.vy);
+        if dropout && age > timeout {
+            assert_eq!(out.status, Status::Decelerating, "step {k}");
+            if v == 0.0 && t_stop.is_none() {
+                t_stop = Some(t);
+            }
+        } else {
+            assert!(matches!(out.status, Status::Tracking | Status::Scaled(_)), "step {k}");
+            if t_stop.is_none() {
+                v0 = v;
+            }
+        }
+        let w = out.wheels.to_vec();
+        plant.step(&w, DT).unwrap();
+    }
+    // Stopped v0 / a after the timeout, v0 the speed of the last step before it.
+    let t_stop = t_stop.expect("stopped");
+    let want = 2.0 + timeout + v0 / a;
+    assert!((t_stop - want).abs() < 3.0 * DT, "stopped at {t_stop} s, not {want} s");
+    // Tracking resumed: the gap (at most the 1.5 s the reference ran, 0.6 m) closes at
+    // the pole, 1/s, once the speed it asks (at most 0.4 + 0.6 m/s) is reached at a,
+    // in 2 s: after 6.5 s it is below 0.6 m e^-(6.5 - 2).
+    let s = r.sample(10.0);
+    let e = (s.x - plant.posture.x).hypot(s.y - plant.posture.y);
+    assert!(e < 0.6 * (-(6.5f64 - 2.0)).exp(), "tracking resumed: {e} m");
+
+    let msg = |what: &str| {
+        format!("the {what} is beyond any physical size (|x|, |y| <= 1e8 m, |theta| <= 1e9 rad)")
+    };
+    let s = r.sample(0.0);
+    for (x, y, theta) in [(1e308, 0.0, 0.0), (0.0, -1.0001e8, 0.0), (0.0, 0.0, 1.0001e9)] {
+        let p = Posture::new(x, y, theta);
+        let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
+        assert_eq!(out.status, Status::Fault(Box::leak(msg("estimated posture").into_boxed_str())));
+        assert!(out.wheels.iter().all(|w| w.phi_dot() == 0.0));
+        let mut far = s;
+        far.x = x;
+        far.y = y;
+        far.theta = theta;
+        let out = safe.step(Inputs::new(Some(&far), &Posture::new(0.0, 0.0, 0.0))).unwrap();
+        assert_eq!(out.status, Status::Fault(Box::leak(msg("reference").into_boxed_str())));
+    }
+    // At the bound: a posture, not a fault.
+    let p = Posture::new(1e8, -1e8, 1e9);
+    let mut near = r.sample(0.0);
+    (near.x, near.y, near.theta) = (1e8, -1e8, 1e9);
+    let out = safe.step(Inputs::new(Some(&near), &p)).unwrap();
+    assert!(!matches!(out.status, Status::Fault(_)), "{:?}", out.status);
 }

@@ -10,10 +10,25 @@
 use crate::command::{Rates, WheelCommand};
 use crate::control::{ControlError, Controller, body_velocity};
 use crate::kinematics::{Kinematics, MAX_WHEELS};
-use crate::limits::Limits;
+use crate::limits::{LimitError, Limits};
 use crate::math::Float;
 use crate::reference::{Sample, wrap};
-use crate::types::{Posture, WheelKind, to_global};
+use crate::types::{Posture, Velocity, WheelKind, to_global};
+use core::fmt;
+
+/// Largest |x| and |y| (m) of an estimated posture or a reference that is not a fault:
+/// farther than any map of the Earth's surface (its circumference is 4e7 m). A posture
+/// beyond it is a broken estimate, whatever its finiteness.
+pub const MAX_POSITION: f64 = 1.0e8;
+
+/// Largest |theta| (rad) of an estimated posture or a reference that is not a fault: an
+/// unwrapped heading after three years of turning at 10 rad/s, which `f64` still
+/// resolves to 1.2e-7 rad.
+pub const MAX_HEADING: f64 = 1.0e9;
+
+/// How far (rad) a steered wheel may lag behind the angle its motion needs while the
+/// robot moves: the robot slows linearly with the lag and is stopped from here on.
+const CATCH_UP: f64 = 0.35;
 
 /// What a safe step did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,12 +37,13 @@ pub enum Status<F> {
     Tracking,
     /// The command scaled by this factor (< 1) to keep the limits.
     Scaled(F),
-    /// The reference is older than the timeout, or the limits could not be met along
-    /// the command: decelerating along the last motion within the acceleration limits.
+    /// The reference or the posture estimate is older than the timeout, or the limits
+    /// could not be met along the command: decelerating along the last motion within
+    /// the acceleration limits, then at rest.
     Decelerating,
     /// Every driven wheel at zero, steering held.
     Halted,
-    /// The inputs were refused (the reason); the wheels are halted.
+    /// The inputs were refused (the reason); the wheels are halted at once.
     Fault(&'static str),
 }
 
@@ -42,7 +58,79 @@ pub struct SafeOutput<'a, F> {
     pub status: Status<F>,
 }
 
-/// A controller behind limits, timeouts and fault handling.
+/// One safe step's inputs. Ages are seconds from when the value was measured to now:
+/// 0 or more, infinity for never.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inputs<'a, F> {
+    /// The reference sample; `None` brakes the robot to a stop.
+    pub reference: Option<&'a Sample<F>>,
+    /// How old the reference sample is (s).
+    pub reference_age: F,
+    /// The estimated posture.
+    pub posture: &'a Posture<F>,
+    /// How old the posture estimate is (s): a dropped-out localization is a timeout
+    /// of its own.
+    pub posture_age: F,
+    /// Per wheel, the sensed angles of castors (other entries ignored; empty: keep the
+    /// last ones).
+    pub sensed: &'a [F],
+    /// The time since the previous step, as measured (s); `None`: the controller's
+    /// sample time. Every per-step limit (acceleration, jerk, steering rate) uses it.
+    pub dt: Option<F>,
+}
+
+impl<'a, F: Float> Inputs<'a, F> {
+    /// A fresh reference (or none) and posture, no sensed angles, the nominal period;
+    /// set the other fields with struct update syntax.
+    pub fn new(reference: Option<&'a Sample<F>>, posture: &'a Posture<F>) -> Self {
+        Inputs {
+            reference,
+            reference_age: F::ZERO,
+            posture,
+            posture_age: F::ZERO,
+            sensed: &[],
+            dt: None,
+        }
+    }
+}
+
+/// A time input that is no time: the step was refused and nothing changed (call
+/// [`Safe::halt`] or retry with the right value).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum TimeError {
+    /// The reference's age (s) is negative or NaN.
+    ReferenceAge(f64),
+    /// The posture estimate's age (s) is negative or NaN.
+    PostureAge(f64),
+    /// The measured time since the previous step (s) is not positive and finite.
+    SampleTime(f64),
+}
+
+impl fmt::Display for TimeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let age = |f: &mut fmt::Formatter<'_>, what: &str, v: f64| {
+            write!(
+                f,
+                "{what} age {v} s is no age: give the seconds since it was measured, 0 or \
+                 more (infinity if never)"
+            )
+        };
+        match *self {
+            TimeError::ReferenceAge(v) => age(f, "reference", v),
+            TimeError::PostureAge(v) => age(f, "posture", v),
+            TimeError::SampleTime(v) => write!(
+                f,
+                "measured sample time {v} s must be positive and finite (the seconds since \
+                 the previous step)"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for TimeError {}
+
+/// A controller behind limits, steering ranges, timeouts and fault handling.
 #[derive(Clone, Debug)]
 pub struct Safe<K: Kinematics> {
     controller: Controller<K>,
@@ -52,30 +140,41 @@ pub struct Safe<K: Kinematics> {
     body: [K::Float; 3],
     /// ... and of the one before, for the jerk limits.
     body_before: [K::Float; 3],
+    /// The time between those two commands.
+    dt_last: K::Float,
     halted: bool,
     n: usize,
 }
 
 impl<K: Kinematics> Safe<K> {
     /// Wraps a controller with the robot's limits (from its description), or others.
-    pub fn new(controller: Controller<K>, limits: Option<Limits<K::Float>>) -> Self {
+    /// Either are checked as the description's parser checks them
+    /// ([`Limits::validate`]): a zero, negative, NaN or infinite limit would disable a
+    /// check or stall the robot.
+    pub fn new(
+        controller: Controller<K>,
+        limits: Option<Limits<K::Float>>,
+    ) -> Result<Self, LimitError> {
         let kin = controller.kinematics();
         let n = kin.wheel_count().min(MAX_WHEELS);
         let limits = limits.unwrap_or_else(|| kin.limits());
+        limits.validate()?;
         let mut wheels = [WheelCommand::rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
         for (i, w) in wheels.iter_mut().enumerate().take(n) {
             let spec = kin.wheel(i);
             *w = WheelCommand::rest(spec.kind, spec.initial_angle);
         }
-        Safe {
+        let dt_last = controller.sample_time();
+        Ok(Safe {
             controller,
             limits,
             wheels,
             body: [K::Float::ZERO; 3],
             body_before: [K::Float::ZERO; 3],
+            dt_last,
             halted: false,
             n,
-        }
+        })
     }
 
     /// The wrapped controller.
@@ -88,127 +187,144 @@ impl<K: Kinematics> Safe<K> {
         &self.limits
     }
 
+    /// Whether the last step left every driven wheel at rest.
+    pub fn is_halted(&self) -> bool {
+        self.halted
+    }
+
     /// Stops at once: every driven wheel to zero, steering held. The next `step` with a
     /// good, fresh reference resumes.
     pub fn halt(&mut self) -> SafeOutput<'_, K::Float> {
-        self.halt_wheels();
-        self.halted = true;
-        self.output(Status::Halted)
+        self.halt_wheels(self.controller.sample_time());
+        self.output(Status::Halted, None)
     }
 
-    fn halt_wheels(&mut self) {
+    fn halt_wheels(&mut self, dt: K::Float) {
         for w in &mut self.wheels[..self.n] {
             *w = w.at_rest();
         }
+        self.commit([K::Float::ZERO; 3], dt);
+        self.halted = true;
+    }
+
+    /// Records the body velocity of the command just made.
+    fn commit(&mut self, body: [K::Float; 3], dt: K::Float) {
         self.body_before = self.body;
-        self.body = [K::Float::ZERO; 3];
+        self.body = body;
+        self.dt_last = dt;
     }
 
-    fn output(&self, status: Status<K::Float>) -> SafeOutput<'_, K::Float> {
-        SafeOutput { wheels: &self.wheels[..self.n], velocity: self.g_velocity_of(None), status }
+    fn at_rest(&self) -> bool {
+        let [u, v, w] = self.body;
+        u.hypot(v) + w.abs() <= K::Float::STANDSTILL
     }
 
-    fn g_velocity_of(&self, theta: Option<K::Float>) -> Rates<K::Float> {
+    fn output(
+        &self,
+        status: Status<K::Float>,
+        theta: Option<K::Float>,
+    ) -> SafeOutput<'_, K::Float> {
         let [u, v, w] = self.body;
         let (vx, vy) = to_global(theta.unwrap_or(K::Float::ZERO).sin_cos(), u, v);
-        Rates { vx, vy, omega: w }
+        SafeOutput { wheels: &self.wheels[..self.n], velocity: Rates { vx, vy, omega: w }, status }
     }
 
-    /// One safe step. `age` is how old the reference sample is (s); a sample older than
-    /// the timeout, or none, decelerates the robot to a stop within its acceleration
-    /// limits. Non-finite inputs halt the wheels and report a fault; the next good step
-    /// resumes tracking.
+    /// One safe step.
+    ///
+    /// A reference older than the timeout, or none, or a posture estimate older than
+    /// it, decelerates the robot to a stop within its acceleration limits (an infinite
+    /// age does so without a timeout too). A non-finite posture, reference or sensed
+    /// angle, or a posture or reference position beyond [`MAX_POSITION`] or heading
+    /// beyond [`MAX_HEADING`], halts the wheels and reports a fault; the next good step
+    /// resumes. A negative or NaN age, or a measured `dt` that is not positive and
+    /// finite, is refused with an error that leaves everything as it was.
     pub fn step(
         &mut self,
-        reference: Option<&Sample<K::Float>>,
-        age: K::Float,
-        estimate: &Posture<K::Float>,
-        sensed: &[K::Float],
-    ) -> SafeOutput<'_, K::Float> {
-        let dt = self.controller.sample_time();
-        if !(estimate.x.is_finite() && estimate.y.is_finite() && estimate.theta.is_finite()) {
-            self.halt_wheels();
-            return self.output(Status::Fault("the estimated posture is not finite"));
+        inputs: Inputs<'_, K::Float>,
+    ) -> Result<SafeOutput<'_, K::Float>, TimeError> {
+        let z = K::Float::ZERO;
+        let age_ok = |a: K::Float| a >= z;
+        if !age_ok(inputs.reference_age) {
+            return Err(TimeError::ReferenceAge(inputs.reference_age.to_f64()));
         }
-        if sensed.iter().any(|a| !a.is_finite()) {
-            self.halt_wheels();
-            return self.output(Status::Fault("a sensed angle is not finite"));
+        if !age_ok(inputs.posture_age) {
+            return Err(TimeError::PostureAge(inputs.posture_age.to_f64()));
         }
-        let stale = !age.is_finite() || self.limits.timeout.is_some_and(|t| age > t);
-        let reference = match reference {
-            Some(r) if !stale => r,
-            _ => return self.decelerate(estimate, sensed, dt),
+        let dt = match inputs.dt {
+            Some(dt) if !(dt.is_finite() && dt > z) => {
+                return Err(TimeError::SampleTime(dt.to_f64()));
+            }
+            Some(dt) => dt,
+            None => self.controller.sample_time(),
         };
-        let prev_wheels = self.wheels;
-        let prev_body = self.body;
-        let out = match self.controller.step(reference, estimate, sensed) {
-            Ok(o) => (o.velocity, {
-                let mut w = [WheelCommand::rest(WheelKind::Fixed, K::Float::ZERO); MAX_WHEELS];
-                w[..o.wheels.len()].copy_from_slice(o.wheels);
-                w
-            }),
+        let Inputs { reference, posture: estimate, sensed, .. } = inputs;
+        if let Some(fault) = fault(reference, estimate, sensed) {
+            // At rest, the heading does not matter (and may be the fault).
+            self.halt_wheels(dt);
+            return Ok(self.output(Status::Fault(fault), None));
+        }
+        let timeout = self.limits.timeout;
+        let stale = |age: K::Float| !age.is_finite() || timeout.is_some_and(|t| age > t);
+        let reference = match reference {
+            Some(r) if !stale(inputs.reference_age) && !stale(inputs.posture_age) => r,
+            _ => return Ok(self.decelerate(estimate, sensed, dt, Status::Decelerating)),
+        };
+        let n = self.n;
+        let mut wheels = self.wheels;
+        let velocity = match self.controller.step(reference, estimate, sensed) {
+            Ok(o) => {
+                wheels[..n].copy_from_slice(o.wheels);
+                o.velocity
+            }
             Err(ControlError::NonFinite(what)) => {
-                self.halt_wheels();
-                return self.output(Status::Fault(what));
+                self.halt_wheels(dt);
+                return Ok(self.output(Status::Fault(what), None));
             }
             Err(_) => {
-                // The inverse kinematics refused the command (e.g. a steering angle that
-                // must be reached by reorienting): stop rather than guess.
-                return self.decelerate(estimate, sensed, dt);
+                // The inverse kinematics refused the control velocity: stop rather than
+                // guess.
+                return Ok(self.decelerate(estimate, sensed, dt, Status::Decelerating));
             }
         };
-        let (velocity, mut wheels) = out;
         let body = body_velocity(&velocity, estimate.theta);
         // Steering that cannot turn this far in one step turns at the limit, and the robot
-        // slows until it catches up (stopped when 0.35 rad or more behind): an upper bound
-        // on the scale, as hard as the others, so the acceleration limits still hold.
+        // slows until it catches up: an upper bound on the scale, as hard as the others,
+        // so the acceleration limits still hold.
         let catch_up = match self.limits.steering_rate {
             Some(rate) => {
-                let excess =
-                    limit_steering(&mut wheels[..self.n], &prev_wheels[..self.n], rate * dt);
-                max(K::Float::ZERO, K::Float::ONE - excess / K::Float::from_f64(0.35))
+                let behind = limit_steering(&mut wheels[..n], &self.wheels[..n], rate * dt);
+                max(z, K::Float::ONE - behind / K::Float::from_f64(CATCH_UP))
             }
             None => K::Float::ONE,
         };
-        let Some(s) = self.scale(&body, &wheels, &prev_wheels, &prev_body, dt, catch_up) else {
-            return self.decelerate(estimate, sensed, dt);
+        let s = match self.scale(&body, &wheels, dt, catch_up) {
+            Some(s) if s >= z && s <= K::Float::ONE => s,
+            _ => return Ok(self.decelerate(estimate, sensed, dt, Status::Decelerating)),
         };
-        if !(s >= K::Float::ZERO && s <= K::Float::ONE) {
-            return self.decelerate(estimate, sensed, dt);
-        }
-        for w in &mut wheels[..self.n] {
+        for w in &mut wheels[..n] {
             *w = w.scaled(s);
         }
-        if wheels[..self.n].iter().any(|w| !w.is_finite()) {
-            self.halt_wheels();
-            return self.output(Status::Fault("a command would not be finite"));
+        if wheels[..n].iter().any(|w| !w.is_finite()) {
+            self.halt_wheels(dt);
+            return Ok(
+                self.output(Status::Fault("a command would not be finite"), Some(estimate.theta))
+            );
         }
         self.wheels = wheels;
-        self.body_before = self.body;
-        self.body = [body[0] * s, body[1] * s, body[2] * s];
-        self.halted = false;
+        self.commit([body[0] * s, body[1] * s, body[2] * s], dt);
+        self.halted = self.at_rest();
         let status = if s < K::Float::ONE { Status::Scaled(s) } else { Status::Tracking };
-        SafeOutput {
-            wheels: &self.wheels[..self.n],
-            velocity: self.g_velocity_of(Some(estimate.theta)),
-            status,
-        }
+        Ok(self.output(status, Some(estimate.theta)))
     }
 
-    /// The interval of scales s in [0, upper] that keep every speed and acceleration
-    /// limit, or `None` if it is empty.
-    fn bounds(
+    /// The largest s no speed limit forbids.
+    fn speed_bound(
         &self,
         body: &[K::Float; 3],
         wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
-        prev: &[WheelCommand<K::Float>; MAX_WHEELS],
-        prev_body: &[K::Float; 3],
-        dt: K::Float,
         upper: K::Float,
-    ) -> Option<(K::Float, K::Float)> {
-        let z = K::Float::ZERO;
+    ) -> K::Float {
         let l = &self.limits;
-        let mut lo = z;
         let mut hi = upper;
         let speed = body[0].hypot(body[1]);
         if let Some(v) = l.linear_speed
@@ -221,22 +337,38 @@ impl<K: Kinematics> Safe<K> {
         {
             hi = min(hi, w / body[2].abs());
         }
+        if let Some(m) = l.wheel_speed {
+            for (i, w) in wheels[..self.n].iter().enumerate() {
+                let phi = w.phi_dot().abs();
+                if phi > m && self.controller.kinematics().wheel(i).driven {
+                    hi = min(hi, m / phi);
+                }
+            }
+        }
+        hi
+    }
+
+    /// The interval of scales s in [0, upper] that keep every speed and acceleration
+    /// limit from the last command, or `None` if it is empty.
+    fn bounds(
+        &self,
+        body: &[K::Float; 3],
+        wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
+        dt: K::Float,
+        upper: K::Float,
+    ) -> Option<(K::Float, K::Float)> {
+        let l = &self.limits;
+        let (prev, prev_body) = (&self.wheels, &self.body);
+        let mut lo = K::Float::ZERO;
+        let mut hi = self.speed_bound(body, wheels, upper);
         for i in 0..self.n {
-            if !self.controller.kinematics().wheel(i).driven {
-                continue;
-            }
-            let (phi, was) = (wheels[i].phi_dot(), prev[i].phi_dot());
-            if let Some(m) = l.wheel_speed
-                && phi.abs() > m
-            {
-                hi = min(hi, m / phi.abs());
-            }
             // |s phi - was| <= a dt. A castor's rotation also follows its swing, which no
             // scale can undo: its acceleration limit is not enforced (soft).
             if let Some(a) = l.wheel_acceleration
+                && self.controller.kinematics().wheel(i).driven
                 && !matches!(wheels[i], WheelCommand::Castor(_))
             {
-                let (x, y) = interval(phi, was, a * dt)?;
+                let (x, y) = interval(wheels[i].phi_dot(), prev[i].phi_dot(), a * dt)?;
                 lo = max(lo, x);
                 hi = min(hi, y);
             }
@@ -254,35 +386,35 @@ impl<K: Kinematics> Safe<K> {
         (lo <= hi + K::Float::from_f64(1e-12)).then_some((lo, hi))
     }
 
-    /// The largest s in [0, 1] within every limit (jerk as near as they allow), or
+    /// The largest s in [0, upper] within every limit (jerk as near as they allow), or
     /// `None` if none is.
     fn scale(
         &self,
         body: &[K::Float; 3],
         wheels: &[WheelCommand<K::Float>; MAX_WHEELS],
-        prev: &[WheelCommand<K::Float>; MAX_WHEELS],
-        prev_body: &[K::Float; 3],
         dt: K::Float,
         upper: K::Float,
     ) -> Option<K::Float> {
-        let (lo, hi) = self.bounds(body, wheels, prev, prev_body, dt, upper)?;
+        let (lo, hi) = self.bounds(body, wheels, dt, upper)?;
         let speed = body[0].hypot(body[1]);
         let l = &self.limits;
         // Jerk (soft): the change of acceleration along the path (of the speed, which the
-        // scale sets; the direction is the command's) and of omega. Where it conflicts
-        // with the hard limits above it yields: s goes as near its interval as they allow.
-        let pp = &self.body_before;
+        // scale sets; the direction is the command's) and of omega, each acceleration
+        // over its own step. Where it conflicts with the hard limits above it yields: s
+        // goes as near its interval as they allow.
+        let (now, before) = (&self.body, &self.body_before);
+        // Where the last acceleration would carry this step's value.
+        let ahead = |x: K::Float, was: K::Float| x + (x - was) * dt / self.dt_last;
         let (mut jl, mut jh) = (K::Float::from_f64(-1e300), K::Float::from_f64(1e300));
         if let Some(j) = l.linear_jerk {
-            let (now, before) = (prev_body[0].hypot(prev_body[1]), pp[0].hypot(pp[1]));
-            if let Some((x, y)) = interval(speed, now * two::<K::Float>() - before, j * dt * dt) {
+            let at = ahead(now[0].hypot(now[1]), before[0].hypot(before[1]));
+            if let Some((x, y)) = interval(speed, at, j * dt * dt) {
                 jl = max(jl, x);
                 jh = min(jh, y);
             }
         }
         if let Some(j) = l.angular_jerk
-            && let Some((x, y)) =
-                interval(body[2], prev_body[2] * two::<K::Float>() - pp[2], j * dt * dt)
+            && let Some((x, y)) = interval(body[2], ahead(now[2], before[2]), j * dt * dt)
         {
             jl = max(jl, x);
             jh = min(jh, y);
@@ -302,37 +434,36 @@ impl<K: Kinematics> Safe<K> {
 
     /// Slows the last motion as fast as the limits allow (at once where there are
     /// none), keeping its body velocity's direction: its path. The wheels are those of
-    /// the last body velocity at the current posture and sensed angles (a castor's motion
-    /// depends on its angle, which moved), scaled by the smallest s the acceleration
-    /// limits accept; if the inverse kinematics refuses, the last command is scaled.
+    /// the last body velocity at the current posture, commanded steering and sensed
+    /// castor angles (a castor's motion depends on its angle, which moved), scaled by the
+    /// smallest s the acceleration limits accept; if the inverse kinematics refuses, the
+    /// last command is scaled. At rest, every driven wheel at zero and steering held.
     fn decelerate(
         &mut self,
         estimate: &Posture<K::Float>,
         sensed: &[K::Float],
         dt: K::Float,
+        status: Status<K::Float>,
     ) -> SafeOutput<'_, K::Float> {
         let z = K::Float::ZERO;
-        let body = self.body;
-        if body[0].hypot(body[1]) + body[2].abs() <= K::Float::from_f64(1e-9) {
-            self.halt_wheels();
-            self.halted = true;
-            return self.output(Status::Decelerating);
+        if self.at_rest() {
+            self.halt_wheels(dt);
+            return self.output(status, Some(estimate.theta));
         }
-        let n = self.n;
+        let (n, body) = (self.n, self.body);
+        let kin = self.controller.kinematics();
         let mut angles = [z; MAX_WHEELS];
         angles[..n].copy_from_slice(self.controller.angles());
         for (i, a) in sensed.iter().enumerate().take(n) {
-            if self.controller.kinematics().wheel(i).kind == WheelKind::Castor {
+            if kin.wheel(i).kind == WheelKind::Castor {
                 angles[i] = *a;
             }
         }
-        let g = self.g_velocity_of(Some(estimate.theta));
-        let velocity = crate::types::Velocity::new(g.vx, g.vy, g.omega);
+        let [u, v, w] = body;
+        let (vx, vy) = to_global(estimate.theta.sin_cos(), u, v);
         let mut now = self.wheels;
-        let solved = self
-            .controller
-            .kinematics()
-            .inverse_into(estimate, &velocity, &angles[..n], &mut now[..n])
+        let solved = kin
+            .inverse_into(estimate, &Velocity::new(vx, vy, w), &angles[..n], &mut now[..n])
             .is_ok()
             && now[..n].iter().all(|c| c.is_finite());
         let mut base = if solved { now } else { self.wheels };
@@ -341,15 +472,15 @@ impl<K: Kinematics> Safe<K> {
             limit_steering(&mut base[..n], &self.wheels[..n], rate * dt);
         }
         // The smallest scale the limits accept (s = 0, a stop, where they allow it).
-        let s = match self.bounds(&body, &base, &self.wheels, &body, dt, K::Float::ONE) {
-            Some((lo, _)) => max(lo, z),
+        let s = match self.bounds(&body, &base, dt, K::Float::ONE) {
+            Some((lo, _)) => min(max(lo, z), K::Float::ONE),
             None => {
                 // The wheel limits cannot all hold (a castor swung): keep the body's
                 // acceleration limits, slowing by s changes x by (1 - s)|x|.
                 let mut s = z;
                 for (limit, x) in [
-                    (self.limits.linear_acceleration, body[0].hypot(body[1])),
-                    (self.limits.angular_acceleration, body[2].abs()),
+                    (self.limits.linear_acceleration, u.hypot(v)),
+                    (self.limits.angular_acceleration, w.abs()),
                 ] {
                     if let Some(a) = limit
                         && x > z
@@ -362,26 +493,47 @@ impl<K: Kinematics> Safe<K> {
             }
         };
         if s <= z {
-            self.halt_wheels();
-            self.halted = true;
-            return self.output(Status::Decelerating);
+            self.halt_wheels(dt);
+            return self.output(status, Some(estimate.theta));
         }
         for (w, b) in self.wheels[..n].iter_mut().zip(&base[..n]) {
             *w = b.scaled(s);
         }
-        self.body_before = self.body;
-        self.body = [body[0] * s, body[1] * s, body[2] * s];
-        SafeOutput {
-            wheels: &self.wheels[..self.n],
-            velocity: self.g_velocity_of(Some(estimate.theta)),
-            status: Status::Decelerating,
-        }
+        self.commit([u * s, v * s, w * s], dt);
+        self.halted = false;
+        self.output(status, Some(estimate.theta))
     }
+}
 
-    /// Whether the last step left every driven wheel at rest.
-    pub fn is_halted(&self) -> bool {
-        self.halted
+/// Why these inputs must not reach a wheel, if they must not.
+fn fault<F: Float>(
+    reference: Option<&Sample<F>>,
+    estimate: &Posture<F>,
+    sensed: &[F],
+) -> Option<&'static str> {
+    let (pos, head) = (F::from_f64(MAX_POSITION), F::from_f64(MAX_HEADING));
+    let beyond = |x: F, y: F, theta: F| x.abs() > pos || y.abs() > pos || theta.abs() > head;
+    let p = estimate;
+    if !(p.x.is_finite() && p.y.is_finite() && p.theta.is_finite()) {
+        return Some("the estimated posture is not finite");
     }
+    if beyond(p.x, p.y, p.theta) {
+        return Some(
+            "the estimated posture is beyond any physical size (|x|, |y| <= 1e8 m, |theta| <= 1e9 rad)",
+        );
+    }
+    if sensed.iter().any(|a| !a.is_finite()) {
+        return Some("a sensed angle is not finite");
+    }
+    // A non-finite reference is the controller's to report.
+    if let Some(r) = reference
+        && beyond(r.x, r.y, r.theta)
+    {
+        return Some(
+            "the reference is beyond any physical size (|x|, |y| <= 1e8 m, |theta| <= 1e9 rad)",
+        );
+    }
+    None
 }
 
 /// Turns each orientable wheel at most `step` from its previous angle; returns the
@@ -427,10 +579,6 @@ fn interval2<F: Float>(c: [F; 2], p: [F; 2], r: F) -> Option<(F, F)> {
     }
     let d = disc.sqrt();
     Some(((cp - d) / cc, (cp + d) / cc))
-}
-
-fn two<F: Float>() -> F {
-    F::from_f64(2.0)
 }
 
 fn min<F: Float>(a: F, b: F) -> F {
