@@ -1,6 +1,8 @@
 //! Safe commands for every catalogue robot: limits that keep the path (and the no-slip
-//! equations), acceleration and steering-rate limits step to step, timeouts that stop
-//! within the deceleration limit, halts, and injected faults that never reach a wheel.
+//! equations), acceleration and steering-rate limits step to step, steering that stays
+//! in its range and never jumps a turn, timeouts (of the reference and of the posture)
+//! that stop within the deceleration limit, halts, validated limits and times, and
+//! injected faults that never reach a wheel (issue 17's findings, one test each).
 
 mod common;
 
@@ -32,25 +34,23 @@ fn body(v: &wmr::Rates, theta: f64) -> [f64; 3] {
 }
 
 /// On every robot, a fast reference is tracked in closed loop behind the limits: every
-/// command keeps the no-slip equations, the speed limits, and the acceleration and
-/// steering-rate limits from one step to the next.
+/// command keeps the no-slip equations, the speed limits, the steering ranges, and the
+/// acceleration and steering-rate limits from one step to the next.
 #[test]
 fn limits_hold_and_keep_the_no_slip_equations() {
     let l = limits();
-    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 1.5, phase: 0.0 };
     // A polyline whose corner asks every steered wheel to turn at once.
     let corner = wmr::Polyline { points: vec![[3.0, 0.0], [3.0, 1.5], [0.0, 1.5]], speed: 1.0 };
     for (path, m) in common::catalogue() {
+        // A car's steering range bounds its curvature (the car turns no tighter than
+        // 4.5 m): its circle is wider and its poles gentler.
+        let car_like =
+            m.class.robot_type == wmr::RobotType::Type4 && m.class.axle == wmr::AxleCase::OnAxle;
+        let (radius, a) = if car_like { (6.0, 0.5) } else { (3.0, 1.0) };
+        let circle = Circle { cx: 0.0, cy: 0.0, radius, speed: 1.5, phase: 0.0 };
         for (which, r) in [("circle", &circle as &dyn Reference<f64>), ("corner", &corner)] {
             let s0 = r.sample(0.0);
             let start = Posture::new(s0.x + 0.2, s0.y, common::start_heading(&m, &s0));
-            let a = if m.class.robot_type == wmr::RobotType::Type4
-                && m.class.axle == wmr::AxleCase::OnAxle
-            {
-                0.5
-            } else {
-                1.0
-            };
             let mut safe = Safe::new(Controller::new(&m, &[a], DT).unwrap(), Some(l)).unwrap();
             let mut plant = Plant::new(&m, Actuators::IDEAL, start);
             let n = m.description.wheels.len();
@@ -116,6 +116,13 @@ fn limits_hold_and_keep_the_no_slip_equations() {
                         assert!(
                             (a.beta - b.beta).abs() <= 2.0 * DT + 1e-9,
                             "{what}: steering rate"
+                        );
+                        let range = wmr::Kinematics::wheel(&m, i).steering_range;
+                        assert!(
+                            !a.reorient
+                                && range.is_none_or(|(lo, hi)| lo <= a.beta && a.beta <= hi),
+                            "{what}: wheel {i} at {} outside {range:?}",
+                            a.beta
                         );
                     }
                 }
@@ -347,6 +354,121 @@ fn jerk_limits_hold() {
 
 fn robot(name: &str) -> wmr::model::Model {
     common::catalogue().into_iter().find(|(_, m)| m.description.name == name).unwrap().1
+}
+
+/// Issue 17, item 1: the car (front steering [55, 125] degrees) started 3 m beside a
+/// line needs more steering than its range allows. No command leaves the range or
+/// carries `reorient`; while it cannot steer the motion, the car stops (the rear wheels
+/// brake within their acceleration limit) and turns its front wheels toward the angle
+/// needed at the rate limit; it goes on when the motion is reachable, and converges.
+#[test]
+fn a_wheel_out_of_range_stops_the_robot_to_reorient() {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/car.yaml")]
+    struct Car;
+    let m = robot("car");
+    let lim = m.description.limits;
+    let (rate, accel) = (lim.steering_rate.unwrap(), lim.wheel_acceleration.unwrap());
+    let ranges: Vec<_> = (0..4).map(|i| wmr::Kinematics::wheel(&Car, i).steering_range).collect();
+    assert_eq!(ranges[2], Some((55f64.to_radians(), 125f64.to_radians())));
+    let mut safe = Safe::new(Controller::new(Car, &[0.5], DT).unwrap(), None).unwrap();
+    let mut plant = Plant::new(Car, Actuators::IDEAL, Posture::new(0.0, 0.0, 0.0));
+    let r = wmr::Line { x0: 0.0, y0: 3.0, heading: 0.0, speed: 0.8, duration: 100.0 };
+    let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
+    let (mut reorienting, mut at_edge) = (0, 0);
+    for k in 0..30_000 {
+        let (s, p) = (r.sample(k as f64 * DT), plant.posture);
+        let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
+        let what = format!("step {k} {:?}", out.status);
+        for (i, (w, q)) in out.wheels.iter().zip(&prev).enumerate() {
+            if let WheelCommand::Orientable(c) = w {
+                let (lo, hi) = ranges[i].unwrap();
+                assert!(!c.reorient && lo <= c.beta && c.beta <= hi, "{what}: wheel {i} {c:?}");
+                let was = q.beta().unwrap();
+                assert!((c.beta - was).abs() <= rate * DT + 1e-12, "{what}: steering rate");
+                at_edge += usize::from(c.beta == lo || c.beta == hi);
+            } else {
+                assert!((w.phi_dot() - q.phi_dot()).abs() <= accel * DT + 1e-9, "{what}");
+            }
+        }
+        let eta = body(&out.velocity, p.theta);
+        match out.status {
+            Status::Reorienting => {
+                reorienting += 1;
+                // Braking: the rear wheels never speed up; at rest, the steering turns.
+                for (w, q) in out.wheels[..2].iter().zip(&prev) {
+                    assert!(w.phi_dot().abs() <= q.phi_dot().abs(), "{what}: braking");
+                }
+            }
+            Status::Tracking => {
+                // The command is the car's exact kinematics: its wheels do not slip.
+                assert!(common::no_slip(&m, out.wheels, eta) < 1e-9, "{what}: no-slip");
+            }
+            _ => {}
+        }
+        prev = out.wheels.to_vec();
+        plant.step(&prev, DT).unwrap();
+    }
+    // The stop took place, and the wheels were held at the end of their range.
+    assert!(reorienting > 1000 && at_edge > 1000, "{reorienting} reorienting, {at_edge} at edge");
+    let e = (plant.posture.y - 3.0).abs();
+    assert!(e < 1e-3, "the car went on and reached the line: {e} m off");
+}
+
+/// Counts the steps at which a swerve's steering moves more than `rate` dt, raw or
+/// wrapped, under a steering-rate limit, on the project's plant whose steering actuator
+/// turns at that rate; checks the actuator follows every command exactly.
+fn swerve_steering_jumps(r: &dyn Reference<f64>, steps: usize) -> (usize, f64) {
+    let m = robot("swerve");
+    let rate = 2.0;
+    let l = Limits { steering_rate: Some(rate), ..Limits::NONE };
+    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
+    let act = Actuators { steer_rate_limit: Some(rate), ..Actuators::IDEAL };
+    let s0 = r.sample(0.0);
+    let mut plant = Plant::new(&m, act, Posture::new(s0.x, s0.y, s0.theta));
+    let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
+    let mut jumps = 0;
+    for k in 0..steps {
+        let (s, p) = (r.sample(k as f64 * DT), plant.posture);
+        let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
+        for (w, q) in out.wheels.iter().zip(&prev) {
+            let d = w.beta().unwrap() - q.beta().unwrap();
+            if d.abs() > rate * DT + 1e-12 || wmr::reference::wrap(d).abs() > rate * DT + 1e-12 {
+                jumps += 1;
+            }
+        }
+        prev = out.wheels.to_vec();
+        plant.step(&prev, DT).unwrap();
+        for (a, c) in plant.wheels().iter().zip(&prev) {
+            assert_eq!(a.beta(), c.beta(), "step {k}: the actuator follows the command");
+        }
+    }
+    let s = r.sample(steps as f64 * DT);
+    (jumps, (s.x - plant.posture.x).hypot(s.y - plant.posture.y))
+}
+
+/// Issue 17, item 2: under a steering-rate limit a swerve's module angles stay
+/// continuous (no 2 pi jump) from the limiter to the command. The issue's 24 headings
+/// from rest, and a direction that turns in the robot's frame faster than the steering
+/// may (which once let the limiter's target drift by more than pi and jump a turn).
+#[test]
+fn limited_steering_never_jumps_a_turn() {
+    for h in 0..24 {
+        let heading = (h as f64 * 15.0).to_radians();
+        let line = wmr::Line { x0: 0.0, y0: 0.0, heading, speed: 0.3, duration: 1e3 };
+        let r = wmr::WithHeading { path: line, theta: 0.0 };
+        let (jumps, e) = swerve_steering_jumps(&r, 6000);
+        assert_eq!(jumps, 0, "heading {heading} rad");
+        // The modules turn at most a quarter turn (the nearest branch) at 2 rad/s, while
+        // the reference runs ahead at 0.3 m/s; then the error decays at the pole, 1/s.
+        let turn = FRAC_PI_2 / 2.0;
+        let bound = 0.3 * turn * (-(6.0 - turn)).exp();
+        assert!(e < bound, "heading {heading}: {e} m, bound {bound} m");
+    }
+    // 3 rad/s of the path's direction against 2 rad/s of steering.
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 0.15, speed: 0.45, phase: 0.0 };
+    let (jumps, _) = swerve_steering_jumps(&wmr::WithHeading { path: circle, theta: 0.0 }, 10_000);
+    assert_eq!(jumps, 0);
 }
 
 /// Issue 17, item 3: limits given at run time are checked as the description's parser

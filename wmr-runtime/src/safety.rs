@@ -1,18 +1,27 @@
 //! Commands safe to send to a real robot, for every robot type at once: limits that keep
-//! the path, timeouts, halts, and faults that never reach a wheel. `no_std`, no heap.
+//! the path, steering that stays in its range and turns within its rate, timeouts,
+//! halts, and faults that never reach a wheel. `no_std`, no heap.
 //!
 //! Every wheel motion is linear in the robot's body velocity at a given steering (eqs.
 //! 10, 17-20), so scaling the whole velocity by s in [0, 1] scales every wheel command
 //! by s and keeps the steering angles, the direction of motion and the curvature
 //! omega / v: the path. [`Safe`] picks the largest such s that keeps every limit, instead
 //! of clipping wheels one by one (which would change the path).
+//!
+//! Steering angles are continuous from the controller to the command: an unlimited
+//! wheel takes the branch beta + k pi nearest its commanded angle (the steering rule of
+//! [`crate::steer`]), a ranged one the reachable branch nearest it, and the rate limiter
+//! turns each wheel by the plain difference, so a wheel never jumps a turn nor crosses
+//! out of its range. A motion that needs an angle no branch of the range reaches (the
+//! command's `reorient` flag) is the planned stop of Table 4: [`Status::Reorienting`].
 
-use crate::command::{Rates, WheelCommand};
+use crate::command::{OrientableCommand, Rates, WheelCommand};
 use crate::control::{ControlError, Controller, body_velocity};
 use crate::kinematics::{Kinematics, MAX_WHEELS};
 use crate::limits::{LimitError, Limits};
 use crate::math::Float;
-use crate::reference::{Sample, wrap};
+use crate::reference::Sample;
+use crate::steer;
 use crate::types::{Posture, Velocity, WheelKind, to_global};
 use core::fmt;
 
@@ -37,6 +46,15 @@ pub enum Status<F> {
     Tracking,
     /// The command scaled by this factor (< 1) to keep the limits.
     Scaled(F),
+    /// A stop to reorient the steering (the planned stop of Table 4): the motion asked
+    /// for needs a steering angle outside a wheel's range, or one the wheels lag 0.35
+    /// rad or more behind. The robot brakes along its last motion within its
+    /// acceleration limits with the steering held; at rest, the driven wheels stay at
+    /// zero and the steering turns within its rate limit toward the angles needed,
+    /// clamped to the ranges. Tracking resumes once the controller's motion is
+    /// reachable; while it is not (a car asked to turn tighter than it can), the robot
+    /// stays at rest.
+    Reorienting,
     /// The reference or the posture estimate is older than the timeout, or the limits
     /// could not be met along the command: decelerating along the last motion within
     /// the acceleration limits, then at rest.
@@ -286,17 +304,27 @@ impl<K: Kinematics> Safe<K> {
                 return Ok(self.decelerate(estimate, sensed, dt, Status::Decelerating));
             }
         };
+        // The controller chose each branch near its own previous angles; the wheels are
+        // at the commanded ones.
+        let mut reorient = false;
+        for (i, (w, was)) in wheels[..n].iter_mut().zip(&self.wheels).enumerate() {
+            if let WheelCommand::Orientable(c) = w {
+                let from = was.beta().unwrap_or(c.beta);
+                let range = self.controller.kinematics().wheel(i).steering_range;
+                *c = nearest_branch(*c, range, from);
+                reorient |= c.reorient;
+            }
+        }
+        if reorient {
+            return Ok(self.reorient(estimate, sensed, dt, &wheels));
+        }
         let body = body_velocity(&velocity, estimate.theta);
         // Steering that cannot turn this far in one step turns at the limit, and the robot
         // slows until it catches up: an upper bound on the scale, as hard as the others,
         // so the acceleration limits still hold.
-        let catch_up = match self.limits.steering_rate {
-            Some(rate) => {
-                let behind = limit_steering(&mut wheels[..n], &self.wheels[..n], rate * dt);
-                max(z, K::Float::ONE - behind / K::Float::from_f64(CATCH_UP))
-            }
-            None => K::Float::ONE,
-        };
+        let prev = self.wheels;
+        let behind = self.steer_toward(&mut wheels, &prev, dt);
+        let catch_up = max(z, K::Float::ONE - behind / K::Float::from_f64(CATCH_UP));
         let s = match self.scale(&body, &wheels, dt, catch_up) {
             Some(s) if s >= z && s <= K::Float::ONE => s,
             _ => return Ok(self.decelerate(estimate, sensed, dt, Status::Decelerating)),
@@ -313,8 +341,74 @@ impl<K: Kinematics> Safe<K> {
         self.wheels = wheels;
         self.commit([body[0] * s, body[1] * s, body[2] * s], dt);
         self.halted = self.at_rest();
-        let status = if s < K::Float::ONE { Status::Scaled(s) } else { Status::Tracking };
+        let status = if s == z && behind > z {
+            Status::Reorienting
+        } else if s < K::Float::ONE {
+            Status::Scaled(s)
+        } else {
+            Status::Tracking
+        };
         Ok(self.output(status, Some(estimate.theta)))
+    }
+
+    /// The stop of [`Status::Reorienting`]: brake along the last motion; at rest, turn
+    /// the steering toward `targets` (the controller's command, each branch nearest the
+    /// commanded angle), inside the ranges and within the rate limit, every driven
+    /// wheel at zero.
+    fn reorient(
+        &mut self,
+        estimate: &Posture<K::Float>,
+        sensed: &[K::Float],
+        dt: K::Float,
+        targets: &[WheelCommand<K::Float>; MAX_WHEELS],
+    ) -> SafeOutput<'_, K::Float> {
+        if !self.at_rest() {
+            return self.decelerate(estimate, sensed, dt, Status::Reorienting);
+        }
+        let mut wheels = self.wheels;
+        for (w, t) in wheels[..self.n].iter_mut().zip(&targets[..self.n]) {
+            *w = t.at_rest();
+        }
+        let prev = self.wheels;
+        self.steer_toward(&mut wheels, &prev, dt);
+        self.wheels = wheels;
+        self.commit([K::Float::ZERO; 3], dt);
+        self.halted = true;
+        self.output(Status::Reorienting, Some(estimate.theta))
+    }
+
+    /// Turns each orientable wheel of `wheels` from its angle in `previous` toward its
+    /// own, by at most the steering rate times `dt`, and keeps it inside its range;
+    /// returns the largest angle any wheel is left behind by. The difference is taken as
+    /// it is, never wrapped: the branch was chosen nearest the previous angle, so an
+    /// unlimited wheel turns the short way and a ranged one stays between two angles of
+    /// its range.
+    fn steer_toward(
+        &self,
+        wheels: &mut [WheelCommand<K::Float>; MAX_WHEELS],
+        previous: &[WheelCommand<K::Float>; MAX_WHEELS],
+        dt: K::Float,
+    ) -> K::Float {
+        let step = self.limits.steering_rate.map(|rate| rate * dt);
+        let mut behind = K::Float::ZERO;
+        for i in 0..self.n {
+            if let (WheelCommand::Orientable(c), WheelCommand::Orientable(q)) =
+                (&mut wheels[i], &previous[i])
+            {
+                let range = self.controller.kinematics().wheel(i).steering_range;
+                let target = clamp_to(range, c.beta);
+                let want = target - q.beta;
+                c.beta = match step {
+                    Some(step) if want.abs() > step => {
+                        behind = max(behind, want.abs() - step);
+                        clamp_to(range, q.beta + if want > K::Float::ZERO { step } else { -step })
+                    }
+                    _ => target,
+                };
+                c.reorient = false;
+            }
+        }
+        behind
     }
 
     /// The largest s no speed limit forbids.
@@ -453,11 +547,12 @@ impl<K: Kinematics> Safe<K> {
         let (n, body) = (self.n, self.body);
         let kin = self.controller.kinematics();
         let mut angles = [z; MAX_WHEELS];
-        angles[..n].copy_from_slice(self.controller.angles());
-        for (i, a) in sensed.iter().enumerate().take(n) {
-            if kin.wheel(i).kind == WheelKind::Castor {
-                angles[i] = *a;
-            }
+        for (i, (angle, was)) in angles[..n].iter_mut().zip(&self.wheels).enumerate() {
+            let castor = kin.wheel(i).kind == WheelKind::Castor;
+            *angle = match sensed.get(i) {
+                Some(a) if castor => *a,
+                _ => was.beta().unwrap_or(z),
+            };
         }
         let [u, v, w] = body;
         let (vx, vy) = to_global(estimate.theta.sin_cos(), u, v);
@@ -467,10 +562,9 @@ impl<K: Kinematics> Safe<K> {
             .is_ok()
             && now[..n].iter().all(|c| c.is_finite());
         let mut base = if solved { now } else { self.wheels };
-        // Steering keeps its rate limit while braking too.
-        if let Some(rate) = self.limits.steering_rate {
-            limit_steering(&mut base[..n], &self.wheels[..n], rate * dt);
-        }
+        // Steering keeps its range and rate limit while braking too.
+        let prev = self.wheels;
+        self.steer_toward(&mut base, &prev, dt);
         // The smallest scale the limits accept (s = 0, a stop, where they allow it).
         let s = match self.bounds(&body, &base, dt, K::Float::ONE) {
             Some((lo, _)) => min(max(lo, z), K::Float::ONE),
@@ -536,24 +630,39 @@ fn fault<F: Float>(
     None
 }
 
-/// Turns each orientable wheel at most `step` from its previous angle; returns the
-/// largest angle any wheel is left behind by.
-fn limit_steering<F: Float>(
-    wheels: &mut [WheelCommand<F>],
-    previous: &[WheelCommand<F>],
-    step: F,
-) -> F {
-    let mut behind = F::ZERO;
-    for (w, p) in wheels.iter_mut().zip(previous) {
-        if let (WheelCommand::Orientable(c), WheelCommand::Orientable(q)) = (w, p) {
-            let want = wrap(c.beta - q.beta);
-            if want.abs() > step {
-                behind = max(behind, want.abs() - step);
-                c.beta = q.beta + if want > F::ZERO { step } else { -step };
-            }
-        }
+/// Of an orientable wheel's command beta + k pi (phi_dot flipped for odd k, eqs. 8 and
+/// 10), the branch nearest the angle `from`, by the steering rules themselves: an
+/// unlimited wheel's nearest one; a ranged wheel's reachable one nearest, or the command
+/// as it is where none is reachable (flagged `reorient`, its branch nearest the range).
+fn nearest_branch<F: Float>(
+    c: OrientableCommand<F>,
+    range: Option<(F, F)>,
+    from: F,
+) -> OrientableCommand<F> {
+    // Within a quarter turn of `from` no other branch is nearer (nor, in range, nearer
+    // and reachable).
+    if c.reorient || (c.beta - from).abs() <= F::PI / F::from_f64(2.0) {
+        return c;
     }
-    behind
+    // The contact direction (a, b) = -(sin beta, cos beta) has c.beta as its branch of
+    // phi_dot = +1 at r = 1 (eqs. 8, 10): the rules' answer is beta + 2 m pi where they
+    // return phi_dot > 0, beta + pi + 2 m pi (phi_dot flipped) otherwise.
+    let (s, co) = c.beta.sin_cos();
+    let unit = match range {
+        None => steer::steer_free(-s, -co, F::ONE, from),
+        Some(r) => steer::steer_wide(-s, -co, F::ONE, r, from),
+    };
+    let phi_dot = if unit.phi_dot > F::ZERO { c.phi_dot } else { -c.phi_dot };
+    OrientableCommand { beta: unit.beta, phi_dot, reorient: unit.reorient }
+}
+
+/// `beta` clamped to `range`, if any.
+fn clamp_to<F: Float>(range: Option<(F, F)>, beta: F) -> F {
+    match range {
+        Some((lo, _)) if beta < lo => lo,
+        Some((_, hi)) if beta > hi => hi,
+        _ => beta,
+    }
 }
 
 /// The s with |s x - was| <= r, as an interval; `None` if empty.
