@@ -55,7 +55,7 @@ fn limits_hold_and_keep_the_no_slip_equations() {
             let mut plant = Plant::new(&m, Actuators::IDEAL, start);
             let n = m.description.wheels.len();
             let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
-            let mut prev_body = [0.0; 3];
+            let mut prev_body = [0.0f64; 3];
             let mut scaled = 0;
             let mut angles = [0.0; 16];
             for k in 0..4000 {
@@ -89,24 +89,30 @@ fn limits_hold_and_keep_the_no_slip_equations() {
                     eta[0].hypot(eta[1]) <= 0.4 + 1e-9 && eta[2].abs() <= 0.6 + 1e-9,
                     "{what}: {eta:?}"
                 );
+                // A castor's rotation follows its swing, which no scale undoes: where a
+                // driven castor reaches its speed limit while braking, the speed limit
+                // wins and the robot brakes harder (documented); every other step keeps
+                // the acceleration limits.
+                let castor_at_limit = out.status == Status::Decelerating
+                    && out.wheels.iter().zip(&m.description.wheels).any(|(w, d)| {
+                        d.driven
+                            && matches!(w, WheelCommand::Castor(_))
+                            && w.phi_dot().abs() >= 4.0 - 1e-9
+                    });
+                let slowing = eta[0].hypot(eta[1]) <= prev_body[0].hypot(prev_body[1])
+                    && eta[2].abs() <= prev_body[2].abs();
                 assert!(
-                    (eta[0] - prev_body[0]).hypot(eta[1] - prev_body[1]) <= 1.0 * DT + 1e-9,
-                    "{what}: linear acceleration"
-                );
-                assert!(
-                    (eta[2] - prev_body[2]).abs() <= 2.0 * DT + 1e-9,
-                    "{what}: angular acceleration"
+                    castor_at_limit && slowing
+                        || (eta[0] - prev_body[0]).hypot(eta[1] - prev_body[1]) <= 1.0 * DT + 1e-9
+                            && (eta[2] - prev_body[2]).abs() <= 2.0 * DT + 1e-9,
+                    "{what}: acceleration"
                 );
                 for (i, (w, q)) in out.wheels.iter().zip(&prev).enumerate() {
                     if m.description.wheels[i].driven {
-                        // A castor's rotation follows its swing, which no scale undoes:
-                        // its limits are soft (documented), the others hard.
+                        assert!(w.phi_dot().abs() <= 4.0 + 1e-9, "{what}: wheel speed");
+                        // A castor's acceleration limit is soft (its swing), the others
+                        // hard.
                         let castor = matches!(w, WheelCommand::Castor(_));
-                        let braking = out.status == Status::Decelerating;
-                        assert!(
-                            castor && braking || w.phi_dot().abs() <= 4.0 + 1e-9,
-                            "{what}: wheel speed"
-                        );
                         assert!(
                             castor || (w.phi_dot() - q.phi_dot()).abs() <= 20.0 * DT + 1e-9,
                             "{what}: wheel acceleration"

@@ -411,7 +411,8 @@ impl<K: Kinematics> Safe<K> {
         behind
     }
 
-    /// The largest s no speed limit forbids.
+    /// The largest s no speed limit forbids (a bound on braking too: braking harder is
+    /// always safe, exceeding a speed is not).
     fn speed_bound(
         &self,
         body: &[K::Float; 3],
@@ -570,7 +571,8 @@ impl<K: Kinematics> Safe<K> {
             Some((lo, _)) => min(max(lo, z), K::Float::ONE),
             None => {
                 // The wheel limits cannot all hold (a castor swung): keep the body's
-                // acceleration limits, slowing by s changes x by (1 - s)|x|.
+                // acceleration limits, slowing by s changes x by (1 - s)|x|, and every
+                // speed limit.
                 let mut s = z;
                 for (limit, x) in [
                     (self.limits.linear_acceleration, u.hypot(v)),
@@ -582,8 +584,7 @@ impl<K: Kinematics> Safe<K> {
                         s = max(s, K::Float::ONE - a * dt / x);
                     }
                 }
-                // (A swinging castor may then exceed its wheel limits while braking.)
-                s
+                min(s, self.speed_bound(&body, &base, K::Float::ONE))
             }
         };
         if s <= z {
