@@ -263,10 +263,11 @@ mod tests {
     fn two_quadrant_is_wide_on_its_range() {
         // A grid through b = 0, and b at rounding level of either sign (a motion along
         // the axle computed with cos(pi/2) = 6e-17).
-        let bs: Vec<f64> = (0..41)
-            .map(|j| (j as f64 - 20.0) * 0.11)
-            .chain([6e-17, -6e-17, 1e-13, -1e-13])
-            .collect();
+        let mut bs = [0.0; 45];
+        for (j, b) in bs.iter_mut().enumerate().take(41) {
+            *b = (j as f64 - 20.0) * 0.11;
+        }
+        bs[41..].copy_from_slice(&[6e-17, -6e-17, 1e-13, -1e-13]);
         for i in 0..41 {
             for &b in &bs {
                 let a = (i as f64 - 20.0) * 0.13;
