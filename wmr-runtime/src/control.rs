@@ -3,7 +3,8 @@
 //! wheel data live in fixed arrays of [`MAX_WHEELS`].
 
 use crate::command::{Rates, WheelCommand};
-use crate::error::{FkError, IkError};
+use crate::error::IkError;
+use crate::estimate::{EstimateError, compose, increment};
 use crate::kinematics::{Kinematics, MAX_WHEELS};
 use crate::math::Float;
 use crate::reference::{Sample, wrap};
@@ -361,19 +362,11 @@ fn clamp<F: Float>(x: F, limit: F) -> F {
 }
 
 /// One exact step of the posture for a body velocity (u, v, w) held for `dt`: the arc
-/// the robot drives, not a straight-line Euler step.
+/// the robot drives (the exponential map of SE(2), [`crate::estimate::increment`]), not a
+/// straight-line Euler step.
 pub fn arc_step<F: Float>(p: &Posture<F>, body: [F; 3], dt: F) -> Posture<F> {
     let [u, v, w] = body;
-    let dth = w * dt;
-    // In R at the start of the step: integral of rot(w t) (u, v) dt.
-    let (dx, dy) = if dth.abs() < F::from_f64(1e-9) {
-        (u * dt - v * dth * dt / F::from_f64(2.0), v * dt + u * dth * dt / F::from_f64(2.0))
-    } else {
-        let (s, c) = (dth.sin(), dth.cos());
-        ((u * s - v * (F::ONE - c)) / w, (u * (F::ONE - c) + v * s) / w)
-    };
-    let (s, c) = (p.theta.sin(), p.theta.cos());
-    Posture::new(p.x + dx * c - dy * s, p.y + dx * s + dy * c, p.theta + dth)
+    compose(p, increment([u * dt, v * dt, w * dt]))
 }
 
 /// The body velocity (u, v, w) of a G velocity at heading theta (eq. 4).
@@ -405,17 +398,25 @@ impl<F: Float> DeadReckoning<F> {
         self.residual = F::ZERO;
     }
 
-    /// Integrates the sensed wheel motions over `dt`.
+    /// Integrates the sensed wheel motions over `dt` (positive and finite). A refused
+    /// update (bad dt, readings the forward kinematics refuses, a result that overflows)
+    /// leaves the estimate as it was.
     pub fn update<K: Kinematics<Float = F>>(
         &mut self,
         kin: &K,
         sensed: &[WheelCommand<F>],
         dt: F,
-    ) -> Result<Rates<F>, FkError> {
+    ) -> Result<Rates<F>, EstimateError> {
+        if !(dt.is_finite() && dt > F::ZERO) {
+            return Err(EstimateError::SampleTime(dt.to_f64()));
+        }
         let odo = kin.forward_from(self.posture.theta, sensed)?;
+        let next = arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
+        if !(next.x.is_finite() && next.y.is_finite() && next.theta.is_finite()) {
+            return Err(EstimateError::NonFinite("the estimate (the readings are too large)"));
+        }
         self.residual = odo.residual;
-        self.posture =
-            arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
+        self.posture = next;
         Ok(odo.velocity)
     }
 }

@@ -11,6 +11,7 @@
 mod command;
 pub mod control;
 mod error;
+pub mod estimate;
 pub mod eval;
 mod info;
 mod kinematics;
@@ -35,6 +36,7 @@ pub use error::{
     FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE, TOO_LARGE, WheelName,
     missing_omega_message,
 };
+pub use estimate::{EstimateError, Estimator, Fix, GyroReading, Heading};
 pub use eval::WheelReading;
 pub use info::{RobotInfo, WheelInfo};
 pub use kinematics::{Kinematics, MAX_WHEELS, WheelSpec};

@@ -6,12 +6,56 @@
 // Wheels are indexed across parallel fixed arrays (specs, actual, commands, states).
 #![allow(clippy::needless_range_loop)]
 
+use std::collections::VecDeque;
 use wmr_runtime::control::{arc_step, body_velocity};
 use wmr_runtime::reference::wrap;
 use wmr_runtime::{
-    ControlError, Controller, DeadReckoning, FkError, Kinematics, MAX_WHEELS, Posture, Reference,
-    Sample, Velocity, WheelCommand, WheelKind,
+    ControlError, Controller, DeadReckoning, EstimateError, Estimator, Fix, FkError, GyroReading,
+    Kinematics, MAX_WHEELS, Posture, Reference, Sample, Velocity, WheelCommand, WheelKind,
 };
+
+/// Steps of history the plant's estimator keeps: late fixes up to this many control
+/// steps old can be applied at their time (0.25 s latency at 1 kHz needs 250).
+pub const HISTORY: usize = 1024;
+
+/// The sensors an estimating plant adds to its encoders ([`Plant::with_estimator`]).
+/// Their draws come from a generator of their own, so that the encoders' draws stay
+/// those of the same seed without them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensors {
+    /// Seed of the gyro's and the fixes' noise.
+    pub seed: u64,
+    /// A gyro reading the true heading plus white noise of this deviation (rad) every
+    /// step, zeroed at the start heading; `None`: no gyro.
+    pub gyro: Option<f64>,
+    /// Absolute fixes, if any.
+    pub fixes: Option<FixSensor>,
+}
+
+/// Absolute fixes of the true posture at a rate, with Gaussian noise, delivered late.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FixSensor {
+    /// Fixes per second.
+    pub rate: f64,
+    /// Deviation of x and y (m).
+    pub sigma_xy: f64,
+    /// Deviation of theta (rad); `None`: position-only fixes.
+    pub sigma_theta: Option<f64>,
+    /// Delay between measuring a fix and delivering it (s).
+    pub latency: f64,
+}
+
+/// The estimator of a plant, its extra sensors and what they delivered.
+#[derive(Clone, Debug)]
+struct Estimating {
+    estimator: Estimator<f64, HISTORY>,
+    sensors: Sensors,
+    rng: Rng,
+    next_fix: f64,
+    queue: VecDeque<(f64, Fix<f64>)>,
+    delivered: Vec<(f64, Posture)>,
+    refused: usize,
+}
 
 /// Steering actuator dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -133,6 +177,8 @@ pub struct Plant<K: Kinematics<Float = f64>> {
     n: usize,
     rng: Rng,
     odometry: Option<DeadReckoning<f64>>,
+    estimating: Option<Box<Estimating>>,
+    time: f64,
 }
 
 impl<K: Kinematics<Float = f64>> Plant<K> {
@@ -146,7 +192,18 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
         let seed = actuators.noise.map_or(0, |n| n.seed);
         let rng = Rng::new(seed);
-        Plant { kin, actuators, posture, actual, rate: [0.0; MAX_WHEELS], n, rng, odometry: None }
+        Plant {
+            kin,
+            actuators,
+            posture,
+            actual,
+            rate: [0.0; MAX_WHEELS],
+            n,
+            rng,
+            odometry: None,
+            estimating: None,
+            time: 0.0,
+        }
     }
 
     /// Localizes by dead reckoning from the encoders ([`Plant::encoders`], noisy with
@@ -155,6 +212,43 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
     pub fn with_odometry(mut self) -> Self {
         self.odometry = Some(DeadReckoning::new(self.posture));
         self
+    }
+
+    /// Localizes by `estimator` (configured by the caller: wheel noise, heading source,
+    /// latency) fed with the encoders ([`Plant::encoders`]) and `sensors`: a gyro zeroed
+    /// at the present heading, and fixes of the true posture delivered `latency` late.
+    /// From here on [`Plant::measured_posture`] is the estimate.
+    pub fn with_estimator(
+        mut self,
+        mut estimator: Estimator<f64, HISTORY>,
+        sensors: Sensors,
+    ) -> Self {
+        estimator.set_gyro_offset(Some(self.posture.theta));
+        self.estimating = Some(Box::new(Estimating {
+            estimator,
+            sensors,
+            rng: Rng::new(sensors.seed ^ 0x6a09_e667_f3bc_c908),
+            next_fix: self.time,
+            queue: VecDeque::new(),
+            delivered: Vec::new(),
+            refused: 0,
+        }));
+        self
+    }
+
+    /// The estimator, when the plant localizes by one.
+    pub fn estimator(&self) -> Option<&Estimator<f64, HISTORY>> {
+        self.estimating.as_ref().map(|e| &e.estimator)
+    }
+
+    /// The fixes delivered to the estimator so far: (time measured, fix).
+    pub fn fixes(&self) -> &[(f64, Posture)] {
+        self.estimating.as_ref().map_or(&[], |e| &e.delivered)
+    }
+
+    /// Fixes the estimator refused (too late for its history).
+    pub fn refused_fixes(&self) -> usize {
+        self.estimating.as_ref().map_or(0, |e| e.refused)
     }
 
     /// The dead reckoning, when the plant localizes by it.
@@ -192,6 +286,9 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
     pub fn measured_posture(&mut self) -> Posture {
         if let Some(odometry) = &self.odometry {
             return odometry.posture;
+        }
+        if let Some(e) = &self.estimating {
+            return e.estimator.posture();
         }
         match self.actuators.noise {
             Some(n) => Posture::new(
@@ -287,12 +384,72 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
         self.posture =
             arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
-        if self.odometry.is_some() {
+        self.time += dt;
+        if self.odometry.is_some() || self.estimating.is_some() {
             // What the encoders read over this step, integrated as an application would.
             let mut read = self.actual;
             self.encoders(&mut read[..self.n]);
             if let Some(odometry) = &mut self.odometry {
-                odometry.update(&self.kin, &read[..self.n], dt)?;
+                odometry.update(&self.kin, &read[..self.n], dt).map_err(fk)?;
+            }
+            if let Some(e) = &mut self.estimating {
+                e.step(&self.kin, &read[..self.n], self.posture, self.time, dt)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The kinematic error behind an estimator's refusal (the plant's own steps are
+/// positive and finite, so only the readings can be refused).
+fn fk(e: EstimateError) -> FkError {
+    match e {
+        EstimateError::Kinematics(e) => e,
+        _ => FkError::NonFinite("the estimate"),
+    }
+}
+
+impl Estimating {
+    /// One step: the gyro and the encoders, then the fixes that are due.
+    fn step<K: Kinematics<Float = f64>>(
+        &mut self,
+        kin: &K,
+        read: &[WheelCommand],
+        truth: Posture,
+        t: f64,
+        dt: f64,
+    ) -> Result<(), FkError> {
+        let start = self.estimator.gyro_offset().unwrap_or(0.0);
+        let gyro = self
+            .sensors
+            .gyro
+            .map(|sigma| GyroReading::Angle(truth.theta - start + sigma * self.rng.normal()));
+        self.estimator.update(kin, read, gyro, dt).map_err(fk)?;
+        if let Some(f) = self.sensors.fixes {
+            if f.rate > 0.0 && t + 1e-9 * dt >= self.next_fix {
+                self.next_fix += 1.0 / f.rate;
+                let x = truth.x + f.sigma_xy * self.rng.normal();
+                let y = truth.y + f.sigma_xy * self.rng.normal();
+                let fix = match f.sigma_theta {
+                    Some(s) => {
+                        let theta = truth.theta + s * self.rng.normal();
+                        Fix::posture(Posture::new(x, y, theta), f.sigma_xy, s)
+                    }
+                    None => Fix::position(x, y, f.sigma_xy),
+                };
+                self.queue.push_back((t, fix));
+            }
+            while let Some(&(stamp, fix)) = self.queue.front() {
+                if stamp + f.latency > t + 1e-9 * dt {
+                    break;
+                }
+                self.queue.pop_front();
+                match self.estimator.add_fix(fix, stamp) {
+                    Ok(_) => self
+                        .delivered
+                        .push((stamp, Posture::new(fix.x, fix.y, fix.theta.unwrap_or(f64::NAN)))),
+                    Err(_) => self.refused += 1,
+                }
             }
         }
         Ok(())
@@ -349,6 +506,9 @@ pub struct Record {
     pub commands: Vec<WheelCommand>,
     /// The actual wheel motions.
     pub actual: Vec<WheelCommand>,
+    /// The posture the controller was given, where the plant localizes by odometry or
+    /// an estimator (after the step's measurements).
+    pub estimate: Option<Posture>,
 }
 
 /// A closed-loop run.
@@ -361,9 +521,27 @@ pub struct Trace {
     /// Where the plant localizes by odometry: the distance between its estimate and the
     /// true posture at the end (m).
     pub drift: Option<f64>,
+    /// The fixes an estimating plant delivered: (time measured, fix; theta NaN for
+    /// position-only fixes).
+    pub fixes: Vec<(f64, Posture)>,
+    /// Fixes its estimator refused.
+    pub refused_fixes: usize,
 }
 
 impl Trace {
+    /// The estimate's position error |estimate - true| over the records: (mean, max,
+    /// final), in m; `None` without an estimate.
+    pub fn estimate_errors(&self) -> Option<(f64, f64, f64)> {
+        let errors: Vec<f64> = self
+            .records
+            .iter()
+            .filter_map(|r| r.estimate.map(|e| (e.x - r.posture.x).hypot(e.y - r.posture.y)))
+            .collect();
+        let last = *errors.last()?;
+        let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+        Some((mean, errors.iter().copied().fold(0.0, f64::max), last))
+    }
+
     /// Largest |error| of a coordinate from time `from` on.
     pub fn peak(&self, coord: usize, from: f64) -> f64 {
         self.records
@@ -486,6 +664,10 @@ where
                 errors: [r.x - pt.x, r.y - pt.y, wrap(r.theta - pt.theta)],
                 commands: last[..n].to_vec(),
                 actual: plant.wheels().to_vec(),
+                estimate: plant
+                    .odometry()
+                    .map(|o| o.posture)
+                    .or(plant.estimator().map(|e| e.posture())),
             });
             progress(t);
         }
@@ -497,6 +679,8 @@ where
         let (e, p) = (o.posture, plant.posture);
         (e.x - p.x).hypot(e.y - p.y)
     });
+    trace.fixes = plant.fixes().to_vec();
+    trace.refused_fixes = plant.refused_fixes();
     Ok(trace)
 }
 
