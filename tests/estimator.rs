@@ -780,3 +780,79 @@ fn derived_f32_estimates_like_f64() {
     let bare = arc_end(Posture::default(), [1.0, 0.0, 0.5], 10.0);
     assert!((b.x - bare.x).hypot(b.y - bare.y) > 1e-3, "{b:?}");
 }
+
+/// The model with every position and castor offset scaled (the geometry `wmr calibrate`
+/// fits).
+fn scaled(model: &Model, scale: f64) -> Result<Model, String> {
+    let mut d = model.description.clone();
+    for w in &mut d.wheels {
+        w.x *= scale;
+        w.y *= scale;
+        if let KindParams::Castor { offset, .. } = &mut w.params {
+            *offset *= scale;
+        }
+    }
+    let class = wmr::model::classify::classify(&d).map_err(|e| e.to_string())?;
+    let plan = Box::new(wmr::model::plan::plan(&d, &class));
+    Ok(Model { description: d, class, plan })
+}
+
+/// Item 6: a differential drive whose left wheel is 2 % larger and whose track is 5 %
+/// wider than its description drives UMBmark's square (4 m, clockwise then
+/// counter-clockwise), logged as `wmr simulate --csv` writes it; the calibration
+/// recovers both to better than 0.1 %, and dead reckoning's end-point error over the
+/// run drops more than tenfold. With a gyro-only log (no positions) the radius ratio
+/// and the track are found up to the common scale the heading cannot see.
+#[test]
+fn calibration_recovers_radius_and_track() {
+    use wmr_sim::calibrate::{Log, calibrate};
+    let nominal = robot("differential_drive");
+    let mut truth = scaled(&nominal, 1.05).unwrap();
+    truth.description.wheels[0].radius *= 1.02;
+    let truth = {
+        let class = wmr::model::classify::classify(&truth.description).unwrap();
+        let plan = Box::new(wmr::model::plan::plan(&truth.description, &class));
+        Model { plan, class, description: truth.description }
+    };
+    let square = |cw: bool| -> Vec<[f64; 2]> {
+        let y = if cw { -4.0 } else { 4.0 };
+        vec![[0.0, 0.0], [4.0, 0.0], [4.0, y], [0.0, y], [0.0, 0.0]]
+    };
+    let mut points = square(true);
+    points.extend(square(false).into_iter().skip(1));
+    let reference = wmr::Polyline { points, speed: 0.5 };
+    let dt = 0.01;
+    let mut ctrl = Controller::new(&truth, &[1.0], dt).unwrap();
+    let mut plant = Plant::new(&truth, Actuators::IDEAL, Posture::default());
+    let trace =
+        wmr_sim::run(&mut ctrl, &mut plant, &reference, reference.duration(), 1, |_| {}).unwrap();
+    let csv = wmr_sim::report::csv(&truth, &trace);
+    let log = Log::parse(&nominal, &csv).unwrap();
+    let c = calibrate(&log, 2.0, |s| scaled(&nominal, s)).unwrap();
+    println!("{c:?}");
+    assert!((c.radius[0] / 1.02 - 1.0).abs() < 1e-3, "{c:?}");
+    assert!((c.radius[1] - 1.0).abs() < 1e-3, "{c:?}");
+    assert!((c.geometry / 1.05 - 1.0).abs() < 1e-3, "{c:?}");
+    assert!(c.before > 10.0 * c.after, "{c:?}");
+    // Gyro only: x, y blank. Radii and track scale together, so compare ratios.
+    let blank: String = csv
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells[4] = "";
+            cells[5] = "";
+            format!("{}\n", cells.join(","))
+        })
+        .collect();
+    let log = Log::parse(&nominal, &blank).unwrap();
+    assert!(!log.has_position());
+    let g = calibrate(&log, 2.0, |s| scaled(&nominal, s)).unwrap();
+    println!("{g:?}");
+    let ratio = g.radius[0] / g.radius[1];
+    assert!((ratio / 1.02 - 1.0).abs() < 1e-3, "{g:?}");
+    assert!(g.before > 10.0 * g.after, "{g:?}");
+}

@@ -2,6 +2,7 @@
 //! One module per group of subcommands; what they print is `render`'s.
 
 mod args;
+mod estimate;
 mod kinematics;
 mod render;
 mod simulate;
@@ -92,6 +93,21 @@ enum Command {
         /// Write plots here (SVG).
         #[arg(long)]
         svg: Option<String>,
+        #[command(flatten)]
+        estimator: estimate::EstimatorArgs,
+    },
+    /// Odometry calibration (UMBmark's spirit): the wheel radii and the geometry scale
+    /// that make a logged run's wheel readings reproduce its logged postures.
+    Calibrate {
+        /// The robot description (YAML).
+        file: String,
+        /// The run: the CSV of `wmr simulate --csv` (x, y, theta: the measured posture,
+        /// x and y empty for a gyro-only log; NAME_phi_dot and NAME_beta: the readings).
+        #[arg(long)]
+        log: String,
+        /// Length of the dead-reckoning windows fitted (s).
+        #[arg(long, default_value_t = 2.0)]
+        window: f64,
     },
     /// The stability study: for each pole, whether the errors converge.
     Sweep {
@@ -168,14 +184,20 @@ fn execute(command: Command) -> Result<String, String> {
         Command::Fk { file, theta, rates, betas, beta_dots, json } => {
             kinematics::fk(&load(&file)?, theta, &rates, &betas, &beta_dots, json)
         }
-        Command::Simulate { file, run, poles, plan_stops, csv, svg } => simulate::simulate(
-            &load(&file)?,
-            &run,
-            poles,
-            plan_stops,
-            csv.as_deref(),
-            svg.as_deref(),
-        ),
+        Command::Simulate { file, run, poles, plan_stops, csv, svg, estimator } => {
+            simulate::simulate(
+                &load(&file)?,
+                &run,
+                poles,
+                plan_stops,
+                csv.as_deref(),
+                svg.as_deref(),
+                &estimator,
+            )
+        }
+        Command::Calibrate { file, log, window } => {
+            estimate::calibrate(&load(&file)?, &log, window)
+        }
         Command::Sweep { file, run, poles, window } => {
             simulate::sweep(&load(&file)?, &run, &poles, window)
         }

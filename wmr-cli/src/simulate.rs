@@ -2,6 +2,7 @@
 //! stability study and Table 4's breaks.
 
 use crate::args::{PoleRange, Poles, RunArgs, actuators, hold_time};
+use crate::estimate::EstimatorArgs;
 use wmr::model::Model;
 use wmr::{Controller, Posture, Reference};
 use wmr_sim::analysis::{Break, Planned, analyse};
@@ -17,6 +18,7 @@ pub fn simulate(
     plan_stops: bool,
     csv: Option<&str>,
     svg: Option<&str>,
+    estimator: &EstimatorArgs,
 ) -> Result<String, String> {
     let plain = parse_reference(&run.reference, run.duration.unwrap_or(60.0))
         .map_err(|e| format!("error: {e}"))?;
@@ -32,7 +34,15 @@ pub fn simulate(
     } else {
         (plain, Vec::new())
     };
-    let trace = closed_loop(model, run, reference.as_ref(), &poles.0[..poles.1], duration, true)?;
+    let trace = closed_loop(
+        model,
+        run,
+        reference.as_ref(),
+        &poles.0[..poles.1],
+        duration,
+        true,
+        Some(estimator),
+    )?;
     if let Some(path) = csv {
         std::fs::write(path, wmr_sim::report::csv(model, &trace))
             .map_err(|e| format!("error: cannot write {path}: {e}"))?;
@@ -63,7 +73,7 @@ pub fn sweep(
     let full = model.class.robot_type.full_maneuverability();
     let mut failure = None;
     let (points, threshold) = wmr_sim::sweep(&poles.0, window, full, |a| {
-        match closed_loop(model, run, reference.as_ref(), &[a], duration, false) {
+        match closed_loop(model, run, reference.as_ref(), &[a], duration, false, None) {
             Ok(t) => Some(t),
             Err(e) => {
                 failure.get_or_insert(e);
@@ -149,6 +159,7 @@ fn closed_loop(
     poles: &[f64],
     duration: f64,
     show_progress: bool,
+    estimator: Option<&EstimatorArgs>,
 ) -> Result<Trace, String> {
     let act = actuators(r)?;
     if !(r.dt.is_finite() && r.dt > 0.0 && r.dt <= 1.0) {
@@ -166,6 +177,11 @@ fn closed_loop(
     let mut plant = Plant::new(model, act, start);
     if r.odometry {
         plant = plant.with_odometry();
+    }
+    if let Some((est, sensors)) =
+        estimator.map(|e| crate::estimate::estimator(r, e)).transpose()?.flatten()
+    {
+        plant = plant.with_estimator(est, sensors);
     }
     let steps = (duration / r.dt) as u64;
     let bar = if show_progress && steps > 200_000 {

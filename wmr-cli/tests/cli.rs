@@ -485,3 +485,96 @@ fn bad_simulation_arguments_exit_2() {
         "error: pole 500 1/s is too fast for the sample time: 1/a >= 10 T requires a <= 100 1/s (paper section III.C)\n"
     );
 }
+
+/// `--estimator` closes the loop on the pose estimate: the summary's estimate line
+/// (true posture against the estimate) is far below odometry alone's with fixes, the
+/// same for the same seed, and the options without `--estimator` are an error.
+#[test]
+fn simulate_on_the_estimator_reports_its_error() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "robots/differential_drive.yaml",
+            "--reference",
+            "lemniscate:3,0.5",
+            "--duration",
+            "30",
+            "--noise",
+            "4",
+            "--encoder-noise",
+            "1",
+            "--estimator",
+        ];
+        args.extend_from_slice(extra);
+        let out = wmr(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        let line = text.lines().find(|l| l.starts_with("estimate: mean ")).unwrap().to_string();
+        // estimate: mean M m, max X m, final F m
+        let numbers: Vec<f64> =
+            line.split(' ').filter_map(|w| w.trim_end_matches(',').parse().ok()).collect();
+        assert_eq!(numbers.len(), 3, "{line}");
+        (numbers, text)
+    };
+    let (alone, _) = run(&[]);
+    let fixes =
+        ["--gyro-noise", "0.05", "--fix-rate", "5", "--fix-noise", "0.1", "--fix-latency", "0.25"];
+    let (fused, text) = run(&fixes);
+    assert!(fused[0] < alone[0] / 3.0 && fused[1] < alone[1], "{fused:?} vs {alone:?}");
+    assert!(text.contains("fixes: 149 applied at their time stamps, 0 refused"), "{text}");
+    assert_eq!(run(&fixes).0, fused);
+    let out = wmr(&[
+        "simulate",
+        "robots/differential_drive.yaml",
+        "--reference",
+        "circle:4,0.5",
+        "--gyro-noise",
+        "0.05",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8(out.stderr).unwrap(),
+        "error: --gyro-noise and --fix-* need --estimator\n"
+    );
+}
+
+/// `wmr calibrate` on a log of a differential drive whose left wheel is 2 % larger and
+/// whose track is 5 % wider than the description finds both.
+#[test]
+fn calibrate_finds_the_radius_and_the_track() {
+    let dir = std::env::temp_dir().join(format!("wmr-cal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo_root().join("robots/differential_drive.yaml"))
+        .unwrap()
+        .replace("y: 0.25}", "y: 0.2625}")
+        .replace("y: -0.25}", "y: -0.2625}")
+        .replacen("radius: 0.1\n", "radius: 0.102\n", 1)
+        .replace("x: -0.35, y: 0.0", "x: -0.3675, y: 0.0")
+        .replace("offset: 0.04", "offset: 0.042");
+    let truth = dir.join("truth.yaml");
+    std::fs::write(&truth, text).unwrap();
+    let log = dir.join("run.csv");
+    let out = wmr(&[
+        "simulate",
+        truth.to_str().unwrap(),
+        "--reference",
+        "polyline:0.5;0,0;4,0;4,-4;0,-4;0,0;4,0;4,4;0,4;0,0",
+        "--dt",
+        "0.01",
+        "--csv",
+        log.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = wmr(&["calibrate", "robots/differential_drive.yaml", "--log", log.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    println!("{text}");
+    assert!(text.contains("left                0.10000    0.10200   1.02000"), "{text}");
+    assert!(text.contains("right               0.10000    0.10000   1.00000"), "{text}");
+    assert!(text.contains("geometry scale (track, wheelbase, every position): 1.05000"), "{text}");
+    let out = wmr(&["calibrate", "robots/forklift.yaml", "--log", log.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("the log has no column `steer_phi_dot`"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -69,6 +69,17 @@ pub fn summary<K: Kinematics>(
             "localized by odometry: the errors are the true ones; the estimate drifted {d:.3e} m"
         );
     }
+    if let Some((mean, max, last)) = trace.estimate_errors() {
+        let _ = writeln!(out, "estimate: mean {mean:.3e} m, max {max:.3e} m, final {last:.3e} m");
+        if !trace.fixes.is_empty() || trace.refused_fixes > 0 {
+            let _ = writeln!(
+                out,
+                "fixes: {} applied at their time stamps, {} refused",
+                trace.fixes.len(),
+                trace.refused_fixes
+            );
+        }
+    }
     out
 }
 
@@ -155,7 +166,8 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Plots a person would look at: the path (reference, tracked point, midpoint of the
-/// fixed wheels), the errors, the steering angles and the wheel speeds over time.
+/// fixed wheels, and where the plant localizes by an estimate, the estimate and its
+/// fixes), the errors, the steering angles and the wheel speeds over time.
 pub fn svg<K: Kinematics<Float = f64>>(
     robot: &K,
     trace: &Trace,
@@ -211,6 +223,19 @@ fn draw<K: Kinematics<Float = f64>>(
         ch.draw_series(LineSeries::new(recs.iter().map(|r| (r.posture.x, r.posture.y)), &RED))?
             .label("origin of R")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        let estimate: Vec<(f64, f64)> =
+            recs.iter().filter_map(|r| r.estimate.map(|e| (e.x, e.y))).collect();
+        if !estimate.is_empty() {
+            ch.draw_series(DashedLineSeries::new(estimate, 5, 3, MAGENTA.into()))?
+                .label("estimate")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], MAGENTA));
+        }
+        if !trace.fixes.is_empty() {
+            let style = GREEN.mix(0.6).filled();
+            ch.draw_series(trace.fixes.iter().map(|(_, f)| Circle::new((f.x, f.y), 2, style)))?
+                .label("fixes")
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, style));
+        }
         if !mids.is_empty() {
             ch.draw_series(LineSeries::new(mids.iter().copied(), &BLUE))?
                 .label("fixed wheels' midpoint")
