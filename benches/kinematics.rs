@@ -104,7 +104,9 @@ fn mecanum_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 8]> {
 
 /// A four-module swerve written by hand: each module's velocity (vx - y omega, vy + x
 /// omega) in R, its heading atan2 and speed; beta is the heading minus a quarter turn
-/// (the wheel plane is normal to the rolling direction) and phi_dot = -speed / r.
+/// (the wheel plane is normal to the rolling direction) and phi_dot = -speed / r, then
+/// optimized as WPILib does: where that turns the module more than a quarter turn from
+/// its previous angle (the file's pi/2), the opposite heading and speed.
 fn swerve_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 8]> {
     use wmr::Float;
     let (s, c) = Float::sin_cos(p.theta);
@@ -114,8 +116,17 @@ fn swerve_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 8]> {
     for (i, (x, y)) in [(0.3, 0.3), (0.3, -0.3), (-0.3, 0.3), (-0.3, -0.3)].into_iter().enumerate()
     {
         let (mx, my) = (fwd - y * w, lat + x * w);
-        out[2 * i] = Float::atan2(-mx, my);
-        out[2 * i + 1] = -Float::sqrt(mx * mx + my * my) / 0.05;
+        let (beta, phi) = (Float::atan2(-mx, my), -Float::sqrt(mx * mx + my * my) / 0.05);
+        let d = beta - core::f64::consts::FRAC_PI_2;
+        let (beta, phi) = if d > core::f64::consts::FRAC_PI_2 {
+            (beta - core::f64::consts::PI, -phi)
+        } else if d < -core::f64::consts::FRAC_PI_2 {
+            (beta + core::f64::consts::PI, -phi)
+        } else {
+            (beta, phi)
+        };
+        out[2 * i] = beta;
+        out[2 * i + 1] = phi;
     }
     out.iter().all(|x| x.is_finite()).then_some(out)
 }

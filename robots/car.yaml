@@ -3,9 +3,8 @@ description: >
   Car-like (Ackermann) robot, rear-wheel drive, X forward, R at the midpoint of the
   rear axle (type 4 on axle: tracks paths of continuous curvature). Wheelbase 2.6 m,
   track 1.5 m, front steering +/-35 degrees about straight ahead (beta = 90). Each rear
-  wheel has a hub motor behind a 10:1 gear commanded in rpm, the right one mounted
-  mirrored (inverted); the front wheels' angles are read on the steering column
-  (16:1), in degrees from straight ahead.
+  wheel has a hub motor behind a 10:1 gear commanded in rpm; the front wheels' angles
+  are read on the steering column (16:1), in degrees from straight ahead.
 angles: degrees
 wheels:
   - name: rear_left
@@ -19,7 +18,7 @@ wheels:
     position: {x: 0.0, y: -0.75}
     beta: 90
     radius: 0.31
-    actuator: {drive: {ratio: 10, unit: rpm, inverted: true}}
+    actuator: {drive: {ratio: 10, unit: rpm}}
   - name: front_left
     kind: orientable
     position: {x: 2.6, y: 0.75}

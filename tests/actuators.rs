@@ -137,8 +137,16 @@ fn derived_conversions_match_the_generic_ones() {
 
 #[test]
 fn an_inverted_drive_runs_the_other_way_in_its_unit() {
-    // robots/car.yaml: hub motors behind 10:1 gears in rpm, the right one inverted.
-    let car = Model::load("robots/car.yaml").unwrap();
+    // robots/car.yaml: hub motors behind 10:1 gears in rpm; here the right one is
+    // mounted mirrored (inverted).
+    let text = std::fs::read_to_string("robots/car.yaml").unwrap();
+    let mirrored = text.replacen(
+        "actuator: {drive: {ratio: 10, unit: rpm}}\n  - name: front_left",
+        "actuator: {drive: {ratio: 10, unit: rpm, inverted: true}}\n  - name: front_left",
+        1,
+    );
+    assert_ne!(mirrored, text);
+    let car = Model::parse("car.yaml", &mirrored).unwrap();
     let sol = car
         .inverse(&Posture::new(0.0, 0.0, 0.0), &Velocity::new(1.0, 0.0, 0.0), &car.initial_angles())
         .unwrap();

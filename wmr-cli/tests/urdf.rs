@@ -282,7 +282,9 @@ fn the_car_exports_as_ackermann_with_bounds_wmr_never_scales() {
     close(num(&s["velocity_timeout"]), 0.2, "timeout");
 
     let out = ok(&["export", "ros2-control", "robots/car.yaml"]);
-    assert!(out.contains("# Note: `front_left` has no actuator.steer: its steering joint \"front_left_steering\" is taken to read 0 straight ahead and positive to the left (REP-103), as the steering controllers expect.\n"), "{out}");
+    // robots/car.yaml reads its steering on the column (16:1, degrees from straight
+    // ahead): the controller commands the joint, the hardware interface converts.
+    assert!(out.contains("# Note: `front_left`'s steering motor turns 16 times its wheel's steering, in deg: the controller commands the steering joint in rad, the hardware interface converts.\n"), "{out}");
     let t = yaml(&out);
     all_doubles(&t, "car");
     let p = &t["ackermann_steering_controller"]["ros__parameters"];

@@ -136,6 +136,18 @@ impl<F: Float> WheelCommand<F> {
             && self.roller_phi_dot().is_none_or(Float::is_finite)
     }
 
+    /// The sum of every number in the command: finite exactly when they all are (NaN
+    /// and infinities propagate), for one finiteness test over many commands.
+    #[inline]
+    pub fn total(&self) -> F {
+        match self {
+            WheelCommand::Fixed(c) => c.phi_dot,
+            WheelCommand::Orientable(c) => c.phi_dot + c.beta,
+            WheelCommand::Castor(c) => c.phi_dot + c.beta + c.beta_dot,
+            WheelCommand::Swedish(c) => c.phi_dot + c.roller_phi_dot,
+        }
+    }
+
     /// The same command with another rotation rate.
     pub fn with_phi_dot(self, phi_dot: F) -> Self {
         match self {

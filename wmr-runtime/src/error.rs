@@ -244,18 +244,6 @@ pub const READINGS_TOO_LARGE: &str = "the odometry (the readings are too large f
 /// Message of a wheel motion that overflows although every input is finite.
 pub const TOO_LARGE: &str = "a wheel motion (the velocity is too large for this geometry)";
 
-/// Checks that a posture and velocity are finite, naming the first bad component.
-/// Each is tested on its own: finite inputs whose motions overflow are reported by the
-/// wheels, as the generated code does.
-#[inline]
-pub fn check_inputs<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Result<(), IkError> {
-    let omega = v.omega.unwrap_or(F::ZERO);
-    if [p.x, p.y, p.theta, v.vx, v.vy, omega].iter().all(|x| x.is_finite()) {
-        return Ok(());
-    }
-    Err(IkError::NonFinite(name_non_finite(p, v).unwrap_or(TOO_LARGE)))
-}
-
 /// The slow path of a failed finiteness test over inputs and outputs: names the first
 /// non-finite input, else the sensed angles, else the outputs (the velocity overflowed).
 #[cold]

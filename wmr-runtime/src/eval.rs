@@ -4,7 +4,7 @@
 //! no-slip rows on every catalogue robot.
 
 use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
-use crate::error::{FkError, IkError, READINGS_TOO_LARGE, TOO_LARGE, check_inputs};
+use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite};
 use crate::error::{check_lateral, check_omega, missing_omega_message};
 use crate::kinematics::MAX_WHEELS;
 use crate::lsq::{least_squares_in, norm};
@@ -74,21 +74,26 @@ pub fn inverse_into<F: Float>(
     if angles.len() < n || out.len() < n {
         return Err(IkError::AngleCount { expected: n, found: angles.len().min(out.len()) });
     }
-    check_inputs(posture, velocity)?;
     let (u, v) = to_robot(posture.theta.sin_cos(), velocity.vx, velocity.vy); // eq. (4)
     let w = omega(plan, u, v, velocity.omega)?;
-    let mut finite = true;
+    // One finiteness test for every input and output, as the derived code does: NaN and
+    // infinities propagate through the sum (u carries theta, vx and vy; w a given
+    // omega); the slow path names the culprit.
+    let mut sum = posture.x + posture.y + u;
+    if !matches!(plan.omega, Omega::Completed { .. }) {
+        sum = sum + w;
+    }
+    let mut sensed = F::ZERO;
     for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-        let steered = matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor);
-        if steered && !angle.is_finite() {
-            return Err(IkError::NonFinite("a sensed steering angle"));
+        if matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor) {
+            sensed = sensed + angle;
         }
         let c = wheel(&wp.motion, u, v, w, angle);
-        finite &= c.is_finite();
+        sum = sum + c.total();
         *slot = c;
     }
-    if !finite {
-        return Err(IkError::NonFinite(TOO_LARGE));
+    if !(sum + sensed).is_finite() {
+        return Err(non_finite(posture, velocity, sensed.is_finite()));
     }
     Ok(Rates { vx: velocity.vx, vy: velocity.vy, omega: w })
 }
@@ -130,21 +135,60 @@ pub fn forward_from<F: Float>(
     if wheels.len() < n {
         return Err(FkError::ReadingCount { expected: n, found: wheels.len() });
     }
-    let mut readings = [WheelReading { phi_dot: None, beta: F::ZERO, beta_dot: None }; MAX_WHEELS];
-    for (i, ((wp, c), r)) in specs.iter().zip(wheels).zip(readings.iter_mut()).enumerate() {
+    let Some(folded) = &plan.forward.folded else {
+        let mut readings =
+            [WheelReading { phi_dot: None, beta: F::ZERO, beta_dot: None }; MAX_WHEELS];
+        for (i, ((wp, c), r)) in specs.iter().zip(wheels).zip(readings.iter_mut()).enumerate() {
+            if c.kind() != wp.spec.kind {
+                return Err(FkError::WrongKind { wheel: i });
+            }
+            *r = reading(&wp.spec, c);
+        }
+        return forward(plan, theta, &readings[..n]);
+    };
+    // What every robot reads, tested on one sum (as the derived code does).
+    let mut sum = theta;
+    for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
         if c.kind() != wp.spec.kind {
             return Err(FkError::WrongKind { wheel: i });
         }
-        *r = reading(&wp.spec, c);
-    }
-    match &plan.forward.folded {
-        Some(folded) => {
-            check_readings(theta, &readings[..n])?;
-            let eta = folded_velocity(folded, &readings[..n]);
-            finish(theta, eta)
+        if wp.spec.driven {
+            sum = sum + c.phi_dot();
         }
-        None => forward(plan, theta, &readings[..n]),
+        sum = sum + c.beta().unwrap_or(F::ZERO);
+        if wp.spec.steered {
+            sum = sum + c.beta_dot().unwrap_or(F::ZERO);
+        }
     }
+    if !sum.is_finite() {
+        if !theta.is_finite() {
+            return Err(FkError::NonFinite("heading theta"));
+        }
+        let read =
+            |c: &WheelCommand<F>| c.phi_dot().is_finite() && c.beta().is_none_or(F::is_finite);
+        if !wheels[..n].iter().all(read) {
+            return Err(FkError::NonFinite("a wheel reading"));
+        }
+    }
+    let nt = usize::from(folded.n_terms).min(MAX_ROWS);
+    let mut t = [F::ZERO; MAX_ROWS];
+    // The terms of one orientable wheel come in pairs: one sin_cos per wheel.
+    let mut trig: (usize, (F, F)) = (usize::MAX, (F::ZERO, F::ONE));
+    for (x, term) in t[..nt].iter_mut().zip(&folded.terms[..nt]) {
+        let i = term.wheel().min(n - 1);
+        let c = &wheels[i];
+        *x = match term {
+            Term::Phi(_) => c.phi_dot(),
+            Term::SinPhi(_) | Term::CosPhi(_) => {
+                if trig.0 != i {
+                    trig = (i, c.beta().unwrap_or(F::ZERO).sin_cos());
+                }
+                let (s, co) = trig.1;
+                if matches!(term, Term::SinPhi(_)) { s * c.phi_dot() } else { co * c.phi_dot() }
+            }
+        };
+    }
+    finish(theta, folded_combination(folded, &t[..nt]))
 }
 
 /// Forward kinematics (odometry) from any readings at heading `theta`: least squares
@@ -203,22 +247,11 @@ fn check_readings<F: Float>(theta: F, readings: &[WheelReading<F>]) -> Result<()
     Ok(())
 }
 
-/// (u, v, w, residual) of a folded plan.
-fn folded_velocity<F: Float>(folded: &Folded<F>, readings: &[WheelReading<F>]) -> [F; 4] {
-    let nt = usize::from(folded.n_terms).min(MAX_ROWS);
-    let mut t = [F::ZERO; MAX_ROWS];
-    for (x, term) in t.iter_mut().zip(&folded.terms[..nt]) {
-        let r = &readings[term.wheel().min(readings.len().saturating_sub(1))];
-        let phi = r.phi_dot.unwrap_or(F::ZERO);
-        *x = match term {
-            Term::Phi(_) => phi,
-            Term::SinPhi(_) => r.beta.sin() * phi,
-            Term::CosPhi(_) => r.beta.cos() * phi,
-        };
-    }
+/// (u, v, w, residual) of a folded plan from its reading terms.
+fn folded_combination<F: Float>(folded: &Folded<F>, t: &[F]) -> [F; 4] {
     let dot = |row: &[F; MAX_ROWS]| {
         let mut s = F::ZERO;
-        for (a, b) in row[..nt].iter().zip(&t[..nt]) {
+        for (a, b) in row.iter().zip(t) {
             s = s + *a * *b;
         }
         s
