@@ -6,7 +6,6 @@
 use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
 use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite};
 use crate::error::{check_lateral, check_omega, missing_omega_message};
-use crate::kinematics::MAX_WHEELS;
 use crate::lsq::{least_squares_in, norm};
 use crate::math::Float;
 use crate::plan::{Folded, ForwardPlan, MAX_ROWS, Motion, Omega, Plan, Term};
@@ -136,59 +135,49 @@ pub fn forward_from<F: Float>(
         return Err(FkError::ReadingCount { expected: n, found: wheels.len() });
     }
     let Some(folded) = &plan.forward.folded else {
-        let mut readings =
-            [WheelReading { phi_dot: None, beta: F::ZERO, beta_dot: None }; MAX_WHEELS];
-        for (i, ((wp, c), r)) in specs.iter().zip(wheels).zip(readings.iter_mut()).enumerate() {
+        // The rows, read straight from the commands.
+        let mut finite = true;
+        for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
             if c.kind() != wp.spec.kind {
                 return Err(FkError::WrongKind { wheel: i });
             }
-            *r = reading(&wp.spec, c);
+            let r = reading(&wp.spec, c);
+            finite &= r.beta.is_finite()
+                && r.phi_dot.is_none_or(F::is_finite)
+                && r.beta_dot.is_none_or(F::is_finite);
         }
-        return forward(plan, theta, &readings[..n]);
+        if !theta.is_finite() {
+            return Err(FkError::NonFinite("heading theta"));
+        }
+        if !finite {
+            return Err(FkError::NonFinite("a wheel reading"));
+        }
+        return solve_rows(plan, theta, |i| reading(&specs[i].spec, &wheels[i]));
     };
-    // What every robot reads, tested on one sum (as the derived code does).
-    let mut sum = theta;
     for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
         if c.kind() != wp.spec.kind {
             return Err(FkError::WrongKind { wheel: i });
         }
-        if wp.spec.driven {
-            sum = sum + c.phi_dot();
-        }
-        sum = sum + c.beta().unwrap_or(F::ZERO);
-        if wp.spec.steered {
-            sum = sum + c.beta_dot().unwrap_or(F::ZERO);
-        }
     }
-    if !sum.is_finite() {
+    // Most robots leave few residual components: a small accumulator for them.
+    let sums = if folded.n_residual <= 4 {
+        folded_sums::<F, 4>(folded, wheels)
+    } else {
+        folded_sums::<F, MAX_ROWS>(folded, wheels)
+    };
+    let result = finish(theta, sums);
+    if result.is_err() {
         if !theta.is_finite() {
             return Err(FkError::NonFinite("heading theta"));
         }
-        let read =
-            |c: &WheelCommand<F>| c.phi_dot().is_finite() && c.beta().is_none_or(F::is_finite);
-        if !wheels[..n].iter().all(read) {
+        let read = |(wp, c): (&crate::plan::WheelPlan<F>, &WheelCommand<F>)| {
+            (!wp.spec.driven || c.phi_dot().is_finite()) && c.beta().is_none_or(F::is_finite)
+        };
+        if !specs.iter().zip(wheels).all(read) {
             return Err(FkError::NonFinite("a wheel reading"));
         }
     }
-    let nt = usize::from(folded.n_terms).min(MAX_ROWS);
-    let mut t = [F::ZERO; MAX_ROWS];
-    // The terms of one orientable wheel come in pairs: one sin_cos per wheel.
-    let mut trig: (usize, (F, F)) = (usize::MAX, (F::ZERO, F::ONE));
-    for (x, term) in t[..nt].iter_mut().zip(&folded.terms[..nt]) {
-        let i = term.wheel().min(n - 1);
-        let c = &wheels[i];
-        *x = match term {
-            Term::Phi(_) => c.phi_dot(),
-            Term::SinPhi(_) | Term::CosPhi(_) => {
-                if trig.0 != i {
-                    trig = (i, c.beta().unwrap_or(F::ZERO).sin_cos());
-                }
-                let (s, co) = trig.1;
-                if matches!(term, Term::SinPhi(_)) { s * c.phi_dot() } else { co * c.phi_dot() }
-            }
-        };
-    }
-    finish(theta, folded_combination(folded, &t[..nt]))
+    result
 }
 
 /// Forward kinematics (odometry) from any readings at heading `theta`: least squares
@@ -204,16 +193,35 @@ pub fn forward<F: Float>(
         return Err(FkError::ReadingCount { expected: n, found: readings.len() });
     }
     check_readings(theta, readings)?;
+    solve_rows(plan, theta, |i| readings[i])
+}
+
+/// The least squares of the plan's rows that the readings of wheel `i`, `read(i)`,
+/// select (the readings checked finite by the caller).
+#[inline]
+fn solve_rows<F: Float>(
+    plan: &Plan<F>,
+    theta: F,
+    read: impl Fn(usize) -> WheelReading<F>,
+) -> Result<Odometry<F>, FkError> {
+    let n = plan.wheels().len();
     let fw: &ForwardPlan<F> = &plan.forward;
     let mut rows = [[F::ZERO; 3]; MAX_ROWS];
     let mut rhs = [F::ZERO; MAX_ROWS];
     let mut k = 0;
+    // sin and cos of each wheel's angle once (its rows are consecutive), and only
+    // where a row depends on it.
+    let mut trig: (usize, (F, F)) = (usize::MAX, (F::ZERO, F::ONE));
     for row in &fw.rows[..usize::from(fw.n_rows).min(MAX_ROWS)] {
-        let r = &readings[usize::from(row.wheel).min(n - 1)];
+        let i = usize::from(row.wheel).min(n.saturating_sub(1));
+        let r = read(i);
         if !row.needs.met(r.phi_dot.is_some(), r.beta_dot.is_some()) {
             continue;
         }
-        let (s, c) = r.beta.sin_cos();
+        if trig.0 != i && !row.coef.iter().all(|t| t.is_constant()) {
+            trig = (i, r.beta.sin_cos());
+        }
+        let (s, c) = trig.1;
         rows[k] = [row.coef[0].eval(s, c), row.coef[1].eval(s, c), row.coef[2].eval(s, c)];
         rhs[k] =
             row.phi * r.phi_dot.unwrap_or(F::ZERO) + row.beta_dot * r.beta_dot.unwrap_or(F::ZERO);
@@ -222,17 +230,10 @@ pub fn forward<F: Float>(
     let dof = usize::from(fw.dof);
     let (z, residual) = least_squares_in(&mut rows[..k], &mut rhs[..k], dof)?;
     let b = &fw.basis;
-    let mut eta = [F::ZERO; 4];
-    for (j, e) in eta.iter_mut().take(3).enumerate() {
-        let part = |l: &crate::plan::Lin<F>| match j {
-            0 => l.u,
-            1 => l.v,
-            _ => l.w,
-        };
-        *e = part(&b[0]) * z[0] + part(&b[1]) * z[1] + part(&b[2]) * z[2];
-    }
-    eta[3] = residual;
-    finish(theta, eta)
+    let comb = |part: fn(&crate::plan::Lin<F>) -> F| {
+        part(&b[0]) * z[0] + part(&b[1]) * z[1] + part(&b[2]) * z[2]
+    };
+    finish(theta, [comb(|l| l.u), comb(|l| l.v), comb(|l| l.w), residual])
 }
 
 /// The NaN and infinity check of the readings, naming the culprit.
@@ -247,21 +248,39 @@ fn check_readings<F: Float>(theta: F, readings: &[WheelReading<F>]) -> Result<()
     Ok(())
 }
 
-/// (u, v, w, residual) of a folded plan from its reading terms.
-fn folded_combination<F: Float>(folded: &Folded<F>, t: &[F]) -> [F; 4] {
-    let dot = |row: &[F; MAX_ROWS]| {
-        let mut s = F::ZERO;
-        for (a, b) in row.iter().zip(t) {
-            s = s + *a * *b;
+/// (u, v, w, residual) of a folded plan: one pass over its reading terms, accumulating
+/// the velocity and the residual's components (at most `R` of them). The terms of one
+/// orientable wheel come in pairs: one sin_cos per wheel. Every reading the robot reads
+/// enters a term, so a NaN or an infinity among them shows in the result, which the
+/// caller tests once.
+#[inline]
+fn folded_sums<F: Float, const R: usize>(folded: &Folded<F>, wheels: &[WheelCommand<F>]) -> [F; 4] {
+    let nt = usize::from(folded.n_terms).min(MAX_ROWS);
+    let nr = usize::from(folded.n_residual).min(R);
+    let mut acc = [F::ZERO; 3];
+    let mut r = [F::ZERO; R];
+    let mut trig: (usize, (F, F)) = (usize::MAX, (F::ZERO, F::ONE));
+    for (k, term) in folded.terms[..nt].iter().enumerate() {
+        let i = term.wheel();
+        let Some(c) = wheels.get(i) else { continue };
+        let x = match term {
+            Term::Phi(_) => c.phi_dot(),
+            Term::SinPhi(_) | Term::CosPhi(_) => {
+                if trig.0 != i {
+                    trig = (i, c.beta().unwrap_or(F::ZERO).sin_cos());
+                }
+                let (s, co) = trig.1;
+                if matches!(term, Term::SinPhi(_)) { s * c.phi_dot() } else { co * c.phi_dot() }
+            }
+        };
+        for (a, row) in acc.iter_mut().zip(&folded.velocity) {
+            *a = *a + row[k] * x;
         }
-        s
-    };
-    let nr = usize::from(folded.n_residual).min(MAX_ROWS);
-    let mut r = [F::ZERO; MAX_ROWS];
-    for (x, row) in r.iter_mut().zip(&folded.residual[..nr]) {
-        *x = dot(row);
+        for (rj, row) in r[..nr].iter_mut().zip(&folded.residual[..nr]) {
+            *rj = *rj + row[k] * x;
+        }
     }
-    [dot(&folded.velocity[0]), dot(&folded.velocity[1]), dot(&folded.velocity[2]), norm(&r[..nr])]
+    [acc[0], acc[1], acc[2], norm(&r[..nr])]
 }
 
 /// The velocity in G from (u, v, w) at `theta`, refused where finite readings overflowed.
