@@ -52,7 +52,14 @@ pub fn steer_free<F: Float>(a: F, b: F, inv_radius: F, previous: F) -> Orientabl
     if n <= F::STANDSTILL {
         return hold(previous);
     }
-    let (beta, phi_dot) = nearest(a.atan2(b), -n * inv_radius, None, previous);
+    let (beta, phi_dot) = (a.atan2(b), -n * inv_radius);
+    // Within a quarter turn of the previous angle (the usual case): k = 0.
+    let d = previous - beta;
+    let half = F::PI / F::from_f64(2.0);
+    if d < half && d >= -half {
+        return OrientableCommand { beta, phi_dot, reorient: false };
+    }
+    let (beta, phi_dot) = nearest(beta, phi_dot, None, previous);
     OrientableCommand { beta, phi_dot, reorient: false }
 }
 
