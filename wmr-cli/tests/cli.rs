@@ -578,3 +578,26 @@ fn calibrate_finds_the_radius_and_the_track() {
     assert!(err.contains("the log has no column `steer_phi_dot`"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The car's odometry keeps its rear axle from sliding whatever the readings (the
+/// fixed wheels' sliding constraint holds exactly): the command of the issue prints a
+/// zero lateral speed, and the residual shows the readings' disagreement.
+#[test]
+fn fk_keeps_the_fixed_axle_from_sliding() {
+    let v = json(&[
+        "fk",
+        "robots/car.yaml",
+        "--phi-dot",
+        "rear_left=10",
+        "--phi-dot",
+        "rear_right=10.5",
+        "--beta",
+        "front_left=1.8",
+        "--beta",
+        "front_right=1.75",
+        "--json",
+    ]);
+    // At theta = 0 the velocity in G is the robot's own: vy is the lateral speed.
+    assert!(v["velocity"]["vy"].as_f64().unwrap().abs() < 1e-15, "{v}");
+    assert!(v["residual"].as_f64().unwrap() > 0.05, "{v}");
+}

@@ -83,6 +83,17 @@ impl Model {
     pub fn forward(&self, theta: f64, readings: &[WheelReading]) -> Result<Odometry, FkError> {
         eval::forward(&self.plan, theta, readings)
     }
+
+    /// [`Model::forward`] with a trust per wheel (`weights[i]`: the inverse of wheel
+    /// `i`'s readings' standard deviation; a wheel known to slip counts less).
+    pub fn forward_weighted(
+        &self,
+        theta: f64,
+        readings: &[WheelReading],
+        weights: &[f64],
+    ) -> Result<Odometry, FkError> {
+        eval::forward_weighted(&self.plan, theta, readings, weights)
+    }
 }
 
 /// The model behind the runtime's common interface: its plan, evaluated (the model and

@@ -152,7 +152,7 @@ pub fn forward_from<F: Float>(
         if !finite {
             return Err(FkError::NonFinite("a wheel reading"));
         }
-        return solve_rows(plan, theta, |i| reading(&specs[i].spec, &wheels[i]));
+        return solve_rows(plan, theta, |i| reading(&specs[i].spec, &wheels[i]), |_| F::ONE);
     };
     for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
         if c.kind() != wp.spec.kind {
@@ -193,16 +193,42 @@ pub fn forward<F: Float>(
         return Err(FkError::ReadingCount { expected: n, found: readings.len() });
     }
     check_readings(theta, readings)?;
-    solve_rows(plan, theta, |i| readings[i])
+    solve_rows(plan, theta, |i| readings[i], |_| F::ONE)
+}
+
+/// [`forward`] with a trust per wheel: wheel `i`'s rows count with `weights[i]` (the
+/// inverse of its readings' standard deviation, in 1/(m/s): a wheel known to slip
+/// counts less). The fixed wheels' sliding constraint still holds exactly; the
+/// residual is the weighted misfit's norm. Weights must be positive and finite.
+pub fn forward_weighted<F: Float>(
+    plan: &Plan<F>,
+    theta: F,
+    readings: &[WheelReading<F>],
+    weights: &[F],
+) -> Result<Odometry<F>, FkError> {
+    let n = plan.wheels().len();
+    if readings.len() != n || weights.len() != n {
+        return Err(FkError::ReadingCount {
+            expected: n,
+            found: readings.len().min(weights.len()),
+        });
+    }
+    if !weights.iter().all(|w| w.is_finite() && *w > F::ZERO) {
+        return Err(FkError::NonFinite("a wheel's weight (positive and finite)"));
+    }
+    check_readings(theta, readings)?;
+    solve_rows(plan, theta, |i| readings[i], |i| weights[i])
 }
 
 /// The least squares of the plan's rows that the readings of wheel `i`, `read(i)`,
-/// select (the readings checked finite by the caller).
+/// select (the readings checked finite by the caller), each wheel's rows weighted by
+/// `weight(i)`.
 #[inline]
 fn solve_rows<F: Float>(
     plan: &Plan<F>,
     theta: F,
     read: impl Fn(usize) -> WheelReading<F>,
+    weight: impl Fn(usize) -> F,
 ) -> Result<Odometry<F>, FkError> {
     let n = plan.wheels().len();
     let fw: &ForwardPlan<F> = &plan.forward;
@@ -222,9 +248,12 @@ fn solve_rows<F: Float>(
             trig = (i, r.beta.sin_cos());
         }
         let (s, c) = trig.1;
-        rows[k] = [row.coef[0].eval(s, c), row.coef[1].eval(s, c), row.coef[2].eval(s, c)];
-        rhs[k] =
-            row.phi * r.phi_dot.unwrap_or(F::ZERO) + row.beta_dot * r.beta_dot.unwrap_or(F::ZERO);
+        let q = weight(i);
+        rows[k] =
+            [q * row.coef[0].eval(s, c), q * row.coef[1].eval(s, c), q * row.coef[2].eval(s, c)];
+        rhs[k] = q
+            * (row.phi * r.phi_dot.unwrap_or(F::ZERO)
+                + row.beta_dot * r.beta_dot.unwrap_or(F::ZERO));
         k += 1;
     }
     let dof = usize::from(fw.dof);

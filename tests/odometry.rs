@@ -1,0 +1,317 @@
+//! Odometry that only reports motions the robot can make: the fixed wheels' sliding
+//! constraint (the paper's C1f) holds exactly whatever the readings, and what is read is
+//! fitted in least squares inside the velocities it allows. Checked against an
+//! unconstrained least squares written here from the no-slip rows (what the odometry did
+//! before), a brute-force search over the admissible velocities, ros2_controllers'
+//! steering odometry tests and a closed-loop drift on noisy encoders.
+
+mod common;
+
+use nalgebra::{DMatrix, DVector};
+use wmr::model::Model;
+use wmr::model::constraints::{Row, rolling, sliding};
+use wmr::model::{KindParams, WheelReading};
+use wmr::{Kinematics, Posture, Velocity, WheelCommand};
+use wmr_sim::sim::Rng;
+
+/// Every no-slip row the readings give, `row . (u, v, w) = rhs`, written from the
+/// constraint rows of eqs. (1)-(3) (fixed and orientable wheels: sliding = 0, rolling =
+/// -r phi_dot; a castor's rolling row at its angle; a Swedish wheel's first row), and the
+/// fixed wheels' sliding rows apart.
+fn rows(model: &Model, readings: &[WheelReading]) -> (Vec<(Row, f64)>, Vec<Row>) {
+    let mut fitted = Vec::new();
+    let mut fixed = Vec::new();
+    for (w, r) in model.description.wheels.iter().zip(readings) {
+        let (x, y, rad) = (w.x, w.y, w.radius);
+        match w.params {
+            KindParams::Fixed => {
+                fixed.push(sliding(x, y, w.beta));
+                if let Some(p) = r.phi_dot {
+                    fitted.push((rolling(x, y, w.beta), -rad * p));
+                }
+            }
+            KindParams::Orientable { .. } => {
+                fitted.push((sliding(x, y, r.beta), 0.0));
+                if let Some(p) = r.phi_dot {
+                    fitted.push((rolling(x, y, r.beta), -rad * p));
+                }
+            }
+            KindParams::Castor { delta, .. } => {
+                if let Some(p) = r.phi_dot {
+                    fitted.push((rolling(x, y, r.beta), -rad * delta.cos() * p));
+                }
+            }
+            KindParams::Swedish { gamma, .. } => {
+                if let Some(p) = r.phi_dot {
+                    fitted.push((sliding(x, y, w.beta + gamma), -rad * gamma.sin() * p));
+                }
+            }
+        }
+    }
+    (fitted, fixed)
+}
+
+/// The misfit |A eta - b| of a body velocity against the fitted rows.
+fn misfit(fitted: &[(Row, f64)], eta: [f64; 3]) -> f64 {
+    fitted
+        .iter()
+        .map(|(r, b)| (r[0] * eta[0] + r[1] * eta[1] + r[2] * eta[2] - b).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The unconstrained least squares over every row, the fixed wheels' sliding rows
+/// included with a zero right-hand side (the odometry before this issue).
+fn unconstrained(model: &Model, readings: &[WheelReading]) -> [f64; 3] {
+    let (fitted, fixed) = rows(model, readings);
+    let all: Vec<(Row, f64)> =
+        fitted.into_iter().chain(fixed.into_iter().map(|r| (r, 0.0))).collect();
+    let a = DMatrix::from_fn(all.len(), 3, |i, j| all[i].0[j]);
+    let b = DVector::from_fn(all.len(), |i, _| all[i].1);
+    let x = a.svd(true, true).solve(&b, 1e-12).unwrap();
+    [x[0], x[1], x[2]]
+}
+
+fn body(model: &Model, theta: f64, readings: &[WheelReading]) -> ([f64; 3], f64) {
+    let odo = model.forward(theta, readings).unwrap();
+    let v = odo.velocity;
+    let (s, c) = theta.sin_cos();
+    ([v.vx * c + v.vy * s, -v.vx * s + v.vy * c, v.omega], odo.residual)
+}
+
+#[test]
+fn the_cars_rear_axle_never_slides_sideways() {
+    // The issue's command: rear encoders that disagree, front angles that are not
+    // Ackermann's. wmr fk robots/car.yaml --phi-dot rear_left=10 --phi-dot rear_right=10.5
+    // --beta front_left=1.8 --beta front_right=1.75
+    let car = Model::load("robots/car.yaml").unwrap();
+    let mut readings: Vec<WheelReading> = car
+        .initial_angles()
+        .into_iter()
+        .map(|beta| WheelReading { phi_dot: None, beta, beta_dot: None })
+        .collect();
+    readings[0].phi_dot = Some(10.0);
+    readings[1].phi_dot = Some(10.5);
+    readings[2].beta = 1.8;
+    readings[3].beta = 1.75;
+    let (eta, residual) = body(&car, 0.0, &readings);
+    assert!(eta[1].abs() < 1e-15, "vy_R = {}", eta[1]);
+    // Before: 0.024837 m/s sideways, which eq. (11) rules out.
+    let before = unconstrained(&car, &readings);
+    assert!((before[1] - 0.024837).abs() < 1e-6, "{before:?}");
+    // The residual still measures the disagreement: the readings' misfit at the answer.
+    let (fitted, _) = rows(&car, &readings);
+    assert!((misfit(&fitted, eta) - residual).abs() < 1e-12, "{residual}");
+    assert!(residual > 0.05, "{residual}");
+}
+
+/// Readings of a random admissible motion, then perturbed: every wheel's rate by up to
+/// `rate` rad/s and every steering angle by up to `angle` rad.
+fn readings(
+    model: &Model,
+    rng: &mut Rng,
+    rate: f64,
+    angle: f64,
+) -> Option<(f64, Vec<WheelReading>)> {
+    let theta = 3.0 * (rng.uniform() - 0.5);
+    let v = common::admissible(
+        model,
+        theta,
+        2.0 * rng.uniform() - 1.0,
+        2.0 * rng.uniform() - 1.0,
+        rng.uniform() - 0.5,
+    );
+    let angles = common::angles(model, 3.0 * (rng.uniform() - 0.5));
+    let sol = model.inverse(&Posture::new(0.0, 0.0, theta), &v, &angles).ok()?;
+    let mut r = model.readings(&sol);
+    for (w, x) in model.description.wheels.iter().zip(r.iter_mut()) {
+        x.phi_dot = x.phi_dot.map(|p| p + rate * (2.0 * rng.uniform() - 1.0));
+        if matches!(w.params, KindParams::Orientable { .. }) {
+            x.beta += angle * (2.0 * rng.uniform() - 1.0);
+        }
+    }
+    Some((theta, r))
+}
+
+/// Two orthonormal vectors normal to `r`.
+fn normal_plane(r: Row) -> [[f64; 3]; 2] {
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    };
+    let unit = |a: [f64; 3]| {
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|x| x / n)
+    };
+    let r = unit(r);
+    let e = if r[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let n1 = unit(cross(r, e));
+    [n1, cross(r, n1)]
+}
+
+#[test]
+fn consistent_readings_give_the_unconstrained_answer_and_others_stay_admissible() {
+    let mut rng = Rng::new(0x0d0);
+    let mut checked = 0;
+    for (path, model) in common::catalogue() {
+        if model.class.constraint_wheel.is_none() || model.class.skid.is_some() {
+            continue; // no fixed wheel (types 1, 3, 5: unchanged), or skid steer
+        }
+        let fixed_rows: Vec<Row> = model
+            .description
+            .wheels
+            .iter()
+            .filter(|w| w.params == KindParams::Fixed)
+            .map(|w| sliding(w.x, w.y, w.beta))
+            .collect();
+        for _ in 0..100 {
+            // Consistent: the same velocity as the unconstrained least squares.
+            let Some((theta, exact)) = readings(&model, &mut rng, 0.0, 0.0) else { continue };
+            let (eta, _) = body(&model, theta, &exact);
+            let old = unconstrained(&model, &exact);
+            let size = 1.0 + old.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(
+                (0..3).all(|j| (eta[j] - old[j]).abs() < 1e-12 * size),
+                "{}: {eta:?} {old:?}",
+                path.display()
+            );
+            // Inconsistent: encoders off by up to 0.5 rad/s, angles by up to 0.1 rad.
+            let Some((theta, noisy)) = readings(&model, &mut rng, 0.5, 0.1) else { continue };
+            let (eta, _) = body(&model, theta, &noisy);
+            let speed = eta[0].abs() + eta[1].abs() + model.class.scale * eta[2].abs();
+            for r in &fixed_rows {
+                let slide = r[0] * eta[0] + r[1] * eta[1] + r[2] * eta[2];
+                assert!(slide.abs() < 1e-12 * (1.0 + speed), "{}: slides {slide}", path.display());
+            }
+            // Minimal misfit among the admissible velocities: none of 2000 random
+            // admissible neighbours, near and far, fits better.
+            let (fitted, _) = rows(&model, &noisy);
+            let best = misfit(&fitted, eta);
+            // The null space of the fixed rows (all parallel: rank 1): two vectors
+            // normal to the first, by cross products.
+            let basis = normal_plane(fixed_rows[0]);
+            for k in 0..2000 {
+                let spread = if k % 2 == 0 { 1e-3 } else { 1.0 };
+                let (a, b) =
+                    (spread * (2.0 * rng.uniform() - 1.0), spread * (2.0 * rng.uniform() - 1.0));
+                let cand: [f64; 3] =
+                    std::array::from_fn(|j| eta[j] + a * basis[0][j] + b * basis[1][j]);
+                assert!(
+                    misfit(&fitted, cand) >= best - 1e-12 * (1.0 + best),
+                    "{}: {cand:?} fits better than {eta:?}",
+                    path.display()
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "{checked}");
+}
+
+#[test]
+fn ros2_controllers_steering_odometry_cases() {
+    // steering_controllers_library/test/test_steering_odometry.cpp (ros-controls/
+    // ros2_controllers): wheel radius 1, wheelbase 1, track 1, rear traction.
+    // `ackermann_odometry`: both rear wheels at 1 rad/s, both front wheels at 0.1 rad:
+    // equal angles are not Ackermann's, so the readings contradict each other. Theirs:
+    // linear 1.002, angular 0.1 (1e-3), from the rear speed and the mean steering angle.
+    let car = Model::parse(
+        "ackermann.yaml",
+        "name: ackermann\nwheels:\n  - {name: rear_left, kind: fixed, position: {x: 0, y: 0.5}, beta: 1.5707963267948966, radius: 1}\n  - {name: rear_right, kind: fixed, position: {x: 0, y: -0.5}, beta: 1.5707963267948966, radius: 1}\n  - {name: front_left, kind: orientable, position: {x: 1, y: 0.5}, radius: 1, driven: false, steering_range: [0.9, 2.2]}\n  - {name: front_right, kind: orientable, position: {x: 1, y: -0.5}, radius: 1, driven: false, steering_range: [0.9, 2.2]}\n",
+    )
+    .unwrap();
+    let r = |phi: Option<f64>, beta: f64| WheelReading { phi_dot: phi, beta, beta_dot: None };
+    let q = std::f64::consts::FRAC_PI_2;
+    let readings = [r(Some(1.0), q), r(Some(1.0), q), r(None, q + 0.1), r(None, q + 0.1)];
+    let (eta, residual) = body(&car, 0.0, &readings);
+    // Our lateral speed is 0, as theirs.
+    assert!(eta[1].abs() < 1e-15, "{eta:?}");
+    // Ours is the least squares of all four readings: the rear encoders say "straight"
+    // (omega 0) and the front angles say omega = u tan(0.1) / L; the fit lands between,
+    // with the residual showing the contradiction. By hand: rows (1, -0.5), (1, 0.5) = 1
+    // for the rear, (-sin 0.1, cos 0.1 +/- 0.5 sin 0.1) = 0 for the front, in (u, w).
+    let rowsf = [
+        [1.0, -0.5, 1.0],
+        [1.0, 0.5, 1.0],
+        [-0.1f64.sin(), 0.1f64.cos() + 0.5 * 0.1f64.sin(), 0.0],
+        [-0.1f64.sin(), 0.1f64.cos() - 0.5 * 0.1f64.sin(), 0.0],
+    ];
+    let a = DMatrix::from_fn(4, 2, |i, j| rowsf[i][j]);
+    let b = DVector::from_fn(4, |i, _| rowsf[i][2]);
+    let x = a.svd(true, true).solve(&b, 1e-14).unwrap();
+    assert!((eta[0] - x[0]).abs() < 1e-12 && (eta[2] - x[1]).abs() < 1e-12, "{eta:?} {x}");
+    assert!(residual > 1e-3);
+    eprintln!(
+        "ackermann_odometry: ros2_controllers linear 1.002 angular 0.1; wmr u = {:.4}, omega = {:.4}, residual {:.4}",
+        eta[0], eta[2], residual
+    );
+    // `bicycle_odometry`: traction wheel 1 rad/s, steering 0.1 rad: consistent, so both
+    // agree: linear 1.0, angular tan(0.1) / 1 = 0.1003 (theirs 0.1 within 1e-3).
+    let bicycle = Model::parse(
+        "bicycle.yaml",
+        "name: bicycle\nwheels:\n  - {name: rear, kind: fixed, position: {x: 0, y: 0}, beta: 1.5707963267948966, radius: 1}\n  - {name: front, kind: orientable, position: {x: 1, y: 0}, radius: 1, driven: false}\n",
+    )
+    .unwrap();
+    let (eta, residual) = body(&bicycle, 0.0, &[r(Some(1.0), q), r(None, q + 0.1)]);
+    assert!((eta[0] - 1.0).abs() < 1e-12 && (eta[2] - 0.1f64.tan()).abs() < 1e-12, "{eta:?}");
+    assert!(eta[1].abs() < 1e-15 && residual < 1e-12);
+}
+
+#[test]
+fn a_trusted_wheel_outweighs_a_slipping_one() {
+    // The forklift's left drive wheel slips (reads 1 rad/s too much): with it trusted a
+    // hundred times less, the estimate is that of the other wheels within its weight.
+    let fork = Model::load("robots/forklift.yaml").unwrap();
+    let sol = fork
+        .inverse(&Posture::new(0.0, 0.0, 0.0), &Velocity::linear(0.3, 1.0), &fork.initial_angles())
+        .unwrap();
+    let exact = fork.readings(&sol);
+    let mut slipped = exact.clone();
+    slipped[0].phi_dot = slipped[0].phi_dot.map(|p| p + 1.0);
+    let truth = fork.forward(0.0, &exact).unwrap().velocity;
+    let plain = fork.forward(0.0, &slipped).unwrap().velocity;
+    let trusted = fork.forward_weighted(0.0, &slipped, &[0.01, 1.0, 1.0]).unwrap().velocity;
+    let err = |v: wmr::Rates| (v.vx - truth.vx).hypot(v.vy - truth.vy);
+    assert!(err(plain) > 0.05, "{}", err(plain));
+    assert!(err(trusted) < 1e-3 * err(plain) * 10.0, "{} vs {}", err(trusted), err(plain));
+    // Weights must be positive and finite.
+    assert!(fork.forward_weighted(0.0, &slipped, &[0.0, 1.0, 1.0]).is_err());
+}
+
+/// The car's odometry from noisy encoders and angle sensors while it drives a circle:
+/// the largest lateral drift of the estimate (across the true heading) with the
+/// constrained fit, and with the unconstrained one of before.
+fn lateral_drift(constrained: bool) -> f64 {
+    let car = Model::load("robots/car.yaml").unwrap();
+    let mut rng = Rng::new(19);
+    let (dt, steps) = (1e-3, 60_000);
+    let (speed, radius) = (2.0, 12.0);
+    let v = |theta: f64| Velocity::new(speed * theta.cos(), speed * theta.sin(), speed / radius);
+    let mut truth = Posture::new(0.0, 0.0, 0.0);
+    let mut est = truth;
+    let mut worst: f64 = 0.0;
+    let mut out = vec![WheelCommand::rest(wmr::WheelKind::Fixed, 0.0); 4];
+    for _ in 0..steps {
+        car.inverse_into(&truth, &v(truth.theta), &car.initial_angles(), &mut out).unwrap();
+        let mut r: Vec<WheelReading> =
+            (0..4).map(|i| wmr::eval::reading(&car.wheel(i), &out[i])).collect();
+        for x in r.iter_mut() {
+            x.phi_dot = x.phi_dot.map(|p| p + 0.5 * (2.0 * rng.uniform() - 1.0));
+            x.beta += 0.01 * (2.0 * rng.uniform() - 1.0);
+        }
+        let eta = if constrained { body(&car, est.theta, &r).0 } else { unconstrained(&car, &r) };
+        est = wmr::control::arc_step(&est, eta, dt);
+        truth = wmr::control::arc_step(&truth, [speed, 0.0, speed / radius], dt);
+        let (s, c) = truth.theta.sin_cos();
+        worst = worst.max((-(est.x - truth.x) * s + (est.y - truth.y) * c).abs());
+    }
+    worst
+}
+
+#[test]
+fn the_car_drifts_less_sideways() {
+    let (after, before) = (lateral_drift(true), lateral_drift(false));
+    eprintln!(
+        "car, 60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
+    );
+    assert!(after < 0.5 * before, "after {after} m, before {before} m");
+}
