@@ -33,6 +33,35 @@ pub struct PoweredCastor;
 #[wmr(path = "robots/car.yaml")]
 pub struct Car;
 
+/// A differential drive on its axle (eq. 11 checked at run time) in single precision.
+#[derive(WmrController)]
+#[wmr(path = "robots/differential_drive.yaml", float = "f32")]
+pub struct DifferentialDrive32;
+
+/// The left wheel's rate of the f32 differential drive driving along its heading at
+/// `speed` while turning at `omega` (NaN if rejected): the velocity is built in f32, as
+/// an f32 planner would, and the eq. (11) test must accept it.
+#[unsafe(no_mangle)]
+pub extern "C" fn differential32_left(theta: f32, speed: f32, omega: f32) -> f32 {
+    let (s, c) = (libm_sin(theta), libm_cos(theta));
+    match DifferentialDrive32::inverse(
+        &Posture::new(0.0, 0.0, theta),
+        &Velocity::new(speed * c, speed * s, omega),
+        &DifferentialDrive32Sensed::default(),
+    ) {
+        Ok(s) => s.command.left.phi_dot,
+        Err(_) => f32::NAN,
+    }
+}
+
+fn libm_sin(x: f32) -> f32 {
+    <f32 as wmr::Float>::sin(x)
+}
+
+fn libm_cos(x: f32) -> f32 {
+    <f32 as wmr::Float>::cos(x)
+}
+
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {}
