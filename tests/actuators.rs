@@ -274,3 +274,31 @@ fn coupling_compensation_keeps_a_locked_wheel_still() {
     // c r beta_dot along a circle of radius c r / 4 = 0.529 x 0.05 / 4 = 6.6 mm.
     assert!(drift > 0.005 && drift < 0.02, "{drift} m");
 }
+
+/// Behind the safety layer the conversions change nothing: a halt is zero drive
+/// set-points and the steering positions held, in the motors' units.
+#[test]
+fn a_halt_is_zero_drive_and_held_steering_in_motor_units() {
+    use wmr::{Circle, Controller, Reference, Safe, safety::Inputs};
+    let swerve = Model::load("robots/swerve.yaml").unwrap();
+    let ctrl = Controller::new(&swerve, &[1.0], 1e-3).unwrap();
+    let mut safe = Safe::new(ctrl, None).unwrap();
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 2.0, speed: 0.5, phase: 0.0 };
+    let p = Posture::new(2.0, 0.0, std::f64::consts::FRAC_PI_2);
+    let mut moving = vec![WheelCommand::rest(WheelKind::Orientable, 0.0); 4];
+    for k in 0..200 {
+        let s = circle.sample(k as f64 * 1e-3);
+        let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
+        moving.copy_from_slice(out.wheels);
+    }
+    let mut before = vec![Motor::default(); 4];
+    swerve.motors_into(&moving, &[], &mut before).unwrap();
+    assert!(before.iter().all(|m| m.drive.abs() > 1.0), "{before:?}");
+    let halted: Vec<WheelCommand> = safe.halt().wheels.to_vec();
+    let mut after = vec![Motor::default(); 4];
+    swerve.motors_into(&halted, &[], &mut after).unwrap();
+    for (b, a) in before.iter().zip(&after) {
+        assert_eq!(a.drive, 0.0, "{after:?}");
+        assert_eq!(a.steer, b.steer, "the steering position is held");
+    }
+}
