@@ -498,3 +498,36 @@ fn limits_reach_the_derived_controller() {
     assert_eq!(Car::INFO.limits.wheel_speed, Some(30.0));
     assert_eq!(wmr::Kinematics::limits(&Car).timeout, Some(0.2));
 }
+
+// A user who renamed the dependency points the derive at it (as serde's `crate`).
+extern crate wmr as renamed_wmr;
+
+mod renamed {
+    /// The forklift, derived through the renamed crate.
+    #[derive(renamed_wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml", crate = "renamed_wmr")]
+    pub struct Fork;
+}
+
+#[test]
+fn the_crate_attribute_names_a_renamed_dependency() {
+    use renamed::{Fork, ForkSensed};
+    let sol = Fork::inverse(
+        &Posture::new(0.0, 0.0, 0.3),
+        &Velocity::linear(0.2, 0.5),
+        &ForkSensed::default(),
+    )
+    .unwrap();
+    // Eq. (39): omega = -(vx c + vy s) / e with e = 1.45 m.
+    let (s, c) = 0.3f64.sin_cos();
+    assert!((sol.velocity.omega + (0.2 * c + 0.5 * s) / 1.45).abs() < 1e-15);
+    // The expansion names the runtime only through the given path.
+    let input: proc_macro2::TokenStream =
+        "#[wmr(path = \"robots/forklift.yaml\", crate = \"renamed_wmr\")] pub struct Fork;"
+            .parse()
+            .unwrap();
+    let out =
+        wmr_codegen::derive(input, std::path::Path::new(env!("CARGO_MANIFEST_DIR"))).to_string();
+    assert!(out.contains("renamed_wmr :: __private ::"), "{out}");
+    assert!(!out.contains(":: wmr ::"), "{out}");
+}
