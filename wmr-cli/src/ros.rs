@@ -81,7 +81,7 @@ pub fn import(what: Import) -> Result<String, String> {
     let text = std::fs::read_to_string(&file)
         .map_err(|e| format!("error: {file}: cannot read the URDF: {e}"))?;
     let options = ImportOptions { base, gammas, radii, ignore, skid_steer, ..Default::default() };
-    let imported = wmr_urdf::import(&file, &text, &options).map_err(|e| with_source(&e, &text))?;
+    let imported = wmr_urdf::import(&file, &text, &options).map_err(|e| with_source(&e))?;
     for note in &imported.notes {
         eprintln!("note: {note}");
     }
@@ -115,11 +115,6 @@ impl Export {
 
 /// An import error followed by the URDF line it names and a caret under its column, as
 /// `wmr` shows a description's errors.
-fn with_source(e: &ImportError, text: &str) -> String {
-    let Some(source) = (e.line > 0).then(|| text.lines().nth(e.line as usize - 1)).flatten() else {
-        return format!("error: {e}");
-    };
-    let pad = " ".repeat(e.line.to_string().len());
-    let caret = " ".repeat(e.column.saturating_sub(1) as usize);
-    format!("error: {e}\n{pad} |\n{} | {source}\n{pad} | {caret}^", e.line)
+fn with_source(e: &ImportError) -> String {
+    if e.line == 0 { format!("error: {e}") } else { format!("error: {}", e.with_source()) }
 }

@@ -201,8 +201,7 @@ pub(crate) fn diagnostic(
     subject: Option<String>,
     message: String,
 ) -> Diagnostic {
-    let source_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("").to_string();
-    Diagnostic { file: file.to_string(), line, column, subject, message, source_line, note: None }
+    Diagnostic::new(file, text, line, column, subject, message)
 }
 
 struct Problem {

@@ -37,6 +37,28 @@ impl fmt::Display for Diagnostic {
 }
 
 impl Diagnostic {
+    /// A diagnostic at `line`, `column` (1-based; 0 for the file as a whole) of `text`,
+    /// quoting that line.
+    pub fn new(
+        file: &str,
+        text: &str,
+        line: usize,
+        column: usize,
+        subject: Option<String>,
+        message: String,
+    ) -> Diagnostic {
+        let source_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("").to_string();
+        Diagnostic {
+            file: file.to_string(),
+            line,
+            column,
+            subject,
+            message,
+            source_line,
+            note: None,
+        }
+    }
+
     /// The diagnostic followed by the offending line and a caret under the column, as a
     /// compiler would show it.
     pub fn with_source(&self) -> String {

@@ -2,38 +2,23 @@
 
 use std::fmt;
 
-/// Why a URDF could not be imported: the file, the line and column of the offending
-/// element or attribute (0 when the problem belongs to the robot as a whole), the joint
-/// or link at fault, what is wrong and what would be right.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ImportError {
-    /// The file as the caller named it.
-    pub file: String,
-    /// 1-based line, or 0.
-    pub line: u32,
-    /// 1-based column, or 0.
-    pub column: u32,
-    /// What is at fault, e.g. `joint "left_wheel_joint"` or `link "base"`.
-    pub subject: Option<String>,
-    /// What is wrong and what would be right.
-    pub message: String,
-}
+/// Why a URDF could not be imported: a diagnostic like a description's (the file, the
+/// line and column of the offending element or attribute, 0 when the problem belongs to
+/// the robot as a whole, the joint or link at fault, what is wrong and what would be
+/// right, and the quoted line), boxed because it travels up through every parsing step.
+pub type ImportError = Box<wmr_model::Diagnostic>;
 
-impl fmt::Display for ImportError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}: ", self.file)?;
-        } else {
-            write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
-        }
-        if let Some(subject) = &self.subject {
-            write!(f, "{subject}: ")?;
-        }
-        f.write_str(&self.message)
-    }
+/// An [`ImportError`] at `line`:`column` of `file` (`text` is the source, to quote the line).
+pub(crate) fn diagnostic(
+    file: &str,
+    text: &str,
+    line: usize,
+    column: usize,
+    subject: Option<String>,
+    message: String,
+) -> ImportError {
+    Box::new(wmr_model::Diagnostic::new(file, text, line, column, subject, message))
 }
-
-impl std::error::Error for ImportError {}
 
 /// Why a parameter file could not be written for a robot: its description file, and
 /// what the target (nav2, a ros2_controllers controller) cannot express.

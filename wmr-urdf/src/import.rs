@@ -89,6 +89,18 @@ pub struct Import {
 /// assert_eq!(model.class.robot_type.number(), 2);
 /// ```
 pub fn import(file: &str, text: &str, options: &ImportOptions) -> Result<Import, ImportError> {
+    // Every error quotes the line it names (as a description's errors do).
+    import_text(file, text, options).map_err(|e| {
+        let (line, column) = (e.line, e.column);
+        let note = e.note.clone();
+        let mut quoted =
+            crate::error::diagnostic(&e.file, text, line, column, e.subject, e.message);
+        quoted.note = note;
+        quoted
+    })
+}
+
+fn import_text(file: &str, text: &str, options: &ImportOptions) -> Result<Import, ImportError> {
     let urdf = crate::urdf::parse(file, text)?;
     let tree = Tree::new(file, &urdf, options)?;
     let mut cx = Importer { file, urdf: &urdf, tree: &tree, options, notes: Vec::new() };
@@ -104,12 +116,13 @@ pub fn import(file: &str, text: &str, options: &ImportOptions) -> Result<Import,
                 format!("{s}{}", d.message)
             })
             .collect();
-        return Err(ImportError {
-            file: file.to_string(),
-            line: 0,
-            column: 0,
-            subject: None,
-            message: format!(
+        return Err(crate::error::diagnostic(
+            file,
+            "",
+            0,
+            0,
+            None,
+            format!(
                 "the imported wheels make no robot wmr accepts: {}{}",
                 what.join("; "),
                 if cx.notes.is_empty() {
@@ -118,7 +131,7 @@ pub fn import(file: &str, text: &str, options: &ImportOptions) -> Result<Import,
                     format!(" (import notes: {})", cx.notes.join(" "))
                 }
             ),
-        });
+        ));
     }
     Ok(Import { yaml, notes: std::mem::take(&mut cx.notes) })
 }
@@ -134,12 +147,15 @@ struct Tree {
 
 impl Tree {
     fn new(file: &str, urdf: &Urdf, options: &ImportOptions) -> Result<Tree, ImportError> {
-        let err = |at: At, subject: Option<String>, message: String| ImportError {
-            file: file.to_string(),
-            line: at.line,
-            column: at.column,
-            subject,
-            message,
+        let err = |at: At, subject: Option<String>, message: String| {
+            crate::error::diagnostic(
+                file,
+                "",
+                at.line as usize,
+                at.column as usize,
+                subject,
+                message,
+            )
         };
         let link_index = |name: &str| urdf.links.iter().position(|l| l.name == name);
         let mut parent_joint: Vec<Option<usize>> = vec![None; urdf.links.len()];
@@ -338,13 +354,14 @@ enum Rim {
 
 impl<'a> Importer<'a> {
     fn err(&self, at: At, subject: Option<String>, message: String) -> ImportError {
-        ImportError {
-            file: self.file.to_string(),
-            line: at.line,
-            column: at.column,
+        crate::error::diagnostic(
+            self.file,
+            "",
+            at.line as usize,
+            at.column as usize,
             subject,
             message,
-        }
+        )
     }
 
     fn joint_subject(&self, j: usize) -> Option<String> {

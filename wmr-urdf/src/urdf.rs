@@ -139,13 +139,14 @@ impl<'a> Reader<'a> {
     }
 
     pub fn error(&self, at: At, subject: Option<String>, message: String) -> ImportError {
-        ImportError {
-            file: self.file.to_string(),
-            line: at.line,
-            column: at.column,
+        crate::error::diagnostic(
+            self.file,
+            self.doc.input_text(),
+            at.line as usize,
+            at.column as usize,
             subject,
             message,
-        }
+        )
     }
 
     /// A required attribute.
@@ -295,13 +296,14 @@ pub(crate) fn parse(file: &str, text: &str) -> Result<Urdf, ImportError> {
             let p = e.pos();
             let message = e.to_string();
             let cut = message.rfind(" at ").map_or(message.as_str(), |i| &message[..i]);
-            return Err(ImportError {
-                file: file.to_string(),
-                line: p.row,
-                column: p.col,
-                subject: None,
-                message: format!("invalid XML: {cut}"),
-            });
+            return Err(crate::error::diagnostic(
+                file,
+                text,
+                p.row as usize,
+                p.col as usize,
+                None,
+                format!("invalid XML: {cut}"),
+            ));
         }
     };
     let r = Reader { file, doc: &doc };

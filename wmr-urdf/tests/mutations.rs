@@ -150,7 +150,7 @@ proptest! {
             skid_steer: skid,
             ..ImportOptions::default()
         };
-        let lines = text.lines().count() as u32 + 1;
+        let lines = text.lines().count() + 1;
         match import("m.urdf", &text, &options) {
             Ok(out) => {
                 let tree: serde_yaml::Value = serde_yaml::from_str(&out.yaml).expect("the output is YAML");
