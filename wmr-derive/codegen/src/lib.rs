@@ -5,10 +5,12 @@
 //! description with the model (parse, validate, classify, plan: nothing is decided
 //! here) and prints the robot's kinematic plan: every constant folded to a literal,
 //! zero and +/-1 terms dropped, sin/cos of each angle computed once, no loops, no heap,
-//! no panicking operations.
+//! no panicking operations. The same plan printed as C is [`c`] (`wmr generate --lang
+//! c`).
 #![deny(missing_docs)]
 
 mod attr;
+pub mod c;
 mod emit;
 
 use proc_macro2::TokenStream;

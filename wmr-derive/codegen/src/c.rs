@@ -1,0 +1,1336 @@
+//! Printing a robot's kinematic plan as a header-only C99 controller (`wmr generate
+//! --lang c`), for firmware and C++ stacks: the same plan the derive prints as Rust
+//! (`model.plan`, made by `wmr_model::plan`), printed piece by piece as `emit.rs` prints
+//! it: every constant a literal, zero terms dropped and unit coefficients elided by the
+//! same rule, sin/cos of each angle computed once, the same finiteness tests, and the
+//! runtime helpers that generated Rust calls translated once each into `static inline`
+//! C ([`helpers`]). Nothing here decides an equation.
+//!
+//! The header needs only `<math.h>`, `<stdint.h>` and `<stdbool.h>`; it allocates
+//! nothing, keeps no global state, does not recurse, and every function is reentrant.
+//! It is also valid C++ (no designated initializers, no compound literals).
+
+mod helpers;
+
+use crate::attr::FloatType;
+use std::collections::BTreeSet;
+use std::fmt::Write;
+use wmr_model::Model;
+use wmr_runtime::plan::{
+    Branch, Equations, Folded, ForwardPlan, Lin, Motion, Omega, Plan, Term, Trig, TrigLin,
+};
+use wmr_runtime::{AxleCase, Float, LimitKey, WheelKind, missing_omega_message};
+
+/// What `wmr generate --lang c` prints.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Scalar type: `double` (F64) or `float` (F32).
+    pub float: FloatType,
+    /// Prefix of every name the header declares (`NAME_inverse`, `NAME_OK`, ...); a C
+    /// identifier (see [`check_prefix`]).
+    pub prefix: String,
+    /// The description's path, as the header's comment names it.
+    pub source: String,
+}
+
+/// The default prefix: the robot's name (an identifier `[a-z][a-z0-9_]*`).
+pub fn default_prefix(model: &Model) -> String {
+    model.description.name.clone()
+}
+
+/// Checks that a prefix makes C identifiers that are not reserved: ASCII letters,
+/// digits and `_`, not starting with a digit, `_` or `__`.
+pub fn check_prefix(prefix: &str) -> Result<(), String> {
+    let ok_chars = prefix.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
+    let first = prefix.bytes().next();
+    if prefix.is_empty() || !ok_chars || first.is_some_and(|b| b.is_ascii_digit()) {
+        return Err(format!(
+            "prefix `{prefix}` is not a C identifier: use letters, digits and `_`, not starting with a digit, e.g. `forklift`"
+        ));
+    }
+    if first == Some(b'_') {
+        return Err(format!(
+            "prefix `{prefix}` starts with `_`: C reserves such names at file scope; use e.g. `{}`",
+            prefix.trim_start_matches('_')
+        ));
+    }
+    Ok(())
+}
+
+/// Lower-case words that C (C99 to C23, with `<stdbool.h>` and `<math.h>` macros) or
+/// C++17 reserve, which description names (`[a-z][a-z0-9_]*`, not Rust keywords) can
+/// still be.
+const RESERVED: &[&str] = &[
+    "alignas",
+    "alignof",
+    "and",
+    "and_eq",
+    "asm",
+    "auto",
+    "bitand",
+    "bitor",
+    "bool",
+    "break",
+    "case",
+    "catch",
+    "char",
+    "char8_t",
+    "char16_t",
+    "char32_t",
+    "class",
+    "co_await",
+    "co_return",
+    "co_yield",
+    "compl",
+    "concept",
+    "const",
+    "const_cast",
+    "consteval",
+    "constexpr",
+    "constinit",
+    "continue",
+    "decltype",
+    "default",
+    "delete",
+    "do",
+    "double",
+    "dynamic_cast",
+    "else",
+    "enum",
+    "explicit",
+    "export",
+    "extern",
+    "false",
+    "float",
+    "for",
+    "friend",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "math_errhandling",
+    "mutable",
+    "namespace",
+    "new",
+    "noexcept",
+    "not",
+    "not_eq",
+    "nullptr",
+    "operator",
+    "or",
+    "or_eq",
+    "private",
+    "protected",
+    "public",
+    "register",
+    "reinterpret_cast",
+    "requires",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "static_assert",
+    "static_cast",
+    "struct",
+    "switch",
+    "template",
+    "this",
+    "thread_local",
+    "throw",
+    "true",
+    "try",
+    "typedef",
+    "typeid",
+    "typename",
+    "typeof",
+    "typeof_unqual",
+    "union",
+    "unsigned",
+    "using",
+    "virtual",
+    "void",
+    "volatile",
+    "wchar_t",
+    "while",
+    "xor",
+    "xor_eq",
+];
+
+/// The C field of a wheel: its name, with `_` appended where C or C++ reserves it
+/// (`class` becomes `class_`).
+pub fn field_name(wheel: &str) -> String {
+    if RESERVED.contains(&wheel) { format!("{wheel}_") } else { wheel.to_string() }
+}
+
+/// The header `NAME.h` of a robot's controller.
+pub fn header(model: &Model, options: &Options) -> Result<String, String> {
+    check_prefix(&options.prefix)?;
+    let p = Printer::new(model, options);
+    Ok(p.header())
+}
+
+/// The printer: the plan, the names and the float type's spelling.
+struct Printer<'a> {
+    model: &'a Model,
+    plan: &'a Plan,
+    options: &'a Options,
+    float: FloatType,
+    /// `double` or `float`.
+    ty: &'static str,
+    /// The prefix and its upper case.
+    p: String,
+    up: String,
+    /// The wheels' C fields, in file order.
+    fields: Vec<String>,
+}
+
+/// A term of a sum: a coefficient times an expression, or a bare constant.
+type Term2 = (f64, Option<String>);
+
+impl<'a> Printer<'a> {
+    fn new(model: &'a Model, options: &'a Options) -> Self {
+        let plan = &*model.plan;
+        Printer {
+            model,
+            plan,
+            options,
+            float: options.float,
+            ty: match options.float {
+                FloatType::F64 => "double",
+                FloatType::F32 => "float",
+            },
+            p: options.prefix.clone(),
+            up: options.prefix.to_ascii_uppercase(),
+            fields: plan.wheels().iter().map(|w| field_name(w.name.as_str())).collect(),
+        }
+    }
+
+    /// A math function of the float type (`sin`, or `sinf` for `float`).
+    fn m(&self, name: &str) -> String {
+        match self.float {
+            FloatType::F64 => name.to_string(),
+            FloatType::F32 => format!("{name}f"),
+        }
+    }
+
+    /// A non-negative literal of the float type, shortest round trip (`float`: rounded
+    /// to `float` first, as the derive's `f32` literals are).
+    fn mag(&self, m: f64) -> String {
+        if !m.is_finite() {
+            // The model bounds every length and radius, so this cannot happen; if it
+            // did, the finiteness test of the outputs turns it into an error.
+            return format!("(({})NAN)", self.ty);
+        }
+        match self.float {
+            FloatType::F64 => format!("{m:?}"),
+            FloatType::F32 => format!("{:?}f", m as f32),
+        }
+    }
+
+    /// A literal of the float type.
+    fn lit(&self, x: f64) -> String {
+        if x < 0.0 { format!("-{}", self.mag(-x)) } else { self.mag(x) }
+    }
+
+    /// An `f64` constant of the robot info (double whatever the controller's type, as
+    /// the derive's `RobotInfo`).
+    fn lit64(x: f64) -> String {
+        if x.is_finite() { format!("{x:?}") } else { "NAN".to_string() }
+    }
+
+    /// `sum(c_i * e_i)` with zero terms dropped and unit coefficients elided: the
+    /// derive's rule (`emit.rs`), so that both compute the same products.
+    fn sum(&self, terms: &[Term2]) -> String {
+        let mut out = String::new();
+        let mut first = true;
+        for (c, e) in terms {
+            if *c == 0.0 {
+                continue;
+            }
+            let mag = c.abs();
+            let unit = (mag - 1.0).abs() <= 4.0 * f64::EPSILON;
+            let term = match (e, unit) {
+                (Some(e), true) => e.clone(),
+                (Some(e), false) => format!("{} * {e}", self.mag(mag)),
+                (None, _) => self.mag(mag),
+            };
+            let sign = match (first, *c < 0.0) {
+                (true, false) => "",
+                (true, true) => "-",
+                (false, false) => " + ",
+                (false, true) => " - ",
+            };
+            out.push_str(sign);
+            out.push_str(&term);
+            first = false;
+        }
+        if first { self.mag(0.0) } else { out }
+    }
+
+    /// A linear form of the body velocity (u, v, w).
+    fn lin(&self, l: &Lin) -> String {
+        self.sum(&[(l.u, Some("u".into())), (l.v, Some("v".into())), (l.w, Some("w".into()))])
+    }
+
+    /// A coefficient k + s sin(beta) + c cos(beta), with (sin, cos) named `s`, `c`.
+    fn trig(&self, t: &Trig, s: &str, c: &str) -> String {
+        self.sum(&[(t.k, None), (t.s, Some(s.to_string())), (t.c, Some(c.to_string()))])
+    }
+
+    /// A form of (u, v, w) with coefficients in an angle, the products distributed
+    /// over the terms as the derive writes them.
+    fn trig_lin(&self, l: &TrigLin, s: &str, c: &str) -> String {
+        let mut terms: Vec<Term2> = Vec::new();
+        for (t, x) in [(&l.u, "u"), (&l.v, "v"), (&l.w, "w")] {
+            terms.push((t.k, Some(x.to_string())));
+            terms.push((t.s, Some(format!("{s} * {x}"))));
+            terms.push((t.c, Some(format!("{c} * {x}"))));
+        }
+        self.sum(&terms)
+    }
+
+    /// The steerable wheels (orientable and castor): (index, field).
+    fn steerable(&self) -> Vec<(usize, &str)> {
+        self.plan
+            .wheels()
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor))
+            .map(|(i, _)| (i, self.fields[i].as_str()))
+            .collect()
+    }
+
+    /// Fills a template's placeholders (see [`helpers`]).
+    fn fill(&self, text: &str) -> String {
+        let f = match self.float {
+            FloatType::F64 => "",
+            FloatType::F32 => "f",
+        };
+        text.replace("$sqrt(", &format!("{}(", self.m("sqrt")))
+            .replace("$fabs(", &format!("{}(", self.m("fabs")))
+            .replace("$atan2(", &format!("{}(", self.m("atan2")))
+            .replace("$atan(", &format!("{}(", self.m("atan")))
+            .replace("$P", &self.p)
+            .replace("$U", &self.up)
+            .replace("$T", self.ty)
+            .replace("$f", f)
+    }
+
+    fn header(&self) -> String {
+        let up = &self.up;
+        let mut s = String::new();
+        s.push_str(&self.preamble());
+        let _ = write!(
+            s,
+            "#ifndef {up}_H\n#define {up}_H\n\n#include <math.h>\n#include <stdbool.h>\n#include <stdint.h>\n\n"
+        );
+        s.push_str(&self.constants());
+        s.push_str(&self.types());
+        s.push_str(&self.info());
+        s.push_str(&self.strerror());
+        let (inverse, inverse_helpers) = self.inverse();
+        let (forward, forward_helpers) = self.forward();
+        let used: BTreeSet<&'static str> =
+            inverse_helpers.union(&forward_helpers).copied().collect();
+        s.push_str(
+            "/* The runtime helpers generated code calls, translated from wmr's Rust. */\n\n",
+        );
+        s.push_str(&helpers::print(&used, &|t| self.fill(t)));
+        s.push_str(&self.sensed_fns());
+        s.push_str(&inverse);
+        s.push_str(&forward);
+        let _ = writeln!(s, "#endif /* {up}_H */");
+        s
+    }
+
+    /// The opening comment: what the robot is, its classification and wheel table.
+    fn preamble(&self) -> String {
+        let d = &self.model.description;
+        let plan = self.plan;
+        let t = plan.robot_type;
+        let mut s = String::from("/*\n");
+        s.push_str(&comment_lines(&format!(
+            "{}.h: kinematic controller of `{}`, generated by `wmr generate` from {} (Gracia & Tornero, \"Kinematic control of wheeled mobile robots\"). Do not edit: regenerate from the description.",
+            self.p, d.name, self.options.source
+        )));
+        if let Some(text) = &d.description {
+            s.push_str(" *\n");
+            s.push_str(&comment_lines(text.trim()));
+        }
+        let _ = write!(
+            s,
+            " *\n * Campion type {} (mobility m = {}, steerability s = {}, maneuverability g = {});\n * {}\n * The planner gives {}; Table 4: {}.\n *\n",
+            t.number(),
+            t.mobility(),
+            t.steerability(),
+            t.maneuverability(),
+            match plan.axle {
+                AxleCase::NoFixedWheel => "no fixed wheel.",
+                AxleCase::OnAxle =>
+                    "origin of R on the fixed wheels' axle (omega must be given, eq. 11).",
+                AxleCase::OffAxle =>
+                    "origin of R off the fixed wheels' axle (omega completed by eq. 12).",
+            },
+            plan.tracking.references().join(", "),
+            plan.tracking
+        );
+        s.push_str(" * | wheel | kind | x (m) | y (m) | driven | steered | equations |\n");
+        for w in plan.wheels() {
+            let _ = writeln!(
+                s,
+                " * | {} | {} | {} | {} | {} | {} | {} |",
+                w.name,
+                w.spec.kind.as_str(),
+                short(w.spec.position.0),
+                short(w.spec.position.1),
+                w.spec.driven,
+                w.spec.steered,
+                Equations(w.equations)
+            );
+        }
+        let _ = write!(
+            s,
+            " *\n * Header-only C99, also valid C++: <math.h>, <stdint.h>, <stdbool.h> only; no\n * allocation, no global state, no recursion; every function is reentrant. Scalar\n * type: {}. Link with the math library (-lm).\n */\n\n",
+            self.ty
+        );
+        s
+    }
+
+    /// The float type's tolerances (wmr's `Float` constants for this type), pi, and the
+    /// out-of-line attribute.
+    fn constants(&self) -> String {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let (tol, standstill, angle, pi) = match self.float {
+            FloatType::F64 => (
+                self.mag(f64::TOLERANCE),
+                self.mag(f64::STANDSTILL),
+                self.mag(f64::ANGLE_TOLERANCE),
+                self.mag(f64::PI),
+            ),
+            FloatType::F32 => (
+                self.mag(f64::from(f32::TOLERANCE)),
+                self.mag(f64::from(f32::STANDSTILL)),
+                self.mag(f64::from(f32::ANGLE_TOLERANCE)),
+                self.mag(f64::from(f32::PI)),
+            ),
+        };
+        format!(
+            r#"/** The controller's scalar type. */
+typedef {ty} {p}_real;
+
+/** Relative tolerance of the decisions on rounded numbers: the constraints on the
+ *  input velocity (eqs. 11, 12) and the rank of the odometry's least squares. */
+#define {up}_TOLERANCE {tol}
+/** Below this wheel-plane speed (m/s) a steered wheel holds its previous angle. */
+#define {up}_STANDSTILL {standstill}
+/** Absolute tolerance of steering-range membership (rad). */
+#define {up}_ANGLE_TOLERANCE {angle}
+/** Pi in the scalar type. */
+#define {up}_PI {pi}
+
+/* Rare branches out of line, where the compiler allows saying so (as the Rust
+ * helper's #[inline(never)]). */
+#if defined(__GNUC__) || defined(__clang__)
+#define {up}_RARE static __attribute__((noinline, unused))
+#else
+#define {up}_RARE static inline
+#endif
+
+"#
+        )
+    }
+
+    /// The error classes, the input and output types, the command and sensed structs.
+    fn types(&self) -> String {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let mut s = format!(
+            r#"/** What NAME_inverse and NAME_forward return: OK or the class of wmr's IkError or
+ *  FkError that the Rust controller would return on the same inputs. */
+typedef enum {p}_status {{
+    /** Success: the output is written. */
+    {up}_OK = 0,
+    /** An input is NaN or infinite, or an output would be (IkError/FkError::NonFinite). */
+    {up}_ERR_NON_FINITE = 1,
+    /** Omega must be given (IkError::MissingOmega). */
+    {up}_ERR_MISSING_OMEGA = 2,
+    /** The given omega breaks the fixed wheels' sliding constraint, eq. (12)
+     *  (IkError::OmegaContradicts). */
+    {up}_ERR_OMEGA_CONTRADICTS = 3,
+    /** Origin on the fixed axle and a velocity along it, eq. (11)
+     *  (IkError::LateralVelocity). */
+    {up}_ERR_LATERAL_VELOCITY = 4,
+    /** The readings do not determine the velocity (FkError::Singular). */
+    {up}_ERR_SINGULAR = 5
+}} {p}_status;
+
+/** Posture p = (x, y, theta) of frame R in the global frame G (m, m, rad). */
+typedef struct {p}_posture {{
+    {ty} x;
+    {ty} y;
+    {ty} theta;
+}} {p}_posture;
+
+/** Robot velocity in G (m/s, m/s, rad/s); omega is read only where has_omega (types 2
+ *  and 4 off the fixed axle complete it by eq. 12 otherwise). */
+typedef struct {p}_velocity {{
+    {ty} vx;
+    {ty} vy;
+    {ty} omega;
+    bool has_omega;
+}} {p}_velocity;
+
+/** A completed robot velocity in G (m/s, m/s, rad/s). */
+typedef struct {p}_rates {{
+    {ty} vx;
+    {ty} vy;
+    {ty} omega;
+}} {p}_rates;
+
+"#
+        );
+        let kinds: Vec<WheelKind> =
+            [WheelKind::Fixed, WheelKind::Orientable, WheelKind::Castor, WheelKind::Swedish]
+                .into_iter()
+                .filter(|k| self.plan.wheels().iter().any(|w| w.spec.kind == *k))
+                .collect();
+        for k in kinds {
+            s.push_str(&match k {
+                WheelKind::Fixed => format!(
+                    "/** Command of a fixed wheel (eq. 10 with beta constant). */\ntypedef struct {p}_fixed_command {{\n    /** Rotation rate (rad/s). */\n    {ty} phi_dot;\n}} {p}_fixed_command;\n\n"
+                ),
+                WheelKind::Orientable => format!(
+                    "/** Command of a centred orientable wheel (eqs. 8, 10 or their particular forms). */\ntypedef struct {p}_orientable_command {{\n    /** Steering angle (rad). */\n    {ty} beta;\n    /** Rotation rate (rad/s). */\n    {ty} phi_dot;\n    /** The angle is outside the steering range: stop and reorient this wheel. */\n    bool reorient;\n}} {p}_orientable_command;\n\n/** A branch beta + k pi of an orientable wheel and its rotation rate. */\ntypedef struct {p}_branch {{\n    {ty} beta;\n    {ty} phi_dot;\n}} {p}_branch;\n\n"
+                ),
+                WheelKind::Castor => format!(
+                    "/** Command of a castor wheel (eqs. 17, 18), for the sensed angle beta. */\ntypedef struct {p}_castor_command {{\n    /** The sensed steering angle the motion was computed for (rad). */\n    {ty} beta;\n    /** Steering rate (rad/s). */\n    {ty} beta_dot;\n    /** Rotation rate (rad/s). */\n    {ty} phi_dot;\n}} {p}_castor_command;\n\n"
+                ),
+                WheelKind::Swedish => format!(
+                    "/** Command of a Swedish wheel (eqs. 19, 20). */\ntypedef struct {p}_swedish_command {{\n    /** Rotation rate (rad/s). */\n    {ty} phi_dot;\n    /** Roller rotation rate (rad/s). */\n    {ty} roller_phi_dot;\n}} {p}_swedish_command;\n\n"
+                ),
+            });
+        }
+        let _ = write!(
+            s,
+            "/** Wheel commands of `{}`, one field per wheel, named as in the description; also\n *  the readings NAME_forward takes. */\ntypedef struct {p}_command {{\n",
+            self.model.description.name
+        );
+        for (w, f) in self.plan.wheels().iter().zip(&self.fields) {
+            let _ = writeln!(
+                s,
+                "    /** Wheel `{}` ({}): eqs. {}. */\n    {p}_{}_command {f};",
+                w.name,
+                w.spec.kind.as_str(),
+                Equations(w.equations),
+                w.spec.kind.as_str()
+            );
+        }
+        let _ = write!(s, "}} {p}_command;\n\n");
+        s.push_str(
+            "/** Sensed castor angles and previous steering angles (NAME_sensed_initial gives the\n *  description's initial angles; NAME_remember keeps the commanded ones). */\n",
+        );
+        let _ = writeln!(s, "typedef struct {p}_sensed {{");
+        let steerable = self.steerable();
+        if steerable.is_empty() {
+            s.push_str("    /** No steered wheel (C has no empty struct). */\n    char unused;\n");
+        }
+        for (i, f) in &steerable {
+            let w = &self.plan.wheels()[*i];
+            let doc = match w.spec.kind {
+                WheelKind::Castor => format!("Sensed steering angle of castor `{}` (rad).", w.name),
+                _ => format!("Previous steering angle of `{}` (rad), held at standstill.", w.name),
+            };
+            let _ = writeln!(s, "    /** {doc} */\n    {ty} {f};");
+        }
+        let _ = write!(s, "}} {p}_sensed;\n\n");
+        let _ = write!(
+            s,
+            "/** The inverse kinematics' answer: the completed velocity and the wheel commands. */\ntypedef struct {p}_solution {{\n    {p}_rates velocity;\n    {p}_command command;\n}} {p}_solution;\n\n/** The odometry's answer: the velocity in G and the norm of the no-slip residual\n *  (zero for consistent readings). */\ntypedef struct {p}_odometry {{\n    {p}_rates velocity;\n    {ty} residual;\n}} {p}_odometry;\n\n"
+        );
+        s.push_str(&self.actuators());
+        s
+    }
+
+    /// Where the actuator structs (the description's `actuator` blocks, converted from
+    /// the wheel commands) go, once the plan carries their conversions: after the
+    /// command types, as `NAME_actuators` with one field per wheel and a
+    /// `NAME_to_actuators`. The plan has none yet, so nothing is printed.
+    fn actuators(&self) -> String {
+        String::new()
+    }
+
+    /// The robot info as constants, the wheel indices and the wheel table.
+    fn info(&self) -> String {
+        let (p, up) = (&self.p, &self.up);
+        let plan = self.plan;
+        let t = plan.robot_type;
+        let mut s = format!(
+            "/* Robot info (wmr's RobotInfo). */\n\n/** The robot's name. */\n#define {up}_NAME \"{}\"\n/** Campion type, 1 to 5 (paper Table 2). */\n#define {up}_TYPE {}\n/** Mobility degree m. */\n#define {up}_MOBILITY {}\n/** Steerability degree s. */\n#define {up}_STEERABILITY {}\n/** Maneuverability g = m + s (3: full). */\n#define {up}_MANEUVERABILITY {}\n",
+            self.model.description.name,
+            t.number(),
+            t.mobility(),
+            t.steerability(),
+            t.maneuverability()
+        );
+        let axle = match plan.axle {
+            AxleCase::NoFixedWheel => 0,
+            AxleCase::OnAxle => 1,
+            AxleCase::OffAxle => 2,
+        };
+        let _ = write!(
+            s,
+            "/** The origin of R and the fixed wheels' axle: 0 no fixed wheel, 1 on the axle (omega\n *  must be given, eq. 11), 2 off it (omega completed by eq. 12). Here: {}. */\n#define {up}_AXLE {axle}\n/** How many coordinates the planner gives (Table 4): {}. */\n#define {up}_REFERENCES {}\n/** Length scale of the geometry (m), for tolerances. */\n#define {up}_SCALE {}\n",
+            ["no fixed wheel", "on the axle", "off the axle"][axle],
+            plan.tracking.references().join(", "),
+            plan.tracking.references,
+            Self::lit64(plan.scale)
+        );
+        if let Some(d) = plan.rolling_direction {
+            let _ = write!(
+                s,
+                "/** The angle in R of the only direction the origin can move along (eq. 11). */\n#define {up}_ROLLING_DIRECTION {}\n",
+                Self::lit64(d)
+            );
+        }
+        for k in LimitKey::ALL {
+            if let Some(x) = plan.limits.get(k) {
+                let _ = write!(
+                    s,
+                    "/** The description's limit `{}` (SI units). */\n#define {up}_LIMIT_{} {}\n",
+                    k.name(),
+                    k.name().to_ascii_uppercase(),
+                    Self::lit64(x)
+                );
+            }
+        }
+        let _ = write!(
+            s,
+            "/** Number of wheels. */\n#define {up}_WHEELS {}\n\n/** Wheel indices, in file order (NAME_wheel_info). */\nenum {{\n",
+            plan.wheels().len()
+        );
+        let n = plan.wheels().len();
+        for (i, w) in plan.wheels().iter().enumerate() {
+            let comma = if i + 1 < n { "," } else { "" };
+            let _ =
+                writeln!(s, "    {up}_WHEEL_{} = {i}{comma}", w.name.as_str().to_ascii_uppercase());
+        }
+        let _ = write!(
+            s,
+            r#"}};
+
+/** What the description says of one wheel. */
+typedef struct {p}_wheel_info {{
+    /** Its name in the description. */
+    const char *name;
+    /** "fixed", "orientable", "castor" or "swedish". */
+    const char *kind;
+    /** The paper's equations that give its motion. */
+    const char *equations;
+    /** Whether its rotation is actuated (and sensed, for the odometry). */
+    bool driven;
+    /** Whether its steering is actuated. */
+    bool steered;
+    /** Whether its steering range is limited to [range_lo, range_hi] (rad). */
+    bool has_range;
+    double range_lo;
+    double range_hi;
+    /** The description's beta: axle angle (fixed, Swedish) or initial angle (rad). */
+    double initial_angle;
+    /** Position in R (m): the wheel centre, or a castor's steering axis. */
+    double x;
+    double y;
+}} {p}_wheel_info;
+
+/** The wheel of this index: fills *info and returns true, or returns false. */
+static inline bool {p}_wheel_info_of(int index, {p}_wheel_info *info)
+{{
+    switch (index) {{
+"#
+        );
+        for (i, w) in plan.wheels().iter().enumerate() {
+            let spec = &w.spec;
+            let (has, lo, hi) = match spec.steering_range {
+                Some((lo, hi)) => (true, lo, hi),
+                None => (false, 0.0, 0.0),
+            };
+            let _ = write!(
+                s,
+                "    case {i}:\n        info->name = \"{}\";\n        info->kind = \"{}\";\n        info->equations = \"{}\";\n        info->driven = {};\n        info->steered = {};\n        info->has_range = {has};\n        info->range_lo = {};\n        info->range_hi = {};\n        info->initial_angle = {};\n        info->x = {};\n        info->y = {};\n        return true;\n",
+                w.name,
+                spec.kind.as_str(),
+                Equations(w.equations),
+                spec.driven,
+                spec.steered,
+                Self::lit64(lo),
+                Self::lit64(hi),
+                Self::lit64(spec.initial_angle),
+                Self::lit64(spec.position.0),
+                Self::lit64(spec.position.1),
+            );
+        }
+        s.push_str("    default:\n        return false;\n    }\n}\n\n");
+        s
+    }
+
+    /// `NAME_strerror`: each class's message, in the words of the Rust errors.
+    fn strerror(&self) -> String {
+        let (p, up) = (&self.p, &self.up);
+        let plan = self.plan;
+        // Where the fixed wheels complete omega, none is ever missing.
+        let missing = match plan.omega {
+            Omega::Completed { .. } => "omega must be given",
+            _ => missing_omega_message(plan.robot_type, plan.axle),
+        };
+        let contradicts = match plan.omega {
+            Omega::Completed { constraint, .. } => format!(
+                "the given omega contradicts the sliding constraint of {constraint} (eq. 12); omit omega to have it completed"
+            ),
+            _ => "the given omega contradicts the fixed wheels' sliding constraint (eq. 12); omit omega to have it completed".to_string(),
+        };
+        let lateral = match plan.omega {
+            Omega::OnAxle { constraint, .. } => format!(
+                "the origin of R is on the axle of {constraint}, so it cannot move along that axle (eq. 11); give a velocity along the rolling direction"
+            ),
+            _ => "the origin of R is on the fixed wheels' axle, so it cannot move along that axle (eq. 11); give a velocity along the rolling direction".to_string(),
+        };
+        format!(
+            r#"/** A message for a status, in the words of wmr's errors. */
+static inline const char *{p}_strerror({p}_status status)
+{{
+    switch (status) {{
+    case {up}_OK:
+        return "no error";
+    case {up}_ERR_NON_FINITE:
+        return "an input is not a finite number, or an output would not be (the velocity or the readings are too large for this geometry)";
+    case {up}_ERR_MISSING_OMEGA:
+        return "{}";
+    case {up}_ERR_OMEGA_CONTRADICTS:
+        return "{}";
+    case {up}_ERR_LATERAL_VELOCITY:
+        return "{}";
+    case {up}_ERR_SINGULAR:
+        return "the readings do not determine the velocity at this steering configuration";
+    }}
+    return "unknown status";
+}}
+
+"#,
+            c_string(missing),
+            c_string(&contradicts),
+            c_string(&lateral)
+        )
+    }
+
+    /// `NAME_sensed_initial` and `NAME_remember`.
+    fn sensed_fns(&self) -> String {
+        let p = &self.p;
+        let mut s = format!(
+            "/** The description's initial steering angles. */\nstatic inline {p}_sensed {p}_sensed_initial(void)\n{{\n    {p}_sensed s;\n"
+        );
+        let steerable = self.steerable();
+        if steerable.is_empty() {
+            s.push_str("    s.unused = 0;\n");
+        }
+        for (i, f) in &steerable {
+            let _ =
+                writeln!(s, "    s.{f} = {};", self.lit(self.plan.wheels()[*i].spec.initial_angle));
+        }
+        s.push_str("    return s;\n}\n\n");
+        let _ = write!(
+            s,
+            "/** Keeps the commanded steering angles as the previous ones of the next call. */\nstatic inline void {p}_remember({p}_sensed *sensed, const {p}_command *command)\n{{\n"
+        );
+        let mut any = false;
+        for (i, f) in &steerable {
+            if self.plan.wheels()[*i].spec.kind == WheelKind::Orientable {
+                let _ = writeln!(s, "    sensed->{f} = command->{f}.beta;");
+                any = true;
+            }
+        }
+        if !any {
+            s.push_str("    (void)sensed;\n    (void)command;\n");
+        }
+        s.push_str("}\n\n");
+        s
+    }
+
+    /// `NAME_inverse`, and the helpers it calls.
+    fn inverse(&self) -> (String, BTreeSet<&'static str>) {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let plan = self.plan;
+        let mut used = BTreeSet::new();
+        let abs_uv = format!("({fabs}(u) + {fabs}(v))", fabs = self.m("fabs"));
+        let given = format!(
+            "    if (!velocity->has_omega) {{\n        return {up}_ERR_MISSING_OMEGA;\n    }}\n    const {ty} w = velocity->omega;\n"
+        );
+        let omega = match plan.omega {
+            Omega::Completed { constraint, form, inv_scale } => {
+                used.insert("check_omega");
+                format!(
+                    "{}    const {ty} w = {};\n    if (velocity->has_omega) {{\n        const {p}_status status =\n            {p}_check_omega(velocity->omega, w, {abs_uv} * {});\n        if (status != {up}_OK) {{\n            return status;\n        }}\n    }}\n",
+                    block_comment(
+                        4,
+                        &format!(
+                            "Eq. (12): the sliding constraint of {constraint} fixes omega; a given one must agree."
+                        )
+                    ),
+                    self.lin(&form),
+                    self.lit(inv_scale)
+                )
+            }
+            Omega::OnAxle { constraint, lateral } => {
+                used.insert("check_lateral");
+                format!(
+                    "{}    {{\n        const {p}_status status = {p}_check_lateral({}, {abs_uv});\n        if (status != {up}_OK) {{\n            return status;\n        }}\n    }}\n{given}",
+                    block_comment(
+                        4,
+                        &format!(
+                            "Eq. (11): no velocity along the axle of {constraint} at the origin."
+                        )
+                    ),
+                    self.lin(&lateral)
+                )
+            }
+            Omega::Given => given,
+        };
+        // Steered wheels (libm calls) first, the linear ones after, in the derive's order.
+        let mut order: Vec<usize> = (0..plan.wheels().len()).collect();
+        order.sort_by_key(|&i| {
+            !matches!(plan.wheels()[i].spec.kind, WheelKind::Orientable | WheelKind::Castor)
+        });
+        let mut wheels = format!("    {p}_command command;\n");
+        for &i in &order {
+            wheels.push_str(&self.motion_code(i, &mut used));
+        }
+        // One finiteness test for every input and output: NaN and infinities propagate
+        // through the sum (the derive's, term for term).
+        let steerable = self.steerable();
+        let mut all: Vec<String> = vec!["posture->x".into(), "posture->y".into(), "u".into()];
+        if !matches!(plan.omega, Omega::Completed { .. }) {
+            all.push("w".into());
+        }
+        all.extend(steerable.iter().map(|(_, f)| format!("sensed->{f}")));
+        for (w, f) in plan.wheels().iter().zip(&self.fields) {
+            let parts: &[&str] = match w.spec.kind {
+                WheelKind::Fixed => &["phi_dot"],
+                WheelKind::Orientable => &["phi_dot", "beta"],
+                WheelKind::Castor => &["phi_dot", "beta_dot"],
+                WheelKind::Swedish => &["phi_dot", "roller_phi_dot"],
+            };
+            all.extend(parts.iter().map(|x| format!("command.{f}.{x}")));
+        }
+        let check = format!(
+            "    /* One finiteness test for every input and output (NaN and infinities propagate\n     * through the sum; u covers theta, vx and vy). */\n    if (!isfinite({})) {{\n        return {up}_ERR_NON_FINITE;\n    }}\n",
+            wrap(&all.join(" + "), 16)
+        );
+        let output = format!(
+            "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->command = command;\n    return {up}_OK;\n"
+        );
+        let rest = format!("{omega}{wheels}{check}{output}");
+        let (sin, cos) = (self.m("sin"), self.m("cos"));
+        let mut head = format!(
+            "    /* Eq. (4): the velocity in R. */\n    const {ty} st = {sin}(posture->theta);\n    const {ty} ct = {cos}(posture->theta);\n    const {ty} u = velocity->vx * ct + velocity->vy * st;\n"
+        );
+        if uses(&rest, "v") {
+            let _ = writeln!(head, "    const {ty} v = velocity->vy * ct - velocity->vx * st;");
+        }
+        let unused_sensed = if steerable.is_empty() { "    (void)sensed;\n" } else { "" };
+        let mut doc = String::from("Inverse kinematics: the velocity in R (eq. 4)");
+        match plan.omega {
+            Omega::Completed { constraint, .. } => {
+                let _ = write!(doc, ", omega from the sliding constraint of {constraint} (eq. 12)");
+            }
+            Omega::OnAxle { constraint, .. } => {
+                let _ = write!(doc, ", no velocity along the axle of {constraint} (eq. 11)");
+            }
+            Omega::Given => {}
+        }
+        doc.push_str(", then per wheel:");
+        for w in plan.wheels() {
+            let _ = write!(doc, " `{}` {};", w.name, Equations(w.equations));
+        }
+        doc.pop();
+        doc.push_str(". Returns OK and writes *out, or an error class and leaves *out as it was.");
+        let doc = comment_safe(&doc);
+        let text = format!(
+            "{}\n */\nstatic inline {p}_status {p}_inverse(\n    const {p}_posture *posture,\n    const {p}_velocity *velocity,\n    const {p}_sensed *sensed,\n    {p}_solution *out)\n{{\n{unused_sensed}{head}{rest}}}\n\n",
+            wrap_comment(&doc)
+        );
+        (text, used)
+    }
+
+    /// One wheel's command, into `command.<field>`.
+    fn motion_code(&self, i: usize, used: &mut BTreeSet<&'static str>) -> String {
+        let (p, ty) = (&self.p, self.ty);
+        let w = &self.plan.wheels()[i];
+        let f = &self.fields[i];
+        let head = block_comment(
+            4,
+            &format!("`{}` ({}): eqs. {}.", w.name, w.spec.kind.as_str(), Equations(w.equations)),
+        );
+        let body = match &w.motion {
+            Motion::Fixed { phi } => {
+                format!("    command.{f}.phi_dot = {};\n", wrap(&self.lin(phi), 8))
+            }
+            Motion::Swedish { phi, roller } => format!(
+                "    command.{f}.phi_dot = {};\n    command.{f}.roller_phi_dot = {};\n",
+                wrap(&self.lin(phi), 8),
+                wrap(&self.lin(roller), 8)
+            ),
+            Motion::Orientable { a, b, inv_radius, branch } => {
+                let inv_r = self.lit(*inv_radius);
+                let prev = format!("sensed->{f}");
+                let call = match *branch {
+                    Branch::Free => {
+                        used.insert("steer_free");
+                        format!("{p}_steer_free(a, b, {inv_r}, {prev})")
+                    }
+                    Branch::TwoQuadrant => {
+                        used.insert("steer_two_quadrant");
+                        format!("{p}_steer_two_quadrant(a, b, {inv_r}, {prev})")
+                    }
+                    Branch::Narrow { lo, hi, mid, sin_mid, cos_mid } => {
+                        used.insert("steer_narrow");
+                        format!(
+                            "{p}_steer_narrow(\n            a, b, {inv_r}, {}, {}, {}, {}, {}, {prev})",
+                            self.lit(mid),
+                            self.lit(sin_mid),
+                            self.lit(cos_mid),
+                            self.lit(lo),
+                            self.lit(hi)
+                        )
+                    }
+                    Branch::Wide { lo, hi } => {
+                        used.insert("steer_wide");
+                        format!(
+                            "{p}_steer_wide(a, b, {inv_r}, {}, {}, {prev})",
+                            self.lit(lo),
+                            self.lit(hi)
+                        )
+                    }
+                };
+                format!(
+                    "    {{\n        /* Eq. (7): the contact point moves at (-a, b) in R. */\n        const {ty} a = {};\n        const {ty} b = {};\n        command.{f} = {call};\n    }}\n",
+                    wrap(&self.lin(a), 12),
+                    wrap(&self.lin(b), 12)
+                )
+            }
+            Motion::Castor { beta_dot, phi } => {
+                let (bd, ph) =
+                    (self.trig_lin(beta_dot, "sb", "cb"), self.trig_lin(phi, "sb", "cb"));
+                let exprs = format!("{bd} {ph}");
+                let mut s = format!("    {{\n        const {ty} beta = sensed->{f};\n");
+                if uses(&exprs, "sb") {
+                    let _ = writeln!(s, "        const {ty} sb = {}(beta);", self.m("sin"));
+                }
+                if uses(&exprs, "cb") {
+                    let _ = writeln!(s, "        const {ty} cb = {}(beta);", self.m("cos"));
+                }
+                let _ = write!(
+                    s,
+                    "        command.{f}.beta = beta;\n        command.{f}.beta_dot = {};\n        command.{f}.phi_dot = {};\n    }}\n",
+                    wrap(&bd, 12),
+                    wrap(&ph, 12)
+                );
+                s
+            }
+        };
+        format!("{head}{body}")
+    }
+
+    /// `NAME_forward`: the plan's folded least squares, or its rows solved by the least
+    /// squares helper.
+    fn forward(&self) -> (String, BTreeSet<&'static str>) {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let plan = self.plan;
+        let fw = &plan.forward;
+        let mut used = BTreeSet::new();
+        // What every robot reads: driven wheels' rates, steering angles, steered castors'
+        // rates.
+        let mut checks: Vec<String> = Vec::new();
+        for (w, f) in plan.wheels().iter().zip(&self.fields) {
+            if w.spec.driven {
+                checks.push(format!("readings->{f}.phi_dot"));
+            }
+            if matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor) {
+                checks.push(format!("readings->{f}.beta"));
+            }
+            if w.spec.kind == WheelKind::Castor && w.spec.steered {
+                checks.push(format!("readings->{f}.beta_dot"));
+            }
+        }
+        let sum: Vec<String> = std::iter::once("theta".to_string()).chain(checks.clone()).collect();
+        let each: Vec<String> = sum.iter().map(|x| format!("!isfinite({x})")).collect();
+        let check = format!(
+            "    /* One finiteness test on a sum (NaN and infinities propagate); only where it fails\n     * (or huge finite readings overflowed it) is each one tested. */\n    if (!isfinite({})) {{\n        if ({}) {{\n            return {up}_ERR_NON_FINITE;\n        }}\n    }}\n",
+            wrap(&sum.join(" + "), 16),
+            wrap(&each.join(" || "), 12)
+        );
+        let solve = match &fw.folded {
+            Some(folded) => {
+                if folded.n_residual > 0 {
+                    used.insert("norm");
+                }
+                self.folded_code(folded)
+            }
+            None => {
+                used.insert("least_squares_in");
+                self.rows_code(fw)
+            }
+        };
+        let mut prelude = String::new();
+        for (i, f) in self.fields.iter().enumerate() {
+            let name = plan.wheels()[i].name.as_str();
+            if uses(&solve, &format!("s_{name}")) {
+                let _ = writeln!(
+                    prelude,
+                    "    const {ty} s_{name} = {}(readings->{f}.beta);",
+                    self.m("sin")
+                );
+            }
+            if uses(&solve, &format!("c_{name}")) {
+                let _ = writeln!(
+                    prelude,
+                    "    const {ty} c_{name} = {}(readings->{f}.beta);",
+                    self.m("cos")
+                );
+            }
+        }
+        let (sin, cos) = (self.m("sin"), self.m("cos"));
+        let text = format!(
+            r#"/** Odometry: least squares over every read no-slip row (eqs. 1-3), inside the
+ *  velocities the fixed wheels allow, folded to constants where the geometry allows
+ *  it. Reads each driven wheel's phi_dot, every steering angle beta and the steered
+ *  castors' beta_dot of *readings. Returns OK and writes *out, or an error class and
+ *  leaves *out as it was. */
+static inline {p}_status {p}_forward(
+    {ty} theta, const {p}_command *readings, {p}_odometry *out)
+{{
+{check}{prelude}{solve}    /* The velocity in G (eq. 4 inverted). */
+    const {ty} st = {sin}(theta);
+    const {ty} ct = {cos}(theta);
+    const {ty} vx = u * ct - v * st;
+    const {ty} vy = u * st + v * ct;
+    /* Finite readings can still overflow the sums. */
+    if (!isfinite(vx + vy + w + residual)) {{
+        return {up}_ERR_NON_FINITE;
+    }}
+    out->velocity.vx = vx;
+    out->velocity.vy = vy;
+    out->velocity.omega = w;
+    out->residual = residual;
+    return {up}_OK;
+}}
+
+"#
+        );
+        (text, used)
+    }
+
+    /// A reading term as an expression.
+    fn term_expr(&self, t: Term) -> String {
+        let i = t.wheel();
+        let (f, name) = (&self.fields[i], self.plan.wheels()[i].name.as_str());
+        match t {
+            Term::Phi(_) => format!("readings->{f}.phi_dot"),
+            Term::SinPhi(_) => format!("s_{name} * readings->{f}.phi_dot"),
+            Term::CosPhi(_) => format!("c_{name} * readings->{f}.phi_dot"),
+        }
+    }
+
+    /// (u, v, w) and the residual as constant combinations of the reading terms.
+    fn folded_code(&self, folded: &Folded) -> String {
+        let (p, ty) = (&self.p, self.ty);
+        let nt = usize::from(folded.n_terms);
+        let terms: Vec<String> = folded.terms[..nt].iter().map(|&t| self.term_expr(t)).collect();
+        let combine = |row: &[f64]| {
+            let parts: Vec<Term2> =
+                row[..nt].iter().zip(&terms).map(|(c, t)| (*c, Some(t.clone()))).collect();
+            wrap(&self.sum(&parts), 8)
+        };
+        let mut s = String::from(
+            "    /* The folded least squares: (u, v, w) and an orthonormal projection of the\n     * no-slip residual, constant combinations of the readings. */\n",
+        );
+        for (name, row) in ["u", "v", "w"].iter().zip(&folded.velocity) {
+            let _ = writeln!(s, "    const {ty} {name} = {};", combine(row));
+        }
+        let nr = usize::from(folded.n_residual);
+        if nr == 0 {
+            let _ = writeln!(s, "    const {ty} residual = {};", self.mag(0.0));
+        } else {
+            let parts: Vec<String> = folded.residual[..nr].iter().map(|r| combine(r)).collect();
+            let _ = write!(
+                s,
+                "    const {ty} r[{nr}] = {{\n        {}\n    }};\n    /* The norm rescales where the squares overflow (huge finite readings). */\n    const {ty} residual = {p}_norm(r, {nr});\n",
+                parts.join(",\n        ")
+            );
+        }
+        s
+    }
+
+    /// The rows the usual readings select, solved by the least squares helper.
+    fn rows_code(&self, fw: &ForwardPlan) -> String {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let wheels = self.plan.wheels();
+        let dof = usize::from(fw.dof);
+        let mut rows: Vec<String> = Vec::new();
+        let mut rhs: Vec<String> = Vec::new();
+        for row in &fw.rows[..usize::from(fw.n_rows)] {
+            let i = usize::from(row.wheel);
+            let w = &wheels[i];
+            let beta_dot = w.spec.kind == WheelKind::Castor && w.spec.steered;
+            if !row.needs.met(w.spec.driven, beta_dot) {
+                continue;
+            }
+            let (f, name) = (&self.fields[i], w.name.as_str());
+            let (sn, cn) = (format!("s_{name}"), format!("c_{name}"));
+            let coefs: Vec<String> = row.coef.iter().map(|t| self.trig(t, &sn, &cn)).collect();
+            rows.push(format!("{{{}}}", coefs.join(", ")));
+            rhs.push(self.sum(&[
+                (row.phi, Some(format!("readings->{f}.phi_dot"))),
+                (row.beta_dot, Some(format!("readings->{f}.beta_dot"))),
+            ]));
+        }
+        let k = rows.len();
+        // C has no empty array: one unused row where no row is read (the least squares
+        // then reports rank 0, as the Rust one does on no rows).
+        let size = k.max(1);
+        if k == 0 {
+            rows.push(format!("{{{z}, {z}, {z}}}", z = self.mag(0.0)));
+            rhs.push(self.mag(0.0));
+        }
+        let basis = |part: fn(&Lin) -> f64| {
+            let terms: Vec<Term2> = fw.basis[..dof]
+                .iter()
+                .enumerate()
+                .map(|(j, b)| (part(b), Some(format!("z[{j}]"))))
+                .collect();
+            self.sum(&terms)
+        };
+        format!(
+            "    /* Least squares over the unknowns z of the velocities the robot can have. */\n    {ty} rows[{size}][3] = {{\n        {}\n    }};\n    {ty} rhs[{size}] = {{\n        {}\n    }};\n    {ty} z[3] = {{{zero}, {zero}, {zero}}};\n    {ty} residual = {zero};\n    const {p}_status status = {p}_least_squares_in(rows, rhs, {k}, {dof}, z, &residual);\n    if (status != {up}_OK) {{\n        return status;\n    }}\n    const {ty} u = {};\n    const {ty} v = {};\n    const {ty} w = {};\n",
+            rows.join(",\n        "),
+            rhs.join(",\n        "),
+            basis(|b| b.u),
+            basis(|b| b.v),
+            basis(|b| b.w),
+            zero = self.mag(0.0)
+        )
+    }
+}
+
+/// Whether C code uses the identifier `ident`, outside comments and not as a member
+/// (`x.ident`, `x->ident`).
+fn uses(code: &str, ident: &str) -> bool {
+    let b = code.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if c == b'/' && b.get(i + 1) == Some(&b'*') {
+            i = code[i + 2..].find("*/").map_or(b.len(), |e| i + 2 + e + 2);
+        } else if c.is_ascii_alphabetic() || c == b'_' {
+            let start = i;
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            let member =
+                start > 0 && (b[start - 1] == b'.' || (start > 1 && &b[start - 2..start] == b"->"));
+            if !member && &code[start..i] == ident {
+                return true;
+            }
+        } else if c.is_ascii_digit() {
+            // A number, with its exponent and suffix (`1e-5f` holds no identifier).
+            i += 1;
+            while i < b.len()
+                && (b[i].is_ascii_alphanumeric()
+                    || b[i] == b'.'
+                    || ((b[i] == b'-' || b[i] == b'+') && matches!(b[i - 1], b'e' | b'E')))
+            {
+                i += 1;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    false
+}
+
+/// A long expression broken before its `+`, `-` and `||` operators so that lines stay
+/// under about 100 columns, continued with `indent` spaces.
+fn wrap(expr: &str, indent: usize) -> String {
+    const WIDTH: usize = 84;
+    let mut out = String::new();
+    let mut line = 0;
+    for (k, piece) in split_keep(expr).into_iter().enumerate() {
+        if k > 0 && line + piece.len() > WIDTH && piece.starts_with(' ') {
+            out.push('\n');
+            out.push_str(&" ".repeat(indent));
+            let p = piece.trim_start();
+            out.push_str(p);
+            line = indent + p.len();
+        } else {
+            out.push_str(&piece);
+            line += piece.len();
+        }
+    }
+    out
+}
+
+/// Splits before each ` + `, ` - ` and ` || `, keeping the separators with the pieces.
+fn split_keep(expr: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut rest = expr;
+    while !rest.is_empty() {
+        let next = [" + ", " - ", " || "].iter().filter_map(|sep| rest.find(sep)).min();
+        match next {
+            Some(0) => {
+                let sep = [" + ", " - ", " || "].iter().find(|s| rest.starts_with(**s)).copied();
+                let len = sep.map_or(1, str::len);
+                if !cur.is_empty() {
+                    out.push(std::mem::take(&mut cur));
+                }
+                cur.push_str(&rest[..len]);
+                rest = &rest[len..];
+            }
+            Some(at) => {
+                cur.push_str(&rest[..at]);
+                rest = &rest[at..];
+            }
+            None => {
+                cur.push_str(rest);
+                rest = "";
+            }
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// A documentation comment's text wrapped at about 90 columns, opened with `/**`.
+fn wrap_comment(text: &str) -> String {
+    let mut out = String::from("/**");
+    let mut line = 3;
+    for word in text.split_whitespace() {
+        if line + 1 + word.len() > 90 {
+            out.push_str("\n *");
+            line = 2;
+        }
+        out.push(' ');
+        out.push_str(word);
+        line += 1 + word.len();
+    }
+    out
+}
+
+/// Words wrapped at about 90 columns as the lines of a block comment (` * ...`).
+fn comment_lines(text: &str) -> String {
+    let mut out = String::new();
+    let mut line = String::from(" *");
+    for word in comment_safe(text).split_whitespace() {
+        if line.len() + 1 + word.len() > 90 && line.len() > 2 {
+            out.push_str(&line);
+            out.push('\n');
+            line = String::from(" *");
+        }
+        line.push(' ');
+        line.push_str(word);
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
+}
+
+/// A `/* ... */` comment indented by `indent`, wrapped at about 90 columns.
+fn block_comment(indent: usize, text: &str) -> String {
+    let pad = " ".repeat(indent);
+    let mut out = format!("{pad}/*");
+    let mut len = indent + 2;
+    for word in comment_safe(text).split_whitespace() {
+        if len + 1 + word.len() > 88 && len > indent + 2 {
+            out.push('\n');
+            out.push_str(&pad);
+            out.push_str(" *");
+            len = indent + 2;
+        }
+        out.push(' ');
+        out.push_str(word);
+        len += 1 + word.len();
+    }
+    out.push_str(" */\n");
+    out
+}
+
+/// Text that cannot close a C comment.
+fn comment_safe(text: &str) -> String {
+    text.replace("*/", "* /")
+}
+
+/// A C string literal's contents (quotes and backslashes escaped, `??` split so that
+/// no trigraph forms).
+fn c_string(text: &str) -> String {
+    text.replace('\\', "\\\\").replace('"', "\\\"").replace("??", "?\\?").replace('\n', "\\n")
+}
+
+/// A length for comments: rounded to the nanometre (cos(pi/2) terms print as 0).
+fn short(x: f64) -> String {
+    let r = (x * 1e9).round() / 1e9;
+    format!("{}", if r == 0.0 { 0.0 } else { r })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uses_skips_members_comments_and_numbers() {
+        assert!(uses("a * v + 1.0", "v"));
+        assert!(!uses("command.v.phi_dot + readings->v.beta", "v"));
+        assert!(!uses("/* (u, v, w) */ u", "v"));
+        assert!(!uses("1e-5f * u + 2.5e+3 * w", "e"));
+        assert!(!uses("1e-5f * u", "f"));
+        assert!(uses("x + s_left", "s_left"));
+        assert!(!uses("x + s_left2", "s_left"));
+    }
+
+    #[test]
+    fn prefixes_and_fields() {
+        assert!(check_prefix("forklift").is_ok());
+        assert!(check_prefix("Robot2").is_ok());
+        for bad in ["", "2fast", "fork-lift", "_x", "__x", "é"] {
+            assert!(check_prefix(bad).is_err(), "{bad}");
+        }
+        assert_eq!(field_name("class"), "class_");
+        assert_eq!(field_name("int"), "int_");
+        assert_eq!(field_name("left"), "left");
+    }
+
+    #[test]
+    fn wrap_breaks_only_before_operators() {
+        let long: Vec<String> = (0..30).map(|i| format!("x{i}")).collect();
+        let e = long.join(" + ");
+        let w = wrap(&e, 4);
+        assert_eq!(w.replace("\n    ", " "), e);
+        assert!(w.lines().all(|l| l.len() <= 100), "{w}");
+        assert!(w.lines().skip(1).all(|l| l.starts_with("    + ")), "{w}");
+    }
+
+    #[test]
+    fn helper_names_are_known() {
+        for h in ["steer_free", "steer_two_quadrant", "steer_narrow", "steer_wide"] {
+            assert!(helpers::exists(h), "{h}");
+        }
+        for h in ["check_omega", "check_lateral", "norm", "least_squares_in"] {
+            assert!(helpers::exists(h), "{h}");
+        }
+    }
+
+    #[test]
+    fn c_strings_escape() {
+        assert_eq!(c_string("a \"b\" \\ ??/"), "a \\\"b\\\" \\\\ ?\\?/");
+    }
+}
