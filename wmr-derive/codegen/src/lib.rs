@@ -6,7 +6,8 @@
 //! here) and prints the robot's kinematic plan: every constant folded to a literal,
 //! zero and +/-1 terms dropped, sin/cos of each angle computed once, no loops, no heap,
 //! no panicking operations. The same plan printed as C is [`c`] (`wmr generate --lang
-//! c`); [`rust_file`] is the expansion as a plain Rust file (`wmr generate --lang rust`).
+//! c`); `rust_file` (feature `rust-file`) is the expansion as a plain Rust file (`wmr
+//! generate --lang rust`).
 #![deny(missing_docs)]
 
 mod attr;
@@ -25,6 +26,8 @@ pub use emit::{expand_model, skeleton};
 /// with `#[wmr(path = "<path>")]` (`path` is only named in docs), formatted by
 /// prettyplease. The derive's `include_str!` of the description, which makes cargo
 /// rebuild when the file changes, is left out: a plain file is regenerated instead.
+/// Needs the `rust-file` feature.
+#[cfg(feature = "rust-file")]
 pub fn rust_file(
     model: &wmr_model::Model,
     ident: &str,
@@ -56,6 +59,7 @@ pub fn rust_file(
 }
 
 /// Whether a statement is `const _: &str = include_str!(...);`.
+#[cfg(feature = "rust-file")]
 fn is_include_str(s: &syn::Stmt) -> bool {
     match s {
         syn::Stmt::Item(syn::Item::Const(c)) => matches!(

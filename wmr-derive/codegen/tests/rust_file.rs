@@ -1,5 +1,6 @@
 //! `rust_file` (`wmr generate --lang rust`) is the derive's expansion: the struct, then
 //! the same tokens less the `include_str!` that only a derive needs.
+#![cfg(feature = "rust-file")]
 
 use std::path::Path;
 use wmr_codegen::{FloatType, derive, rust_file};
