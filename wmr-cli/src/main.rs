@@ -2,6 +2,7 @@
 //! One module per group of subcommands; what they print is `render`'s.
 
 mod args;
+mod generate;
 mod kinematics;
 mod render;
 mod simulate;
@@ -121,6 +122,25 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         theta0: f64,
     },
+    /// The controller as a header-only C99 file (NAME.h) or as the derive's expansion in
+    /// a plain Rust file (NAME.rs), printed from the same kinematic plan.
+    Generate {
+        /// The robot description (YAML).
+        file: String,
+        /// The language.
+        #[arg(long, value_enum)]
+        lang: generate::Lang,
+        /// The scalar type.
+        #[arg(long, value_enum, default_value = "double")]
+        float: generate::Scalar,
+        /// Prefix of every C name (NAME_inverse, NAME.h), or the Rust struct's name
+        /// (camel-cased); default: the robot's name.
+        #[arg(long)]
+        prefix: Option<String>,
+        /// Folder to write NAME.h or NAME.rs into; `-` prints it instead.
+        #[arg(long, default_value = ".")]
+        out: String,
+    },
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -181,6 +201,16 @@ fn execute(command: Command) -> Result<String, String> {
         }
         Command::References { file, reference, duration, theta0 } => {
             simulate::references(&load(&file)?, &reference, duration, theta0)
+        }
+        Command::Generate { file, lang, float, prefix, out } => {
+            let request = generate::Request {
+                file: &file,
+                lang,
+                float,
+                prefix: prefix.as_deref(),
+                out: &out,
+            };
+            generate::generate(&load(&file)?, &request)
         }
     }
 }
