@@ -1,0 +1,1636 @@
+//! `wmr generate --lang c` against the Rust generic model. For every catalogue and test
+//! robot and both scalar types, the header compiles as C99 and as C++17 with every
+//! warning an error, and a C driver generated here runs seeded cases through it:
+//! 10 000 inverse and 10 000 forward kinematics cases (admissible ones and every error
+//! class), and direct calls of each runtime helper the header translates. Every answer
+//! must be the Rust model's on the same inputs (`wmr::eval` on the robot's plan, in f64 or
+//! cast to f32): the same status, values within 1e-12 (double) or 1e-5 (float) of the
+//! size of the problem, the output left as it was on an error, the angles NAME_remember
+//! keeps, the robot info. A case whose branch differs (libm and the C library's math.h an
+//! ulp apart at a threshold) is excluded only where nudging one input by a few ulps (or,
+//! for a steering rule called directly, turning its contact direction by a few ulps)
+//! gives the Rust model the C answer, and counted.
+//! The drivers also run once under `-fsanitize=address,undefined`. `--lang rust` and the
+//! command line's errors are at the end.
+
+#[path = "../../tests/common/mod.rs"]
+mod common;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use wmr::eval;
+use wmr::model::Model;
+use wmr::plan::{Branch, Motion, Omega, Plan};
+use wmr::{
+    FkError, Float, IkError, Posture, Rates, Velocity, WheelCommand, WheelKind,
+    missing_omega_message,
+};
+use wmr_sim::sim::Rng;
+
+/// Cases of each of the inverse and forward kinematics per robot and scalar type.
+const CASES: usize = 10_000;
+/// Direct calls of each helper the header holds.
+const HELPER_CASES: usize = 2_000;
+
+fn wmr(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wmr"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .output()
+        .expect("wmr runs")
+}
+
+/// A fresh scratch folder for this test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wmr-generate-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+/// The C and C++ compilers (`CC`, `CXX`, default `cc`, `c++`).
+fn compiler(cxx: bool) -> String {
+    let (var, default) = if cxx { ("CXX", "c++") } else { ("CC", "cc") };
+    std::env::var(var).unwrap_or_else(|_| default.to_string())
+}
+
+/// Runs a compiler; its diagnostics on failure.
+fn compile(cxx: bool, args: &[&str]) {
+    let out = Command::new(compiler(cxx)).args(args).output().unwrap_or_else(|e| {
+        panic!("{} is needed for these tests (.ci/run installs gcc): {e}", compiler(cxx))
+    });
+    assert!(
+        out.status.success(),
+        "{} {}:\n{}",
+        compiler(cxx),
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+const C_FLAGS: &[&str] = &["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+
+// ---------------------------------------------------------------------------------------
+// The scalar types, their bits and their tolerances.
+
+/// f32 or f64 as the driver exchanges it: exact bit patterns in hex.
+trait Scalar: Float + std::fmt::Display {
+    /// `double` or `float`, as `--float` spells it.
+    const NAME: &'static str;
+    /// The comparison tolerance relative to the size of the problem.
+    const TOL: f64;
+    /// log10 of the largest finite value.
+    const MAX_EXP: f64;
+    fn hex(self) -> String;
+    fn parse(s: &str) -> Self;
+    /// `k` ulps away (k may be negative).
+    fn nudge(self, k: i32) -> Self;
+    /// The plan in this type.
+    fn plan(p: &Plan) -> Plan<Self>;
+}
+
+impl Scalar for f64 {
+    const NAME: &'static str = "double";
+    const TOL: f64 = 1e-12;
+    const MAX_EXP: f64 = 308.2;
+    fn hex(self) -> String {
+        format!("{:016x}", self.to_bits())
+    }
+    fn parse(s: &str) -> Self {
+        f64::from_bits(u64::from_str_radix(s, 16).expect("hex bits"))
+    }
+    fn nudge(self, k: i32) -> Self {
+        (0..k.unsigned_abs()).fold(self, |x, _| if k > 0 { x.next_up() } else { x.next_down() })
+    }
+    fn plan(p: &Plan) -> Plan<f64> {
+        p.clone()
+    }
+}
+
+impl Scalar for f32 {
+    const NAME: &'static str = "float";
+    const TOL: f64 = 1e-5;
+    const MAX_EXP: f64 = 38.5;
+    fn hex(self) -> String {
+        format!("{:08x}", self.to_bits())
+    }
+    fn parse(s: &str) -> Self {
+        f32::from_bits(u32::from_str_radix(s, 16).expect("hex bits"))
+    }
+    fn nudge(self, k: i32) -> Self {
+        (0..k.unsigned_abs()).fold(self, |x, _| if k > 0 { x.next_up() } else { x.next_down() })
+    }
+    fn plan(p: &Plan) -> Plan<f32> {
+        p.cast()
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// One robot's driver: what it reads and prints.
+
+/// A robot under test.
+struct Robot {
+    stem: String,
+    path: PathBuf,
+    model: Model,
+    /// The C field of each wheel.
+    fields: Vec<String>,
+}
+
+impl Robot {
+    fn kinds(&self) -> Vec<WheelKind> {
+        self.model.plan.wheels().iter().map(|w| w.spec.kind).collect()
+    }
+
+    /// Indices of the wheels with a sensed angle (orientable, castor), the sensed
+    /// struct's fields in order.
+    fn steerable(&self) -> Vec<usize> {
+        self.kinds()
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| matches!(k, WheelKind::Orientable | WheelKind::Castor))
+            .map(|(i, _)| i)
+            .collect()
+    }
+}
+
+/// The fields of one wheel's command, in the order the driver reads and prints them
+/// (`true`: a flag, printed 0 or 1).
+fn parts(kind: WheelKind) -> &'static [(&'static str, bool)] {
+    match kind {
+        WheelKind::Fixed => &[("phi_dot", false)],
+        WheelKind::Orientable => &[("beta", false), ("phi_dot", false), ("reorient", true)],
+        WheelKind::Castor => &[("beta", false), ("beta_dot", false), ("phi_dot", false)],
+        WheelKind::Swedish => &[("phi_dot", false), ("roller_phi_dot", false)],
+    }
+}
+
+/// A command's fields as the driver orders them; flags as 0 or 1.
+fn flatten<F: Scalar>(c: &WheelCommand<F>) -> Vec<F> {
+    let b = |x: bool| if x { F::ONE } else { F::ZERO };
+    match c {
+        WheelCommand::Fixed(c) => vec![c.phi_dot],
+        WheelCommand::Orientable(c) => vec![c.beta, c.phi_dot, b(c.reorient)],
+        WheelCommand::Castor(c) => vec![c.beta, c.beta_dot, c.phi_dot],
+        WheelCommand::Swedish(c) => vec![c.phi_dot, c.roller_phi_dot],
+    }
+}
+
+/// The inverse of [`flatten`].
+fn unflatten<F: Scalar>(kind: WheelKind, x: &[F]) -> WheelCommand<F> {
+    use wmr::{CastorCommand, FixedCommand, OrientableCommand, SwedishCommand};
+    match kind {
+        WheelKind::Fixed => WheelCommand::Fixed(FixedCommand { phi_dot: x[0] }),
+        WheelKind::Orientable => WheelCommand::Orientable(OrientableCommand {
+            beta: x[0],
+            phi_dot: x[1],
+            reorient: x[2] != F::ZERO,
+        }),
+        WheelKind::Castor => {
+            WheelCommand::Castor(CastorCommand { beta: x[0], beta_dot: x[1], phi_dot: x[2] })
+        }
+        WheelKind::Swedish => {
+            WheelCommand::Swedish(SwedishCommand { phi_dot: x[0], roller_phi_dot: x[1] })
+        }
+    }
+}
+
+/// Which helpers the header translates (each gets direct calls).
+#[derive(Clone, Copy, Default)]
+struct Helpers {
+    free: bool,
+    two_quadrant: bool,
+    narrow: bool,
+    wide: bool,
+    least_squares: bool,
+    norm: bool,
+}
+
+impl Helpers {
+    fn of(header: &str, p: &str) -> Helpers {
+        let has = |name: &str| header.contains(&format!(" {p}_{name}(\n"));
+        Helpers {
+            free: has("steer_free"),
+            two_quadrant: has("steer_two_quadrant"),
+            narrow: has("steer_narrow"),
+            wide: has("steer_wide"),
+            least_squares: has("least_squares_in"),
+            norm: header.contains(&format!(" {p}_norm(const")),
+        }
+    }
+}
+
+/// The driver's source: it reads tagged records of hex bit patterns on standard input
+/// and prints each answer on a line. No global or static variable (checked with nm).
+fn driver_source<F: Scalar>(r: &Robot, p: &str, h: Helpers) -> String {
+    let up = p.to_ascii_uppercase();
+    let (bits, fmt, width) = if F::NAME == "double" {
+        ("uint64_t", "%016llx", "unsigned long long")
+    } else {
+        ("uint32_t", "%08llx", "unsigned long long")
+    };
+    let mut s = format!(
+        r#"#include "{p}.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef {p}_real real;
+
+static real get(void)
+{{
+    char tok[40];
+    {bits} b;
+    real x;
+    if (scanf("%39s", tok) != 1) {{
+        exit(3);
+    }}
+    b = ({bits})strtoull(tok, NULL, 16);
+    memcpy(&x, &b, sizeof x);
+    return x;
+}}
+
+static void put(real x)
+{{
+    {bits} b;
+    memcpy(&b, &x, sizeof b);
+    printf(" {fmt}", ({width})b);
+}}
+
+static void flag(bool x)
+{{
+    printf(" %d", x ? 1 : 0);
+}}
+
+static void putd(double x)
+{{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    printf(" %016llx", (unsigned long long)b);
+}}
+
+int main(void)
+{{
+    char tag[8];
+    int s;
+    (void)flag; /* not every robot prints a flag */
+    for (s = 0; s <= 6; ++s) {{
+        printf("E %d %s\n", s, {p}_strerror(({p}_status)s));
+    }}
+    /* The robot info: its constants, then each wheel's, and one index past them. */
+    printf("I %s %d %d %d %d %d %d %d", {up}_NAME, {up}_WHEELS, {up}_TYPE, {up}_MOBILITY,
+           {up}_STEERABILITY, {up}_MANEUVERABILITY, {up}_AXLE, {up}_REFERENCES);
+    putd({up}_SCALE);
+    printf("\n");
+    for (s = 0; s <= {up}_WHEELS; ++s) {{
+        {p}_wheel_info w;
+        if (!{p}_wheel_info_of(s, &w)) {{
+            printf("W none\n");
+            continue;
+        }}
+        printf("W %s|%s|%s|%d|%d|%d|", w.name, w.kind, w.equations, w.driven, w.steered,
+               w.has_range);
+        putd(w.range_lo);
+        putd(w.range_hi);
+        putd(w.initial_angle);
+        putd(w.x);
+        putd(w.y);
+        printf("\n");
+    }}
+    printf("N");
+"#
+    );
+    for w in r.model.plan.wheels() {
+        let _ = writeln!(
+            s,
+            "    printf(\" %d\", {up}_WHEEL_{});",
+            w.name.as_str().to_ascii_uppercase()
+        );
+    }
+    s.push_str("    printf(\"\\n\");\n    while (scanf(\"%7s\", tag) == 1) {\n");
+    // Inverse: posture, velocity, has_omega, sensed angles.
+    let _ = write!(
+        s,
+        "        if (strcmp(tag, \"i\") == 0) {{\n            {p}_posture p;\n            {p}_velocity v;\n            {p}_sensed z = {p}_sensed_initial();\n            {p}_solution out, before;\n            {p}_status st;\n            p.x = get();\n            p.y = get();\n            p.theta = get();\n            v.vx = get();\n            v.vy = get();\n            v.omega = get();\n            v.has_omega = get() != 0;\n"
+    );
+    for i in r.steerable() {
+        let _ = writeln!(s, "            z.{} = get();", r.fields[i]);
+    }
+    let _ = write!(
+        s,
+        "            memset(&out, 0xA5, sizeof out);\n            before = out;\n            st = {p}_inverse(&p, &v, &z, &out);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(out.velocity.vx);\n                put(out.velocity.vy);\n                put(out.velocity.omega);\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let call = if *is_flag { "flag" } else { "put" };
+            let _ = writeln!(s, "                {call}(out.command.{f}.{part});");
+        }
+    }
+    // What the next call's sensed angles become.
+    s.push_str("                {p}_remember(&z, &out.command);\n".replace("{p}", p).as_str());
+    for i in r.steerable() {
+        let _ = writeln!(s, "                put(z.{});", r.fields[i]);
+    }
+    let _ = write!(
+        s,
+        "            }} else {{\n                printf(\" %d\", memcmp(&out, &before, sizeof out) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
+    );
+    // Forward: theta and every field of the readings.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"f\") == 0) {{\n            {p}_command c;\n            {p}_odometry o, before;\n            {p}_status st;\n            real theta = get();\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let get = if *is_flag { "get() != 0" } else { "get()" };
+            let _ = writeln!(s, "            c.{f}.{part} = {get};");
+        }
+    }
+    let _ = write!(
+        s,
+        "            memset(&o, 0x5A, sizeof o);\n            before = o;\n            st = {p}_forward(theta, &c, &o);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(o.velocity.vx);\n                put(o.velocity.vy);\n                put(o.velocity.omega);\n                put(o.residual);\n            }} else {{\n                printf(\" %d\", memcmp(&o, &before, sizeof o) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
+    );
+    // The helpers, called directly.
+    let steer = |name: &str, args: &str, call: &str| {
+        format!(
+            "        else if (strcmp(tag, \"{name}\") == 0) {{\n            real {args};\n{}            {p}_orientable_command c;\n            c = {call};\n            printf(\"0\");\n            put(c.beta);\n            put(c.phi_dot);\n            flag(c.reorient);\n            printf(\"\\n\");\n        }}\n",
+            args.split(", ").map(|a| format!("            {a} = get();\n")).collect::<String>()
+        )
+    };
+    if h.free {
+        s.push_str(&steer("free", "a, b, inv, prev", &format!("{p}_steer_free(a, b, inv, prev)")));
+    }
+    if h.two_quadrant {
+        let call = format!("{p}_steer_two_quadrant(a, b, inv, prev)");
+        s.push_str(&steer("two", "a, b, inv, prev", &call));
+    }
+    if h.narrow {
+        let call = format!("{p}_steer_narrow(a, b, inv, mid, sm, cm, lo, hi, prev)");
+        s.push_str(&steer("narrow", "a, b, inv, mid, sm, cm, lo, hi, prev", &call));
+    }
+    if h.wide {
+        let call = format!("{p}_steer_wide(a, b, inv, lo, hi, prev)");
+        s.push_str(&steer("wide", "a, b, inv, lo, hi, prev", &call));
+    }
+    if h.least_squares {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"lsq\") == 0) {{\n            real rows[8][3];\n            real rhs[8];\n            real eta[3];\n            real residual;\n            int n, cols, i, j;\n            {p}_status st;\n            if (scanf(\"%d %d\", &n, &cols) != 2 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                for (j = 0; j < 3; ++j) {{\n                    rows[i][j] = get();\n                }}\n                rhs[i] = get();\n            }}\n            st = {p}_least_squares_in(rows, rhs, n, cols, eta, &residual);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(eta[0]);\n                put(eta[1]);\n                put(eta[2]);\n                put(residual);\n            }}\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    if h.norm {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"norm\") == 0) {{\n            real xs[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                xs[i] = get();\n            }}\n            printf(\"0\");\n            put({p}_norm(xs, n));\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    s.push_str("        else {\n            return 4;\n        }\n    }\n    return 0;\n}\n");
+    s
+}
+
+// ---------------------------------------------------------------------------------------
+// The cases and the Rust answers.
+
+/// An inverse kinematics case, in the scalar type.
+#[derive(Clone, Debug)]
+struct Ik<F> {
+    posture: Posture<F>,
+    velocity: Velocity<F>,
+    /// Per wheel (file order): the previous or sensed angle; others ignored.
+    angles: Vec<F>,
+}
+
+/// A forward kinematics case: the heading and every wheel's command read as readings.
+#[derive(Clone, Debug)]
+struct Fk<F> {
+    theta: F,
+    wheels: Vec<WheelCommand<F>>,
+}
+
+/// What the driver answered, or the model: a status and its numbers.
+#[derive(Clone, Debug, PartialEq)]
+struct Answer {
+    status: i32,
+    values: Vec<f64>,
+    /// The output struct was left as it was (errors only).
+    untouched: bool,
+}
+
+fn ik_status(e: &IkError) -> i32 {
+    match e {
+        IkError::NonFinite(_) => 1,
+        IkError::MissingOmega(_) => 2,
+        IkError::OmegaContradicts { .. } => 3,
+        IkError::LateralVelocity { .. } => 4,
+        other => panic!("unexpected error class {other:?}"),
+    }
+}
+
+fn fk_status(e: &FkError) -> i32 {
+    match e {
+        FkError::NonFinite(_) => 1,
+        FkError::Singular { .. } => 5,
+        other => panic!("unexpected error class {other:?}"),
+    }
+}
+
+/// The Rust model's inverse kinematics (the plan evaluator, as `Model::inverse`).
+fn ik_answer<F: Scalar>(plan: &Plan<F>, case: &Ik<F>) -> (Answer, Option<IkError>) {
+    let n = plan.wheels().len();
+    let mut out: Vec<WheelCommand<F>> =
+        plan.wheels().iter().map(|w| WheelCommand::rest(w.spec.kind, F::ZERO)).collect();
+    match eval::inverse_into(plan, &case.posture, &case.velocity, &case.angles, &mut out[..n]) {
+        Ok(Rates { vx, vy, omega }) => {
+            let mut values: Vec<f64> = [vx, vy, omega].iter().map(|x| x.to_f64()).collect();
+            values.extend(out.iter().flat_map(flatten).map(Float::to_f64));
+            // NAME_remember: an orientable wheel's next previous angle is its command's;
+            // a castor's sensed angle stays.
+            for (c, a) in out.iter().zip(&case.angles) {
+                match c {
+                    WheelCommand::Orientable(o) => values.push(o.beta.to_f64()),
+                    WheelCommand::Castor(_) => values.push(a.to_f64()),
+                    _ => {}
+                }
+            }
+            (Answer { status: 0, values, untouched: false }, None)
+        }
+        Err(e) => (Answer { status: ik_status(&e), values: vec![], untouched: true }, Some(e)),
+    }
+}
+
+/// The Rust model's forward kinematics from commands (the folded plan where there is
+/// one, as the derived controllers).
+fn fk_answer<F: Scalar>(plan: &Plan<F>, case: &Fk<F>) -> (Answer, Option<FkError>) {
+    match eval::forward_from(plan, case.theta, &case.wheels) {
+        Ok(o) => {
+            let v = [o.velocity.vx, o.velocity.vy, o.velocity.omega, o.residual];
+            (
+                Answer {
+                    status: 0,
+                    values: v.iter().map(|x| x.to_f64()).collect(),
+                    untouched: false,
+                },
+                None,
+            )
+        }
+        Err(e) => (Answer { status: fk_status(&e), values: vec![], untouched: true }, Some(e)),
+    }
+}
+
+/// Whether two answers agree: the same status, and values within the tolerance of
+/// `size` (the magnitude of the problem).
+fn agree<F: Scalar>(c: &Answer, r: &Answer, size: f64) -> bool {
+    c.status == r.status
+        && c.untouched == r.untouched
+        && c.values.len() == r.values.len()
+        && c.values.iter().zip(&r.values).all(|(a, b)| {
+            a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= F::TOL * (1.0 + b.abs() + size)
+        })
+}
+
+fn uniform(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * rng.uniform()
+}
+
+/// A value of a random sign and magnitude between 10^lo and 10^hi.
+fn magnitude(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+    let m = 10f64.powf(uniform(rng, lo, hi));
+    if rng.uniform() < 0.5 { -m } else { m }
+}
+
+/// A non-finite value.
+fn bad(rng: &mut Rng) -> f64 {
+    [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][(rng.uniform() * 3.0) as usize % 3]
+}
+
+/// An admissible velocity from three free numbers: the full velocity for full
+/// maneuverability, (vx, vy) with omega left to complete off the fixed axle, and on it
+/// a velocity along the direction the plan's eq. (11) leaves free (a fixed wheel's
+/// rolling direction, or a skid-steer base's), with a free omega.
+fn admissible(m: &Model, theta: f64, a: f64, b: f64, w: f64) -> Velocity {
+    match m.plan.omega {
+        Omega::Given => Velocity::new(a, b, w),
+        Omega::Completed { .. } => Velocity::linear(a, b),
+        Omega::OnAxle { lateral, .. } => {
+            // lateral.u u + lateral.v v = 0 along (-lateral.v, lateral.u).
+            let n = lateral.u.hypot(lateral.v);
+            let (u, v) = (-a * lateral.v / n, a * lateral.u / n);
+            let (s, c) = theta.sin_cos();
+            Velocity::new(u * c - v * s, u * s + v * c, w)
+        }
+    }
+}
+
+/// The 10 000 inverse cases of a robot, in f64: a mix, by case number, of admissible
+/// velocities, standstill and motions along the steered axles, non-finite inputs, a
+/// missing omega, a contradicting omega, a velocity across the fixed axle, huge
+/// velocities and angles far out of range.
+fn ik_cases(m: &Model, max_exp: f64, rng: &mut Rng) -> Vec<Ik<f64>> {
+    let plan = &m.plan;
+    let ranges: Vec<Option<(f64, f64)>> =
+        plan.wheels().iter().map(|w| w.spec.steering_range).collect();
+    (0..CASES)
+        .map(|case| {
+            let theta = uniform(rng, -7.0, 7.0);
+            let posture = Posture::new(uniform(rng, -20.0, 20.0), uniform(rng, -20.0, 20.0), theta);
+            let (a, b, w) =
+                (uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0), uniform(rng, -1.5, 1.5));
+            let mut velocity = admissible(m, theta, a, b, w);
+            let mut angles = m.initial_angles();
+            for (i, w) in plan.wheels().iter().enumerate() {
+                angles[i] = match (w.spec.kind, ranges[i]) {
+                    (WheelKind::Orientable, Some((lo, hi))) => uniform(rng, lo, hi),
+                    (WheelKind::Orientable | WheelKind::Castor, _) => uniform(rng, -4.0, 4.0),
+                    _ => angles[i],
+                };
+            }
+            let mut posture = posture;
+            match case % 20 {
+                14 => {
+                    // One non-finite input.
+                    let steer: Vec<usize> = (0..angles.len())
+                        .filter(|&i| {
+                            matches!(
+                                plan.wheels()[i].spec.kind,
+                                WheelKind::Orientable | WheelKind::Castor
+                            )
+                        })
+                        .collect();
+                    let slots = 6 + steer.len();
+                    let pick = (rng.uniform() * slots as f64) as usize % slots;
+                    let x = bad(rng);
+                    match pick {
+                        0 => posture.x = x,
+                        1 => posture.y = x,
+                        2 => posture.theta = x,
+                        3 => velocity.vx = x,
+                        4 => velocity.vy = x,
+                        5 => velocity.omega = Some(x),
+                        k => angles[steer[k - 6]] = x,
+                    }
+                }
+                15 => {
+                    // Omega left out, or (where it is completed) given as completed.
+                    velocity.omega = None;
+                    if let Omega::Completed { .. } = plan.omega {
+                        let (answer, _) =
+                            ik_answer(plan, &Ik { posture, velocity, angles: angles.clone() });
+                        if answer.status == 0 {
+                            velocity.omega =
+                                Some(answer.values[2] * (1.0 + 1e-12 * uniform(rng, -1.0, 1.0)));
+                        }
+                    }
+                }
+                16 => {
+                    // A full velocity whatever the robot: contradicts eq. (12) off axle,
+                    // eq. (11) on it.
+                    velocity = Velocity::new(a, b, w);
+                }
+                17 => {
+                    // Huge: finite or overflowing motions.
+                    // 1e300 or 1.7e308 in double, 1e30 or 3.3e38 in float.
+                    let k = 10f64.powf(max_exp - if rng.uniform() < 0.5 { 8.0 } else { 0.0 });
+                    velocity = admissible(m, theta, k * a.signum(), k * b.signum(), w);
+                }
+                18 => {
+                    // Standstill, a crawl, or a motion along R's x axis (v = 0 exactly).
+                    match case % 3 {
+                        0 => {
+                            velocity =
+                                Velocity { vx: 0.0, vy: 0.0, omega: velocity.omega.map(|_| 0.0) }
+                        }
+                        1 => {
+                            let t = magnitude(rng, -14.0, -8.0);
+                            velocity = admissible(m, theta, t * a, t * b, t * w);
+                        }
+                        _ => {
+                            posture.theta = 0.0;
+                            velocity = admissible(m, 0.0, a, 0.0, w);
+                        }
+                    }
+                }
+                19 => {
+                    // Previous angles far out of range, or at its ends.
+                    for (i, w) in plan.wheels().iter().enumerate() {
+                        if w.spec.kind == WheelKind::Orientable {
+                            angles[i] = match (ranges[i], case % 3) {
+                                (Some((lo, _)), 0) => lo,
+                                (Some((_, hi)), 1) => hi,
+                                _ => uniform(rng, -20.0, 20.0),
+                            };
+                        }
+                    }
+                }
+                _ => {}
+            }
+            Ik { posture, velocity, angles }
+        })
+        .collect()
+}
+
+/// Steering configurations at which a robot's least squares is singular: every
+/// combination of twelfth turns of its steered wheels, kept where moving any angle by
+/// 1e-13 leaves it singular (not a threshold case).
+fn singular_configs(m: &Model) -> Vec<Vec<f64>> {
+    let plan = &*m.plan;
+    if plan.forward.folded.is_some() {
+        return vec![];
+    }
+    let steer: Vec<usize> = plan
+        .wheels()
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor))
+        .map(|(i, _)| i)
+        .collect();
+    let grid: Vec<f64> = (-6..6).map(|k| k as f64 * std::f64::consts::PI / 6.0).collect();
+    let singular = |b: &[f64]| {
+        matches!(
+            eval::forward_from(plan, 0.3, &readings_at(m, b, 1.0).wheels),
+            Err(FkError::Singular { .. })
+        )
+    };
+    let mut found = Vec::new();
+    for combo in 0..grid.len().pow(steer.len() as u32) {
+        let mut betas = m.initial_angles();
+        let mut rest = combo;
+        for &i in &steer {
+            betas[i] = grid[rest % grid.len()];
+            rest /= grid.len();
+        }
+        let robust = || {
+            steer.iter().all(|&i| {
+                [-1e-13, 1e-13].iter().all(|d| {
+                    let mut b = betas.clone();
+                    b[i] += d;
+                    singular(&b)
+                })
+            })
+        };
+        if singular(&betas) && robust() {
+            found.push(betas);
+        }
+    }
+    found
+}
+
+/// Readings with these steering angles and every rate `rate`.
+fn readings_at(m: &Model, betas: &[f64], rate: f64) -> Fk<f64> {
+    use wmr::{CastorCommand, FixedCommand, OrientableCommand, SwedishCommand};
+    let wheels = m
+        .plan
+        .wheels()
+        .iter()
+        .zip(betas)
+        .map(|(w, &beta)| match w.spec.kind {
+            WheelKind::Fixed => WheelCommand::Fixed(FixedCommand { phi_dot: rate }),
+            WheelKind::Orientable => {
+                WheelCommand::Orientable(OrientableCommand { beta, phi_dot: rate, reorient: false })
+            }
+            WheelKind::Castor => {
+                WheelCommand::Castor(CastorCommand { beta, beta_dot: rate, phi_dot: rate })
+            }
+            WheelKind::Swedish => {
+                WheelCommand::Swedish(SwedishCommand { phi_dot: rate, roller_phi_dot: rate })
+            }
+        })
+        .collect();
+    Fk { theta: 0.3, wheels }
+}
+
+/// The 10 000 forward cases: the wheel motions of inverse solutions, consistent or
+/// slipping, fully random readings, non-finite read (and unread) fields, huge readings,
+/// and the singular configurations.
+fn fk_cases(
+    m: &Model,
+    solutions: &[(f64, Vec<WheelCommand<f64>>)],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<Fk<f64>> {
+    let singular = singular_configs(m);
+    let plan = &m.plan;
+    (0..CASES)
+        .map(|case| {
+            let (theta, base) = &solutions[case % solutions.len()];
+            let mut fk = Fk { theta: *theta, wheels: base.clone() };
+            let scale_rates = |fk: &mut Fk<f64>, f: &mut dyn FnMut(f64) -> f64| {
+                for (c, w) in fk.wheels.iter_mut().zip(plan.wheels()) {
+                    let mut x = flatten(c);
+                    let steered = matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor);
+                    for (k, v) in x.iter_mut().enumerate() {
+                        // Angles (field 0 of steered wheels) and flags stay.
+                        let angle = steered && k == 0;
+                        let flag = w.spec.kind == WheelKind::Orientable && k == 2;
+                        if !(angle || flag) {
+                            *v = f(*v);
+                        }
+                    }
+                    *c = unflatten(w.spec.kind, &x);
+                }
+            };
+            match case % 10 {
+                0..=4 => {}
+                5 => scale_rates(&mut fk, &mut |x| x * (1.0 + 0.05 * (2.0 * rng.uniform() - 1.0))),
+                6 => {
+                    // Random readings, random angles.
+                    fk.theta = uniform(rng, -7.0, 7.0);
+                    for (c, w) in fk.wheels.iter_mut().zip(plan.wheels()) {
+                        let x: Vec<f64> =
+                            flatten(c).iter().map(|_| uniform(rng, -30.0, 30.0)).collect();
+                        let mut x = x;
+                        if w.spec.kind == WheelKind::Orientable {
+                            x[2] = 0.0;
+                        }
+                        *c = unflatten(w.spec.kind, &x);
+                    }
+                }
+                7 => {
+                    // A non-finite theta or field (read or not: unread ones change nothing).
+                    let i = (rng.uniform() * fk.wheels.len() as f64) as usize % fk.wheels.len();
+                    let mut x = flatten(&fk.wheels[i]);
+                    let k = (rng.uniform() * x.len() as f64) as usize % x.len();
+                    if rng.uniform() < 0.2 {
+                        fk.theta = bad(rng);
+                    } else if !(fk.wheels[i].kind() == WheelKind::Orientable && k == 2) {
+                        x[k] = bad(rng);
+                        fk.wheels[i] = unflatten(fk.wheels[i].kind(), &x);
+                    }
+                }
+                8 => {
+                    let k = 10f64.powf(max_exp - if case % 20 == 8 { 8.0 } else { 0.0 });
+                    scale_rates(&mut fk, &mut |x| if x == 0.0 { 0.0 } else { k * x.signum() });
+                }
+                _ => {
+                    if !singular.is_empty() {
+                        let betas = &singular[case / 10 % singular.len()];
+                        fk = readings_at(m, betas, uniform(rng, -3.0, 3.0));
+                        fk.theta = *theta;
+                    }
+                }
+            }
+            fk
+        })
+        .collect()
+}
+
+fn cast_ik<F: Scalar>(c: &Ik<f64>) -> Ik<F> {
+    let f = F::from_f64;
+    Ik {
+        posture: Posture::new(f(c.posture.x), f(c.posture.y), f(c.posture.theta)),
+        velocity: Velocity {
+            vx: f(c.velocity.vx),
+            vy: f(c.velocity.vy),
+            omega: c.velocity.omega.map(f),
+        },
+        angles: c.angles.iter().map(|&a| f(a)).collect(),
+    }
+}
+
+fn cast_fk<F: Scalar>(c: &Fk<f64>) -> Fk<F> {
+    Fk {
+        theta: F::from_f64(c.theta),
+        wheels: c
+            .wheels
+            .iter()
+            .map(|w| {
+                unflatten(w.kind(), &flatten(w).iter().map(|&x| F::from_f64(x)).collect::<Vec<F>>())
+            })
+            .collect(),
+    }
+}
+
+/// The driver's record of an inverse case.
+fn ik_record<F: Scalar>(r: &Robot, c: &Ik<F>) -> String {
+    let v = &c.velocity;
+    let mut xs =
+        vec![c.posture.x, c.posture.y, c.posture.theta, v.vx, v.vy, v.omega.unwrap_or(F::ZERO)];
+    xs.push(if v.omega.is_some() { F::ONE } else { F::ZERO });
+    xs.extend(r.steerable().iter().map(|&i| c.angles[i]));
+    record("i", &xs)
+}
+
+fn fk_record<F: Scalar>(c: &Fk<F>) -> String {
+    let mut xs = vec![c.theta];
+    xs.extend(c.wheels.iter().flat_map(flatten));
+    record("f", &xs)
+}
+
+fn record<F: Scalar>(tag: &str, xs: &[F]) -> String {
+    let mut s = tag.to_string();
+    for x in xs {
+        s.push(' ');
+        s.push_str(&x.hex());
+    }
+    s
+}
+
+/// Parses a driver's answer line: a status, then values (hex) and flags, as `layout`
+/// says (`true`: a flag); on an error, whether the output was left as it was.
+fn parse_answer<F: Scalar>(line: &str, layout: &[bool]) -> Answer {
+    let mut t = line.split_whitespace();
+    let status: i32 = t.next().expect("status").parse().expect("status number");
+    if status != 0 {
+        let untouched = t.next() == Some("1");
+        return Answer { status, values: vec![], untouched };
+    }
+    let values = layout
+        .iter()
+        .map(|&is_flag| {
+            let tok = t.next().expect("a value per field");
+            if is_flag { tok.parse::<f64>().expect("flag") } else { F::parse(tok).to_f64() }
+        })
+        .collect();
+    Answer { status, values, untouched: false }
+}
+
+// ---------------------------------------------------------------------------------------
+// Nudging: where the C and Rust answers differ, whether an ulp at a threshold explains it.
+
+/// Whether some input of an inverse case, moved by 1 to 4 ulps, gives the Rust model the
+/// C answer.
+fn ik_explained<F: Scalar>(plan: &Plan<F>, c: &Ik<F>, answer: &Answer, size: f64) -> bool {
+    let slots = 5 + c.angles.len();
+    (0..slots).any(|s| {
+        [-4, -3, -2, -1, 1, 2, 3, 4].iter().any(|&k| {
+            let mut n = c.clone();
+            match s {
+                0 => n.posture.theta = n.posture.theta.nudge(k),
+                1 => n.velocity.vx = n.velocity.vx.nudge(k),
+                2 => n.velocity.vy = n.velocity.vy.nudge(k),
+                3 => n.velocity.omega = n.velocity.omega.map(|w| w.nudge(k)),
+                4 => n.posture.x = n.posture.x.nudge(k),
+                i => n.angles[i - 5] = n.angles[i - 5].nudge(k),
+            }
+            agree::<F>(answer, &ik_answer(plan, &n).0, size)
+        })
+    })
+}
+
+/// The same for a forward case: theta or one reading nudged.
+fn fk_explained<F: Scalar>(plan: &Plan<F>, c: &Fk<F>, answer: &Answer, size: f64) -> bool {
+    let mut slots: Vec<(usize, usize)> = vec![(usize::MAX, 0)];
+    for (i, w) in c.wheels.iter().enumerate() {
+        slots.extend((0..flatten(w).len()).map(|k| (i, k)));
+    }
+    slots.iter().any(|&(i, k)| {
+        [-4, -3, -2, -1, 1, 2, 3, 4].iter().any(|&d| {
+            let mut n = c.clone();
+            if i == usize::MAX {
+                n.theta = n.theta.nudge(d);
+            } else {
+                let mut x = flatten(&n.wheels[i]);
+                x[k] = x[k].nudge(d);
+                n.wheels[i] = unflatten(n.wheels[i].kind(), &x);
+            }
+            agree::<F>(answer, &fk_answer(plan, &n).0, size)
+        })
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// The helpers, called directly.
+
+/// The Rust original of a helper, on the call's inputs.
+type RustHelper<F> = Box<dyn Fn(&[F]) -> Answer>;
+
+/// A helper call: its record, and the Rust answer for the same inputs (nudged).
+struct HelperCase<F> {
+    record: String,
+    layout: Vec<bool>,
+    rust: RustHelper<F>,
+    inputs: Vec<F>,
+}
+
+fn orientable_answer<F: Scalar>(c: wmr::OrientableCommand<F>) -> Answer {
+    let flag = if c.reorient { 1.0 } else { 0.0 };
+    Answer { status: 0, values: vec![c.beta.to_f64(), c.phi_dot.to_f64(), flag], untouched: false }
+}
+
+/// A contact velocity component: mostly ordinary, sometimes zero, at rounding level or
+/// near the standstill and angle-tolerance thresholds.
+fn component(rng: &mut Rng) -> f64 {
+    match (rng.uniform() * 10.0) as usize {
+        0 => 0.0,
+        1 => magnitude(rng, -17.0, -15.0),
+        2 => magnitude(rng, -12.0, -8.0),
+        3 => magnitude(rng, -6.0, -4.0),
+        _ => uniform(rng, -3.0, 3.0),
+    }
+}
+
+fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCase<F>> {
+    let f = F::from_f64;
+    let mut out = Vec::new();
+    let steer_layout = vec![false, false, true];
+    for _ in 0..HELPER_CASES {
+        let (a, b) = (f(component(rng)), f(component(rng)));
+        let inv = f(uniform(rng, 1.0, 25.0));
+        let prev = f(uniform(rng, -10.0, 10.0));
+        let lo = uniform(rng, -7.0, 7.0);
+        let narrow_hi = lo + uniform(rng, 0.1, 3.0);
+        let wide_hi = lo + uniform(rng, 3.2, 9.0);
+        if h.free {
+            let inputs = vec![a, b, inv, prev];
+            out.push(HelperCase {
+                record: record("free", &inputs),
+                layout: steer_layout.clone(),
+                rust: Box::new(|x: &[F]| {
+                    orientable_answer(wmr::steer::steer_free(x[0], x[1], x[2], x[3]))
+                }),
+                inputs,
+            });
+        }
+        if h.two_quadrant {
+            let inputs = vec![a, b, inv, prev];
+            out.push(HelperCase {
+                record: record("two", &inputs),
+                layout: steer_layout.clone(),
+                rust: Box::new(|x: &[F]| {
+                    orientable_answer(wmr::steer::steer_two_quadrant(x[0], x[1], x[2], x[3]))
+                }),
+                inputs,
+            });
+        }
+        if h.narrow {
+            let mid = 0.5 * (lo + narrow_hi);
+            let inputs =
+                vec![a, b, inv, f(mid), f(mid.sin()), f(mid.cos()), f(lo), f(narrow_hi), prev];
+            out.push(HelperCase {
+                record: record("narrow", &inputs),
+                layout: steer_layout.clone(),
+                rust: Box::new(|x: &[F]| {
+                    orientable_answer(wmr::steer::steer_narrow(
+                        x[0],
+                        x[1],
+                        x[2],
+                        x[3],
+                        (x[4], x[5]),
+                        x[6],
+                        x[7],
+                        x[8],
+                    ))
+                }),
+                inputs,
+            });
+        }
+        if h.wide {
+            let inputs = vec![a, b, inv, f(lo), f(wide_hi), prev];
+            out.push(HelperCase {
+                record: record("wide", &inputs),
+                layout: steer_layout.clone(),
+                rust: Box::new(|x: &[F]| {
+                    orientable_answer(wmr::steer::steer_wide(x[0], x[1], x[2], (x[3], x[4]), x[5]))
+                }),
+                inputs,
+            });
+        }
+        if h.least_squares {
+            let n = (rng.uniform() * 7.0) as usize;
+            let cols = 1 + (rng.uniform() * 3.0) as usize % 3;
+            let mut inputs: Vec<F> = Vec::new();
+            let dup = rng.uniform() < 0.2;
+            for _ in 0..n {
+                let mut row =
+                    [uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0)];
+                if dup {
+                    row[1] = 2.0 * row[0]; // rank deficient
+                }
+                inputs.extend(row.iter().map(|&x| f(x)));
+                inputs.push(f(uniform(rng, -5.0, 5.0)));
+            }
+            let mut rec = format!("lsq {n} {cols}");
+            for x in &inputs {
+                let _ = write!(rec, " {}", x.hex());
+            }
+            out.push(HelperCase {
+                record: rec,
+                layout: vec![false; 4],
+                rust: Box::new(move |x: &[F]| {
+                    let mut rows: Vec<[F; 3]> = x.chunks(4).map(|r| [r[0], r[1], r[2]]).collect();
+                    let mut rhs: Vec<F> = x.chunks(4).map(|r| r[3]).collect();
+                    match wmr::lsq::least_squares_in(&mut rows, &mut rhs, cols) {
+                        Ok((z, res)) => Answer {
+                            status: 0,
+                            values: [z[0], z[1], z[2], res].iter().map(|v| v.to_f64()).collect(),
+                            untouched: false,
+                        },
+                        Err(e) => {
+                            Answer { status: fk_status(&e), values: vec![], untouched: false }
+                        }
+                    }
+                }),
+                inputs,
+            });
+        }
+        if h.norm {
+            let n = (rng.uniform() * 6.0) as usize;
+            let huge = rng.uniform() < 0.3;
+            let inputs: Vec<F> = (0..n)
+                .map(|_| {
+                    f(if huge {
+                        magnitude(rng, F::MAX_EXP - 8.0, F::MAX_EXP)
+                    } else {
+                        uniform(rng, -5.0, 5.0)
+                    })
+                })
+                .collect();
+            let mut rec = format!("norm {n}");
+            for x in &inputs {
+                let _ = write!(rec, " {}", x.hex());
+            }
+            out.push(HelperCase {
+                record: rec,
+                layout: vec![false],
+                rust: Box::new(|x: &[F]| Answer {
+                    status: 0,
+                    values: vec![wmr::lsq::norm(x).to_f64()],
+                    untouched: false,
+                }),
+                inputs,
+            });
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------------------
+// The run.
+
+/// What one robot's run found.
+#[derive(Default)]
+struct Tally {
+    /// Per status, inverse and forward answers seen.
+    ik: BTreeMap<i32, usize>,
+    fk: BTreeMap<i32, usize>,
+    helpers: usize,
+    /// Inverse and forward cases excluded as ulp-level branch flips.
+    excluded: usize,
+    /// Helper calls excluded likewise (their inputs crowd the thresholds on purpose:
+    /// zero and rounding-level contact velocities, equidistant branches).
+    excluded_helpers: usize,
+}
+
+/// Two descriptions besides the catalogue: a skid-steer base (its virtual axle fixes
+/// omega, the ICR model) and wheels named after C and C++ keywords (their fields get a
+/// `_`).
+const EXTRA: &[(&str, &str)] = &[
+    (
+        "skid",
+        "name: skid
+angles: degrees
+skid_steer: {icr_factor: 1.5}
+wheels:
+  - {name: fl, kind: fixed, position: {x: 0.3, y: 0.3}, beta: 90, radius: 0.1}
+  - {name: fr, kind: fixed, position: {x: 0.3, y: -0.3}, beta: 270, radius: 0.1}
+  - {name: rl, kind: fixed, position: {x: -0.3, y: 0.3}, beta: 90, radius: 0.1}
+  - {name: rr, kind: fixed, position: {x: -0.3, y: -0.3}, beta: -90, radius: 0.1}
+",
+    ),
+    (
+        "keywords",
+        "name: keywords
+wheels:
+  - {name: class, kind: orientable, position: {x: 0.3, y: 0.2}, radius: 0.05}
+  - {name: int, kind: orientable, position: {x: -0.3, y: -0.2}, radius: 0.05, steering_range: [-2, 2]}
+  - {name: new, kind: castor, position: {x: -0.3, y: 0.25}, offset: 0.04, radius: 0.04, driven: true}
+",
+    ),
+];
+
+/// Every catalogue and test robot, and [`EXTRA`] (written into `dir`).
+fn robots(dir: &Path) -> Vec<Robot> {
+    let mut all = common::catalogue();
+    for (stem, text) in EXTRA {
+        let path = dir.join(format!("{stem}.yaml"));
+        std::fs::write(&path, text).unwrap();
+        let model = Model::load(&path).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        all.push((path, model));
+    }
+    all.into_iter()
+        .map(|(path, model)| {
+            let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+            let fields = model
+                .plan
+                .wheels()
+                .iter()
+                .map(|w| wmr_codegen::c::field_name(w.name.as_str()))
+                .collect();
+            Robot { stem, path, model, fields }
+        })
+        .collect()
+}
+
+/// Generates the header through the command line into `dir`, as NAME.h.
+fn generate(r: &Robot, float: &str, prefix: &str, dir: &Path) -> String {
+    let file = r.path.to_string_lossy().to_string();
+    let out = wmr(&[
+        "generate",
+        &file,
+        "--lang",
+        "c",
+        "--float",
+        float,
+        "--prefix",
+        prefix,
+        "--out",
+        &dir.to_string_lossy(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let path = dir.join(format!("{prefix}.h"));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), format!("wrote {}\n", path.display()));
+    std::fs::read_to_string(path).expect("the header")
+}
+
+/// Runs a robot's driver in scalar type F and compares every answer with the model's.
+fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize) -> Tally {
+    let prefix = format!("{}_{}", r.stem, F::NAME);
+    let header = generate(r, F::NAME, &prefix, dir);
+    let helpers = Helpers::of(&header, &prefix);
+    let src = dir.join(format!("{prefix}_driver.c"));
+    std::fs::write(&src, driver_source::<F>(r, &prefix, helpers)).unwrap();
+    let bin = dir.join(format!("{prefix}_driver{}", if sanitize { "_san" } else { "" }));
+    let (src_s, bin_s) = (src.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
+    let mut args: Vec<&str> = C_FLAGS.to_vec();
+    if sanitize {
+        args.extend(["-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    } else {
+        args.push("-O2");
+    }
+    args.extend(["-o", &bin_s, &src_s, "-lm"]);
+    compile(false, &args);
+    if !sanitize {
+        // The same driver as C++17, and its object without any global or static data.
+        let mut cxx: Vec<&str> = CXX_FLAGS.to_vec();
+        cxx.extend(["-fsyntax-only", "-x", "c++", &src_s]);
+        compile(true, &cxx);
+        let obj = dir.join(format!("{prefix}.o"));
+        let obj_s = obj.to_string_lossy().to_string();
+        let mut c: Vec<&str> = C_FLAGS.to_vec();
+        c.extend(["-O2", "-c", "-o", &obj_s, &src_s]);
+        compile(false, &c);
+        let nm = Command::new("nm").arg(&obj).output().expect("nm runs");
+        let data: Vec<String> = String::from_utf8_lossy(&nm.stdout)
+            .lines()
+            .filter(|l| l.split_whitespace().nth(1).is_some_and(|t| "bBdDcCgGsS".contains(t)))
+            .map(str::to_string)
+            .collect();
+        assert!(data.is_empty(), "{prefix}: data symbols {data:?}");
+    }
+
+    let model = &r.model;
+    let plan: Plan<F> = F::plan(&model.plan);
+    let mut rng = Rng::new(0xC0DE ^ (r.stem.len() as u64 * 7919) ^ u64::from(sanitize));
+    let ik64: Vec<Ik<f64>> =
+        ik_cases(model, F::MAX_EXP, &mut rng).into_iter().take(cases).collect();
+    let ik: Vec<Ik<F>> = ik64.iter().map(cast_ik).collect();
+    let ik_rust: Vec<(Answer, Option<IkError>)> = ik.iter().map(|c| ik_answer(&plan, c)).collect();
+    // Forward cases from the (f64) solutions.
+    let solutions: Vec<(f64, Vec<WheelCommand<f64>>)> = ik64
+        .iter()
+        .filter_map(|c| {
+            let n = model.plan.wheels().len();
+            let mut out: Vec<WheelCommand<f64>> =
+                model.plan.wheels().iter().map(|w| WheelCommand::rest(w.spec.kind, 0.0)).collect();
+            eval::inverse_into(&model.plan, &c.posture, &c.velocity, &c.angles, &mut out[..n])
+                .ok()
+                .filter(|_| out.iter().all(|w| w.is_finite()) && c.velocity.vx.abs() < 1e10)
+                .map(|_| (c.posture.theta, out))
+        })
+        .collect();
+    let fk: Vec<Fk<F>> =
+        fk_cases(model, &solutions, F::MAX_EXP, &mut rng).iter().take(cases).map(cast_fk).collect();
+    let fk_rust: Vec<(Answer, Option<FkError>)> = fk.iter().map(|c| fk_answer(&plan, c)).collect();
+    let hc = helper_cases::<F>(helpers, &mut rng);
+
+    let mut input = String::new();
+    for c in &ik {
+        input.push_str(&ik_record(r, c));
+        input.push('\n');
+    }
+    for c in &fk {
+        input.push_str(&fk_record(c));
+        input.push('\n');
+    }
+    for c in &hc {
+        input.push_str(&c.record);
+        input.push('\n');
+    }
+    let input_path = dir.join(format!("{prefix}_input.txt"));
+    std::fs::write(&input_path, input).unwrap();
+    let out = Command::new(&bin)
+        .stdin(Stdio::from(std::fs::File::open(&input_path).unwrap()))
+        .output()
+        .expect("the driver runs");
+    assert!(
+        out.status.success(),
+        "{prefix} driver: {:?}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).expect("ASCII");
+    let mut lines = text.lines();
+
+    // strerror: every class has its message; MISSING_OMEGA's is the Rust one.
+    let mut messages = BTreeMap::new();
+    for s in 0..=6 {
+        let line = lines.next().expect("strerror line");
+        let rest = line.strip_prefix(&format!("E {s} ")).expect("strerror record");
+        messages.insert(s, rest.to_string());
+    }
+    assert_eq!(messages[&0], "no error");
+    assert_eq!(messages[&6], "unknown status");
+    let distinct: std::collections::BTreeSet<&String> = messages.values().collect();
+    assert_eq!(distinct.len(), 7, "{messages:?}");
+
+    check_info(r, &mut lines);
+
+    let mut tally = Tally::default();
+    let scale = model.plan.scale;
+    let mut ik_layout = vec![false; 3];
+    for k in r.kinds() {
+        ik_layout.extend(parts(k).iter().map(|(_, f)| *f));
+    }
+    // Then the sensed angles after NAME_remember.
+    ik_layout.extend(r.steerable().iter().map(|_| false));
+    for (i, (c, (rust, err))) in ik.iter().zip(&ik_rust).enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("an inverse answer"), &ik_layout);
+        let v = &c.velocity;
+        let size = v.vx.to_f64().abs()
+            + v.vy.to_f64().abs()
+            + rust.values.get(2).map_or(0.0, |w| w.abs()) * scale;
+        if !agree::<F>(&answer, rust, size) {
+            assert!(
+                ik_explained(&plan, c, &answer, size),
+                "{prefix} inverse case {i}: C {answer:?}\nRust {rust:?} ({err:?})\ninputs {c:?}"
+            );
+            eprintln!("{prefix}: inverse case {i} excluded: C {answer:?}, Rust {rust:?}");
+            tally.excluded += 1;
+        }
+        if let Some(IkError::MissingOmega(m)) = err {
+            assert_eq!(&messages[&2], m, "{prefix}: the missing omega message");
+            assert_eq!(*m, missing_omega_message(model.plan.robot_type, model.plan.axle));
+        }
+        if let Some(e @ IkError::OmegaContradicts { constraint, .. }) = err {
+            let phrase = format!("contradicts the sliding constraint of {constraint} (eq. 12)");
+            assert!(e.to_string().contains(&phrase) && messages[&3].contains(&phrase));
+        }
+        if let Some(e @ IkError::LateralVelocity { constraint, .. }) = err {
+            let phrase = format!(
+                "the origin of R is on the axle of {constraint}, so it cannot move along that axle (eq. 11)"
+            );
+            assert!(e.to_string().contains(&phrase) && messages[&4].contains(&phrase));
+        }
+        *tally.ik.entry(answer.status).or_default() += 1;
+    }
+    let fk_layout = vec![false; 4];
+    for (i, (c, (rust, err))) in fk.iter().zip(&fk_rust).enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("a forward answer"), &fk_layout);
+        let size = rust.values.iter().take(2).map(|x| x.abs()).sum::<f64>()
+            + rust.values.get(2).map_or(0.0, |w| w.abs()) * scale
+            + rust.values.get(3).copied().unwrap_or(0.0);
+        if !agree::<F>(&answer, rust, size) {
+            assert!(
+                fk_explained(&plan, c, &answer, size),
+                "{prefix} forward case {i}: C {answer:?}\nRust {rust:?} ({err:?})\ninputs {c:?}"
+            );
+            eprintln!("{prefix}: forward case {i} excluded: C {answer:?}, Rust {rust:?}");
+            tally.excluded += 1;
+        }
+        *tally.fk.entry(answer.status).or_default() += 1;
+    }
+    for (i, c) in hc.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("a helper answer"), &c.layout);
+        let rust = (c.rust)(&c.inputs);
+        let size = c.inputs.iter().map(|x| x.to_f64().abs()).filter(|x| x.is_finite()).sum::<f64>();
+        if !agree::<F>(&answer, &rust, size) {
+            // An input a few ulps away, or for the steering rules the contact direction
+            // (a, b) turned by a few ulps of its angle: what an ulp of atan2 in one
+            // library and not the other amounts to.
+            let steering =
+                ["free ", "two ", "narrow ", "wide "].iter().any(|t| c.record.starts_with(t));
+            let explained = (0..c.inputs.len() + usize::from(steering)).any(|s| {
+                [-4, -3, -2, -1, 1, 2, 3, 4].iter().any(|&k| {
+                    let mut x = c.inputs.clone();
+                    if s < c.inputs.len() {
+                        x[s] = x[s].nudge(k);
+                    } else {
+                        let (a, b) = (x[0].to_f64(), x[1].to_f64());
+                        let d = f64::from(k) * F::EPSILON.to_f64() * a.atan2(b).abs().max(1.0);
+                        x[0] = F::from_f64(a * d.cos() + b * d.sin());
+                        x[1] = F::from_f64(b * d.cos() - a * d.sin());
+                    }
+                    agree::<F>(&answer, &(c.rust)(&x), size)
+                })
+            });
+            assert!(
+                explained,
+                "{prefix} helper case {i} `{}`: C {answer:?}, Rust {rust:?}",
+                c.record
+            );
+            eprintln!("{prefix}: helper case {i} excluded: C {answer:?}, Rust {rust:?}");
+            tally.excluded_helpers += 1;
+        }
+        tally.helpers += 1;
+    }
+    assert_eq!(lines.next(), None, "{prefix}: more answers than cases");
+    tally
+}
+
+/// The driver's robot info lines against the model: the constants, each wheel's
+/// `NAME_wheel_info_of` (false past the last), the wheel index enum.
+fn check_info<'a>(r: &Robot, lines: &mut impl Iterator<Item = &'a str>) {
+    let plan = &r.model.plan;
+    let t = plan.robot_type;
+    let axle = match plan.axle {
+        wmr::AxleCase::NoFixedWheel => 0,
+        wmr::AxleCase::OnAxle => 1,
+        wmr::AxleCase::OffAxle => 2,
+    };
+    let n = plan.wheels().len();
+    let info = format!(
+        "I {} {n} {} {} {} {} {axle} {} {}",
+        r.model.description.name,
+        t.number(),
+        t.mobility(),
+        t.steerability(),
+        t.maneuverability(),
+        plan.tracking.references,
+        plan.scale.hex()
+    );
+    assert_eq!(lines.next(), Some(info.as_str()), "{}", r.stem);
+    for w in plan.wheels() {
+        let spec = &w.spec;
+        let (lo, hi) = spec.steering_range.unwrap_or((0.0, 0.0));
+        let b = |x: bool| u8::from(x);
+        let line = format!(
+            "W {}|{}|{}|{}|{}|{}| {} {} {} {} {}",
+            w.name,
+            spec.kind.as_str(),
+            wmr::Equations(w.equations),
+            b(spec.driven),
+            b(spec.steered),
+            b(spec.steering_range.is_some()),
+            lo.hex(),
+            hi.hex(),
+            spec.initial_angle.hex(),
+            spec.position.0.hex(),
+            spec.position.1.hex()
+        );
+        assert_eq!(lines.next(), Some(line.as_str()), "{}", r.stem);
+    }
+    assert_eq!(lines.next(), Some("W none"), "{}", r.stem);
+    let indices: String = (0..n).map(|i| format!(" {i}")).collect();
+    assert_eq!(lines.next(), Some(format!("N{indices}").as_str()), "{}", r.stem);
+}
+
+/// Per robot and scalar type, every class the plan can return, returned.
+fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
+    let plan = &r.model.plan;
+    let name = format!("{} ({float})", r.stem);
+    let ik = |s: i32| t.ik.get(&s).copied().unwrap_or(0);
+    let fk = |s: i32| t.fk.get(&s).copied().unwrap_or(0);
+    assert!(ik(0) > CASES / 2, "{name}: {:?}", t.ik);
+    assert!(ik(1) > 0 && fk(1) > 0, "{name}: NON_FINITE {:?} {:?}", t.ik, t.fk);
+    assert!(fk(0) > CASES / 2, "{name}: {:?}", t.fk);
+    match plan.omega {
+        Omega::Completed { .. } => {
+            assert!(ik(3) > 0, "{name}: OMEGA_CONTRADICTS {:?}", t.ik);
+            assert_eq!(ik(2) + ik(4), 0, "{name}: {:?}", t.ik);
+        }
+        Omega::OnAxle { .. } => assert!(ik(2) > 0 && ik(4) > 0, "{name}: {:?}", t.ik),
+        Omega::Given => {
+            assert!(ik(2) > 0, "{name}: MISSING_OMEGA {:?}", t.ik);
+            assert_eq!(ik(3) + ik(4), 0, "{name}: {:?}", t.ik);
+        }
+    }
+    if singular {
+        assert!(fk(5) > 0, "{name}: SINGULAR {:?}", t.fk);
+    }
+    // Ulp-level branch flips are rare.
+    assert!(t.excluded * 1000 <= 2 * CASES, "{name}: {} cases excluded", t.excluded);
+    assert!(t.excluded_helpers * 50 <= t.helpers, "{name}: {} calls excluded", t.excluded_helpers);
+}
+
+#[test]
+fn c_controllers_agree_with_the_rust_model() {
+    let dir = scratch("agree");
+    let (mut excluded, mut excluded_helpers, mut calls) = (0, 0, 0);
+    let mut classes: BTreeMap<i32, usize> = BTreeMap::new();
+    let mut kinds_of_branch = std::collections::BTreeSet::new();
+    let all = robots(&dir);
+    assert!(all.len() >= 18, "every catalogue and test robot, and the extra two");
+    let keywords = all.iter().find(|r| r.stem == "keywords").unwrap();
+    assert_eq!(keywords.fields, ["class_", "int_", "new_"]);
+    assert!(all.iter().any(|r| r.model.plan.skid_steer));
+    for r in &all {
+        for w in r.model.plan.wheels() {
+            if let Motion::Orientable { branch, .. } = w.motion {
+                kinds_of_branch.insert(match branch {
+                    Branch::Free => "free",
+                    Branch::TwoQuadrant => "two-quadrant",
+                    Branch::Narrow { .. } => "narrow",
+                    Branch::Wide { .. } => "wide",
+                });
+            }
+        }
+        let singular = !singular_configs(&r.model).is_empty();
+        let t = run::<f64>(r, &dir, false, CASES);
+        check_classes(r, "double", &t, singular);
+        let t32 = run::<f32>(r, &dir, false, CASES);
+        check_classes(r, "float", &t32, singular);
+        for t in [&t, &t32] {
+            excluded += t.excluded;
+            excluded_helpers += t.excluded_helpers;
+            calls += t.helpers;
+            for (s, n) in t.ik.iter().chain(&t.fk) {
+                *classes.entry(*s).or_default() += n;
+            }
+        }
+        eprintln!(
+            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; excluded {} + {} cases, {} + {} calls",
+            r.stem,
+            t.ik,
+            t.fk,
+            t32.ik,
+            t32.fk,
+            t.helpers + t32.helpers,
+            t.excluded,
+            t32.excluded,
+            t.excluded_helpers,
+            t32.excluded_helpers
+        );
+    }
+    eprintln!(
+        "every robot: statuses {classes:?}; excluded as ulp-level branch flips: {excluded} cases, {excluded_helpers} of {calls} helper calls"
+    );
+    assert_eq!(kinds_of_branch.len(), 4, "every steering rule is exercised: {kinds_of_branch:?}");
+    for s in 0..=5 {
+        assert!(classes.get(&s).is_some_and(|&n| n > 0), "status {s} never returned: {classes:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
+    let dir = scratch("sanitize");
+    for r in robots(&dir) {
+        run::<f64>(&r, &dir, true, 2_000);
+        run::<f32>(&r, &dir, true, 1_000);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---------------------------------------------------------------------------------------
+// `--lang rust` and the command line's errors.
+
+/// `wmr generate --lang rust` writes what `wmr_codegen::rust_file` prints (tested token
+/// for token against the derive in wmr-codegen's tests), named after the robot.
+#[test]
+fn rust_files_are_the_printers() {
+    for (file, name, float, flag) in [
+        ("robots/forklift.yaml", "Forklift", wmr_codegen::FloatType::F64, "double"),
+        ("tests/robots/castor_delta.yaml", "CastorDelta", wmr_codegen::FloatType::F32, "f32"),
+    ] {
+        let out = wmr(&["generate", file, "--lang", "rust", "--float", flag, "--out", "-"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let model =
+            Model::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(file)).unwrap();
+        let expected = wmr_codegen::rust_file(&model, name, float, file).unwrap();
+        assert_eq!(String::from_utf8(out.stdout).unwrap(), expected);
+        assert!(expected.contains(&format!("pub struct {name};")));
+    }
+}
+
+/// The plain Rust files compile on their own against the `wmr` crate (no proc-macro)
+/// and answer as the model does.
+#[test]
+fn rust_files_compile_without_the_derive() {
+    let dir = scratch("rust");
+    let file = "robots/forklift.yaml";
+    let out = wmr(&["generate", file, "--lang", "rust", "--out", &dir.to_string_lossy()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let main = r#"include!("forklift.rs");
+fn main() {
+    use wmr::{Commands, Posture, Robot, Velocity};
+    for i in 0..50 {
+        let t = i as f64 * 0.37;
+        let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
+        let v = Velocity::linear(0.5 * t.cos(), 0.5 + 0.2 * t.sin());
+        let s = Forklift::inverse(&p, &v, &ForkliftSensed::default()).unwrap();
+        let mut line = format!("{:016x}", s.velocity.omega.to_bits());
+        for (_, c) in s.command.wheels() {
+            line += &format!(" {:016x}", c.phi_dot().to_bits());
+            if let Some(b) = c.beta() {
+                line += &format!(" {:016x}", b.to_bits());
+            }
+        }
+        println!("{line}");
+    }
+}
+"#;
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    // The `wmr` library this test was built with sits beside it; of several builds
+    // (other feature sets), the one rustc accepts with its dependencies is taken.
+    let deps = std::env::current_exe().unwrap().parent().unwrap().to_path_buf();
+    let mut rlibs: Vec<PathBuf> = std::fs::read_dir(&deps)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let n = p.file_name().unwrap().to_string_lossy();
+            n.starts_with("libwmr-") && n.ends_with(".rlib")
+        })
+        .collect();
+    rlibs.sort_by_key(|p| std::cmp::Reverse(p.metadata().and_then(|m| m.modified()).ok()));
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let bin = dir.join("forklift_rs");
+    let mut errors = String::new();
+    let built = rlibs.iter().any(|rlib| {
+        let out = Command::new(&rustc)
+            .args(["--edition", "2024", "-O", "-o"])
+            .arg(&bin)
+            .arg("-L")
+            .arg(format!("dependency={}", deps.display()))
+            .arg("--extern")
+            .arg(format!("wmr={}", rlib.display()))
+            .arg(dir.join("main.rs"))
+            .output()
+            .expect("rustc runs");
+        errors += &String::from_utf8_lossy(&out.stderr);
+        out.status.success()
+    });
+    assert!(built, "no build of wmr compiles the generated file:\n{errors}");
+    let out = Command::new(&bin).output().unwrap();
+    assert!(out.status.success());
+    let model = Model::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(file)).unwrap();
+    let lines: Vec<String> =
+        String::from_utf8(out.stdout).unwrap().lines().map(str::to_string).collect();
+    assert_eq!(lines.len(), 50);
+    for (i, line) in lines.iter().enumerate() {
+        let t = i as f64 * 0.37;
+        let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
+        let v = Velocity::linear(0.5 * t.cos(), 0.5 + 0.2 * t.sin());
+        let s = model.inverse(&p, &v, &model.initial_angles()).unwrap();
+        let mut expected = vec![s.velocity.omega];
+        for w in &s.wheels {
+            expected.push(w.command.phi_dot());
+            expected.extend(w.command.beta());
+        }
+        let got: Vec<f64> = line.split(' ').map(f64::parse).collect();
+        assert_eq!(got.len(), expected.len());
+        for (a, b) in got.iter().zip(&expected) {
+            assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "case {i}: {got:?} vs {expected:?}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn generate_reports_bad_arguments() {
+    let bad = |args: &[&str], message: &str| {
+        let out = wmr(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(message), "{args:?}: {err}");
+    };
+    let f = "robots/forklift.yaml";
+    bad(
+        &["generate", f, "--lang", "c", "--prefix", "2fast", "--out", "-"],
+        "error: --prefix: prefix `2fast` is not a C identifier",
+    );
+    bad(
+        &["generate", f, "--lang", "rust", "--prefix", "_x", "--out", "-"],
+        "error: --prefix: prefix `_x` starts with `_`",
+    );
+    bad(
+        &["generate", f, "--lang", "c", "--out", "no/such/folder"],
+        "error: --out no/such/folder: not a directory",
+    );
+    bad(&["generate", f, "--lang", "fortran"], "invalid value 'fortran' for '--lang <LANG>'");
+    bad(
+        &["generate", f, "--lang", "c", "--float", "half"],
+        "invalid value 'half' for '--float <FLOAT>'",
+    );
+    bad(&["generate", "robots/none.yaml", "--lang", "c"], "cannot read the description");
+    // The aliases of --float, and the default prefix and folder.
+    let dir = scratch("cli");
+    let out = Command::new(env!("CARGO_BIN_EXE_wmr"))
+        .args([
+            "generate",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/swerve.yaml"),
+            "--lang",
+            "c",
+            "--float",
+            "f32",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "wrote ./swerve.h\n");
+    let h = std::fs::read_to_string(dir.join("swerve.h")).unwrap();
+    assert!(h.contains("typedef float swerve_real;") && h.contains("#define SWERVE_WHEELS 4"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
