@@ -4,7 +4,7 @@
 //! it: every constant a literal, zero terms dropped and unit coefficients elided by the
 //! same rule, sin/cos of each angle computed once, the same finiteness tests, and the
 //! runtime helpers that generated Rust calls translated once each into `static inline`
-//! C ([`helpers`]). Nothing here decides an equation.
+//! C (`c/helpers.rs`). Nothing here decides an equation.
 //!
 //! The header needs only `<math.h>`, `<stdint.h>` and `<stdbool.h>`; it allocates
 //! nothing, keeps no global state, does not recurse, and every function is reentrant.
@@ -303,7 +303,7 @@ impl<'a> Printer<'a> {
             .collect()
     }
 
-    /// Fills a template's placeholders (see [`helpers`]).
+    /// Fills a template's placeholders (see `helpers`).
     fn fill(&self, text: &str) -> String {
         let f = match self.float {
             FloatType::F64 => "",
