@@ -360,9 +360,9 @@ impl<'a> Printer<'a> {
             s.push_str(" *\n");
             s.push_str(&comment_lines(text.trim()));
         }
-        let _ = write!(
-            s,
-            " *\n * Campion type {} (mobility m = {}, steerability s = {}, maneuverability g = {});\n * {}\n * The planner gives {}; Table 4: {}.\n *\n",
+        s.push_str(" *\n");
+        s.push_str(&comment_lines(&format!(
+            "Campion type {} (mobility m = {}, steerability s = {}, maneuverability g = {}); {} The planner gives {}; Table 4: {}.",
             t.number(),
             t.mobility(),
             t.steerability(),
@@ -376,8 +376,8 @@ impl<'a> Printer<'a> {
             },
             plan.tracking.references().join(", "),
             plan.tracking
-        );
-        s.push_str(" * | wheel | kind | x (m) | y (m) | driven | steered | equations |\n");
+        )));
+        s.push_str(" *\n * | wheel | kind | x (m) | y (m) | driven | steered | equations |\n");
         for w in plan.wheels() {
             let _ = writeln!(
                 s,
@@ -703,23 +703,27 @@ static inline const char *{p}_strerror({p}_status status)
     case {up}_OK:
         return "no error";
     case {up}_ERR_NON_FINITE:
-        return "an input is not a finite number, or an output would not be (the velocity or the readings are too large for this geometry)";
+        return {};
     case {up}_ERR_MISSING_OMEGA:
-        return "{}";
+        return {};
     case {up}_ERR_OMEGA_CONTRADICTS:
-        return "{}";
+        return {};
     case {up}_ERR_LATERAL_VELOCITY:
-        return "{}";
+        return {};
     case {up}_ERR_SINGULAR:
-        return "the readings do not determine the velocity at this steering configuration";
+        return {};
     }}
     return "unknown status";
 }}
 
 "#,
-            c_string(missing),
-            c_string(&contradicts),
-            c_string(&lateral)
+            c_literal(
+                "an input is not a finite number, or an output would not be (the velocity or the readings are too large for this geometry)"
+            ),
+            c_literal(missing),
+            c_literal(&contradicts),
+            c_literal(&lateral),
+            c_literal("the readings do not determine the velocity at this steering configuration"),
         )
     }
 
@@ -740,7 +744,7 @@ static inline const char *{p}_strerror({p}_status status)
         s.push_str("    return s;\n}\n\n");
         let _ = write!(
             s,
-            "/** Keeps the commanded steering angles as the previous ones of the next call. */\nstatic inline void {p}_remember({p}_sensed *sensed, const {p}_command *command)\n{{\n"
+            "/** Keeps the commanded steering angles as the previous ones of the next call. */\nstatic inline void {p}_remember(\n    {p}_sensed *sensed, const {p}_command *command)\n{{\n"
         );
         let mut any = false;
         for (i, f) in &steerable {
@@ -823,7 +827,7 @@ static inline const char *{p}_strerror({p}_status status)
         }
         let check = format!(
             "    /* One finiteness test for every input and output (NaN and infinities propagate\n     * through the sum; u covers theta, vx and vy). */\n    if (!isfinite({})) {{\n        return {up}_ERR_NON_FINITE;\n    }}\n",
-            wrap(&all.join(" + "), 16)
+            wrap(&all.join(" + "), 18, 16)
         );
         let output = format!(
             "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->command = command;\n    return {up}_OK;\n"
@@ -872,12 +876,12 @@ static inline const char *{p}_strerror({p}_status status)
         );
         let body = match &w.motion {
             Motion::Fixed { phi } => {
-                format!("    command.{f}.phi_dot = {};\n", wrap(&self.lin(phi), 8))
+                format!("    command.{f}.phi_dot = {};\n", wrap(&self.lin(phi), 24 + f.len(), 8))
             }
             Motion::Swedish { phi, roller } => format!(
                 "    command.{f}.phi_dot = {};\n    command.{f}.roller_phi_dot = {};\n",
-                wrap(&self.lin(phi), 8),
-                wrap(&self.lin(roller), 8)
+                wrap(&self.lin(phi), 24 + f.len(), 8),
+                wrap(&self.lin(roller), 31 + f.len(), 8)
             ),
             Motion::Orientable { a, b, inv_radius, branch } => {
                 let inv_r = self.lit(*inv_radius);
@@ -894,7 +898,7 @@ static inline const char *{p}_strerror({p}_status status)
                     Branch::Narrow { lo, hi, mid, sin_mid, cos_mid } => {
                         used.insert("steer_narrow");
                         format!(
-                            "{p}_steer_narrow(\n            a, b, {inv_r}, {}, {}, {}, {}, {}, {prev})",
+                            "{p}_steer_narrow(\n            a, b, {inv_r}, {}, {}, {},\n            {}, {}, {prev})",
                             self.lit(mid),
                             self.lit(sin_mid),
                             self.lit(cos_mid),
@@ -913,8 +917,8 @@ static inline const char *{p}_strerror({p}_status status)
                 };
                 format!(
                     "    {{\n        /* Eq. (7): the contact point moves at (-a, b) in R. */\n        const {ty} a = {};\n        const {ty} b = {};\n        command.{f} = {call};\n    }}\n",
-                    wrap(&self.lin(a), 12),
-                    wrap(&self.lin(b), 12)
+                    wrap(&self.lin(a), 24, 12),
+                    wrap(&self.lin(b), 24, 12)
                 )
             }
             Motion::Castor { beta_dot, phi } => {
@@ -931,8 +935,8 @@ static inline const char *{p}_strerror({p}_status status)
                 let _ = write!(
                     s,
                     "        command.{f}.beta = beta;\n        command.{f}.beta_dot = {};\n        command.{f}.phi_dot = {};\n    }}\n",
-                    wrap(&bd, 12),
-                    wrap(&ph, 12)
+                    wrap(&bd, 29 + f.len(), 12),
+                    wrap(&ph, 28 + f.len(), 12)
                 );
                 s
             }
@@ -965,8 +969,8 @@ static inline const char *{p}_strerror({p}_status status)
         let each: Vec<String> = sum.iter().map(|x| format!("!isfinite({x})")).collect();
         let check = format!(
             "    /* One finiteness test on a sum (NaN and infinities propagate); only where it fails\n     * (or huge finite readings overflowed it) is each one tested. */\n    if (!isfinite({})) {{\n        if ({}) {{\n            return {up}_ERR_NON_FINITE;\n        }}\n    }}\n",
-            wrap(&sum.join(" + "), 16),
-            wrap(&each.join(" || "), 12)
+            wrap(&sum.join(" + "), 18, 16),
+            wrap(&each.join(" || "), 12, 12)
         );
         let solve = match &fw.folded {
             Some(folded) => {
@@ -1048,7 +1052,7 @@ static inline {p}_status {p}_forward(
         let combine = |row: &[f64]| {
             let parts: Vec<Term2> =
                 row[..nt].iter().zip(&terms).map(|(c, t)| (*c, Some(t.clone()))).collect();
-            wrap(&self.sum(&parts), 8)
+            wrap(&self.sum(&parts), 20, 8)
         };
         let mut s = String::from(
             "    /* The folded least squares: (u, v, w) and an orthonormal projection of the\n     * no-slip residual, constant combinations of the readings. */\n",
@@ -1087,7 +1091,9 @@ static inline {p}_status {p}_forward(
             let (f, name) = (&self.fields[i], w.name.as_str());
             let (sn, cn) = (format!("s_{name}"), format!("c_{name}"));
             let coefs: Vec<String> = row.coef.iter().map(|t| self.trig(t, &sn, &cn)).collect();
-            rows.push(format!("{{{}}}", coefs.join(", ")));
+            let joined = coefs.join(", ");
+            let sep = if joined.len() > 84 { ",\n         " } else { ", " };
+            rows.push(format!("{{{}}}", coefs.join(sep)));
             rhs.push(self.sum(&[
                 (row.phi, Some(format!("readings->{f}.phi_dot"))),
                 (row.beta_dot, Some(format!("readings->{f}.beta_dot"))),
@@ -1158,11 +1164,12 @@ fn uses(code: &str, ident: &str) -> bool {
 }
 
 /// A long expression broken before its `+`, `-` and `||` operators so that lines stay
-/// under about 100 columns, continued with `indent` spaces.
-fn wrap(expr: &str, indent: usize) -> String {
-    const WIDTH: usize = 84;
+/// under about 96 columns, `first` of them taken on the first line by what precedes it,
+/// continued with `indent` spaces.
+fn wrap(expr: &str, first: usize, indent: usize) -> String {
+    const WIDTH: usize = 96;
     let mut out = String::new();
-    let mut line = 0;
+    let mut line = first;
     for (k, piece) in split_keep(expr).into_iter().enumerate() {
         if k > 0 && line + piece.len() > WIDTH && piece.starts_with(' ') {
             out.push('\n');
@@ -1270,6 +1277,25 @@ fn comment_safe(text: &str) -> String {
     text.replace("*/", "* /")
 }
 
+/// A C string literal of `text`, split into adjacent literals of at most about 70
+/// characters (C concatenates them), continued on lines indented by 15 spaces.
+fn c_literal(text: &str) -> String {
+    let mut pieces: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in text.split(' ') {
+        if !cur.is_empty() && cur.len() + 1 + word.len() > 70 {
+            cur.push(' ');
+            pieces.push(std::mem::take(&mut cur));
+        } else if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    pieces.push(cur);
+    let quoted: Vec<String> = pieces.iter().map(|p| format!("\"{}\"", c_string(p))).collect();
+    quoted.join("\n               ")
+}
+
 /// A C string literal's contents (quotes and backslashes escaped, `??` split so that
 /// no trigraph forms).
 fn c_string(text: &str) -> String {
@@ -1313,7 +1339,7 @@ mod tests {
     fn wrap_breaks_only_before_operators() {
         let long: Vec<String> = (0..30).map(|i| format!("x{i}")).collect();
         let e = long.join(" + ");
-        let w = wrap(&e, 4);
+        let w = wrap(&e, 0, 4);
         assert_eq!(w.replace("\n    ", " "), e);
         assert!(w.lines().all(|l| l.len() <= 100), "{w}");
         assert!(w.lines().skip(1).all(|l| l.starts_with("    + ")), "{w}");
@@ -1327,6 +1353,17 @@ mod tests {
         for h in ["check_omega", "check_lateral", "norm", "least_squares_in"] {
             assert!(helpers::exists(h), "{h}");
         }
+    }
+
+    #[test]
+    fn long_literals_are_split_and_rejoin() {
+        let text = "the origin of R is on the axle of fixed wheel \"left\", so it cannot move along that axle (eq. 11); give a velocity along the rolling direction";
+        let lit = c_literal(text);
+        assert!(lit.lines().count() > 1 && lit.lines().all(|l| l.trim().len() <= 74), "{lit}");
+        // C concatenates adjacent literals: the pieces, unquoted, are the text.
+        let joined: String =
+            lit.lines().map(|l| l.trim().trim_matches('"').replace("\\\"", "\"")).collect();
+        assert_eq!(joined, text);
     }
 
     #[test]

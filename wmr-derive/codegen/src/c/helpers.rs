@@ -233,7 +233,8 @@ static inline $P_orientable_command $P_steer_two_quadrant(
  * mid + atan(a' / b') with (a', b') rotated by -mid (folded into the forms), phi_dot
  * signed by b' as in eq. (43); out of the range, the wide rule, flagged reorient. */
 static inline $P_orientable_command $P_steer_narrow(
-    $T a, $T b, $T inv_radius, $T mid, $T sin_mid, $T cos_mid, $T lo, $T hi, $T previous)
+    $T a, $T b, $T inv_radius, $T mid, $T sin_mid, $T cos_mid,
+    $T lo, $T hi, $T previous)
 {
     const $T n = $P_speed(a, b);
     $T x;
