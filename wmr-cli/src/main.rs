@@ -3,6 +3,7 @@
 
 mod args;
 mod estimate;
+mod generate;
 mod kinematics;
 mod render;
 mod ros;
@@ -161,6 +162,25 @@ enum Command {
         #[command(subcommand)]
         to: ros::Export,
     },
+    /// The controller as a header-only C99 file (NAME.h) or as the derive's expansion in
+    /// a plain Rust file (NAME.rs), printed from the same kinematic plan.
+    Generate {
+        /// The robot description (YAML).
+        file: String,
+        /// The language.
+        #[arg(long, value_enum)]
+        lang: generate::Lang,
+        /// The scalar type.
+        #[arg(long, value_enum, default_value = "double")]
+        float: generate::Scalar,
+        /// Prefix of every C name (NAME_inverse, NAME.h), or the Rust struct's name
+        /// (camel-cased); default: the robot's name.
+        #[arg(long)]
+        prefix: Option<String>,
+        /// Folder to write NAME.h or NAME.rs into; `-` prints it instead.
+        #[arg(long, default_value = ".")]
+        out: String,
+    },
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -232,5 +252,15 @@ fn execute(command: Command) -> Result<String, String> {
         }
         Command::Import { from } => ros::import(from),
         Command::Export { to } => ros::export(&to, &load(to.file())?),
+        Command::Generate { file, lang, float, prefix, out } => {
+            let request = generate::Request {
+                file: &file,
+                lang,
+                float,
+                prefix: prefix.as_deref(),
+                out: &out,
+            };
+            generate::generate(&load(&file)?, &request)
+        }
     }
 }

@@ -234,7 +234,11 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
         (_, RobotType::Type3) => {
             "a type 3 robot has full maneuverability: give omega as well as vx, vy"
         }
-        _ => "a type 5 robot has full maneuverability: give omega as well as vx, vy",
+        (_, RobotType::Type5) => {
+            "a type 5 robot has full maneuverability: give omega as well as vx, vy"
+        }
+        // Types 2 and 4 off their axle complete omega by eq. (12): never asked for.
+        _ => "give omega as well as vx, vy",
     }
 }
 

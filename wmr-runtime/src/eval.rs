@@ -6,6 +6,7 @@
 use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
 use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite};
 use crate::error::{check_lateral, check_omega, missing_omega_message};
+use crate::kinematics::WheelSpec;
 use crate::lsq::{least_squares_in, norm};
 use crate::math::Float;
 use crate::plan::{Folded, ForwardPlan, MAX_ROWS, Motion, Omega, Plan, Term};
@@ -154,10 +155,14 @@ pub fn forward_from<F: Float>(
         }
         return solve_rows(plan, theta, |i| reading(&specs[i].spec, &wheels[i]), |_| F::ONE);
     };
+    // Every field a robot reads is tested, also those the fold leaves out (a castor's
+    // angle on a differential drive): one sum, as the derived code tests them.
+    let mut sum = theta;
     for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
         if c.kind() != wp.spec.kind {
             return Err(FkError::WrongKind { wheel: i });
         }
+        sum = sum + read_fields(&wp.spec, c).fold(F::ZERO, |a, x| a + x);
     }
     // Most robots leave few residual components: a small accumulator for them.
     let sums = if folded.n_residual <= 4 {
@@ -166,18 +171,28 @@ pub fn forward_from<F: Float>(
         folded_sums::<F, MAX_ROWS>(folded, wheels)
     };
     let result = finish(theta, sums);
-    if result.is_err() {
+    if result.is_err() || !sum.is_finite() {
         if !theta.is_finite() {
             return Err(FkError::NonFinite("heading theta"));
         }
-        let read = |(wp, c): (&crate::plan::WheelPlan<F>, &WheelCommand<F>)| {
-            (!wp.spec.driven || c.phi_dot().is_finite()) && c.beta().is_none_or(F::is_finite)
+        let finite = |(wp, c): (&crate::plan::WheelPlan<F>, &WheelCommand<F>)| {
+            read_fields(&wp.spec, c).all(F::is_finite)
         };
-        if !specs.iter().zip(wheels).all(read) {
+        if !specs.iter().zip(wheels).all(finite) {
             return Err(FkError::NonFinite("a wheel reading"));
         }
     }
     result
+}
+
+/// The fields of a wheel's command that odometry reads: a driven wheel's rate, a
+/// steering angle, a steered castor's steering rate.
+#[inline]
+fn read_fields<F: Float>(spec: &WheelSpec<F>, c: &WheelCommand<F>) -> impl Iterator<Item = F> {
+    let phi = if spec.driven { Some(c.phi_dot()) } else { None };
+    let steered_castor = spec.kind == WheelKind::Castor && spec.steered;
+    let beta_dot = if steered_castor { c.beta_dot() } else { None };
+    phi.into_iter().chain(c.beta()).chain(beta_dot)
 }
 
 /// Forward kinematics (odometry) from any readings at heading `theta`: least squares
