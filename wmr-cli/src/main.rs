@@ -4,6 +4,7 @@
 mod args;
 mod estimate;
 mod kinematics;
+mod new;
 mod render;
 mod ros;
 mod simulate;
@@ -161,6 +162,19 @@ enum Command {
         #[command(subcommand)]
         to: ros::Export,
     },
+    /// Write a commented starting description of a common layout, which `wmr inspect`
+    /// accepts as it is.
+    New {
+        /// The layout.
+        #[arg(long, value_enum, value_name = "KIND")]
+        template: new::Template,
+        /// The robot's name (an identifier such as `my_robot`).
+        name: String,
+        /// Where to write it (default NAME.yaml; `-`: standard output). An existing
+        /// file is never overwritten.
+        #[arg(long, value_name = "FILE")]
+        out: Option<String>,
+    },
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -232,5 +246,6 @@ fn execute(command: Command) -> Result<String, String> {
         }
         Command::Import { from } => ros::import(from),
         Command::Export { to } => ros::export(&to, &load(to.file())?),
+        Command::New { template, name, out } => new::new(template, &name, out.as_deref()),
     }
 }
