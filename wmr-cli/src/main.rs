@@ -7,6 +7,7 @@ mod kinematics;
 mod new;
 mod render;
 mod ros;
+mod schema;
 mod simulate;
 
 use args::{
@@ -162,6 +163,9 @@ enum Command {
         #[command(subcommand)]
         to: ros::Export,
     },
+    /// Print a JSON Schema of the description, for editors: save it and start a robot
+    /// file with `# yaml-language-server: $schema=FILE`.
+    Schema,
     /// Write a commented starting description of a common layout, which `wmr inspect`
     /// accepts as it is.
     New {
@@ -246,6 +250,7 @@ fn execute(command: Command) -> Result<String, String> {
         }
         Command::Import { from } => ros::import(from),
         Command::Export { to } => ros::export(&to, &load(to.file())?),
+        Command::Schema => Ok(schema::text()),
         Command::New { template, name, out } => new::new(template, &name, out.as_deref()),
     }
 }
