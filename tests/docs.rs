@@ -518,3 +518,198 @@ fn wpilib_mecanum_wheel_speeds_are_phi_dot_r() {
         }
     }
 }
+
+// ---- equations.md --------------------------------------------------------------------
+
+/// Every place a page cites in the code: in a table's cells, a code span naming a file
+/// (`dir/file.rs`) must exist, and the spans after it up to the next file must be names
+/// defined or used in that file.
+#[test]
+fn every_cited_place_in_the_code_exists() {
+    let mut cited = 0;
+    for (name, doc) in markdown::pages() {
+        for line in doc.lines().filter(|l| l.starts_with('|')) {
+            let mut file: Option<(String, String)> = None;
+            for span in code(line) {
+                if span.ends_with(".rs") && span.contains('/') {
+                    let path = markdown::root().join(&span);
+                    let text = std::fs::read_to_string(&path)
+                        .unwrap_or_else(|e| panic!("{name}: `{span}`: {e}"));
+                    file = Some((span, text));
+                    cited += 1;
+                } else if let Some((path, text)) = &file
+                    && span.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                {
+                    let defined = ["fn ", "struct ", "enum ", "trait ", "const "]
+                        .iter()
+                        .any(|d| text.contains(&format!("{d}{span}")));
+                    assert!(defined, "{name}: `{span}` is not defined in {path}");
+                    cited += 1;
+                }
+            }
+        }
+    }
+    assert!(cited > 60, "{cited}");
+}
+
+/// Every equation of the plan (an exhaustive match: a new one must be added here and on
+/// the page) is on the page, as (N).
+#[test]
+fn every_equation_of_the_plan_is_on_the_page() {
+    use wmr::Equation::{self, *};
+    let all = [
+        E4, E7, E8, E10, E11, E12, E13, E14, E15, E16, E17, E18, E19, E20, E28, E29, E33, E34, E35,
+        E36, E37, E43, Icr,
+    ];
+    for e in all {
+        match e {
+            E4 | E7 | E8 | E10 | E11 | E12 | E13 | E14 | E15 | E16 | E17 | E18 | E19 | E20
+            | E28 | E29 | E33 | E34 | E35 | E36 | E37 | E43 | Icr => {}
+        }
+    }
+    let doc = page("equations.md");
+    let shown = |n: u32| {
+        doc.contains(&format!("({n})"))
+            || (1..=n).any(|a| {
+                (n..=n + 5).any(|b| doc.contains(&format!("({a})-({b})")) && a <= n && n <= b)
+            })
+    };
+    for e in all {
+        let ok = match e {
+            Icr => doc.contains("instantaneous-centre-of-rotation"),
+            e => shown(e.number().parse().unwrap()),
+        };
+        assert!(ok, "({}) is not on equations.md", Equation::number(e));
+    }
+}
+
+fn residuals(m: &Model, sol: &wmr::model::Solution, theta: f64) -> Vec<[f64; 2]> {
+    let (u, v) = wmr::to_robot(theta.sin_cos(), sol.velocity.vx, sol.velocity.vy);
+    let eta = [u, v, sol.velocity.omega];
+    m.description
+        .wheels
+        .iter()
+        .zip(&sol.wheels)
+        .map(|(w, s)| {
+            let c = s.command;
+            let motion = wmr::model::constraints::Motion {
+                phi_dot: c.phi_dot(),
+                beta: c.beta().unwrap_or(w.beta),
+                beta_dot: c.beta_dot().unwrap_or(0.0),
+                roller_phi_dot: c.roller_phi_dot().unwrap_or(0.0),
+            };
+            wmr::model::constraints::residuals(w, eta, &motion)
+        })
+        .collect()
+}
+
+/// (11) as printed, u = v tan(beta), against the sliding row of a differential drive
+/// whose axle is turned by beta = 0.4 rad, R on the axle: it leaves 2 v sin(beta); the
+/// corrected u = -v tan(beta) leaves nothing, and only it is accepted by the model.
+#[test]
+fn the_printed_eq_11_moves_along_the_axle() {
+    let beta = 0.4f64;
+    let text = format!(
+        "name: turned\nwheels:\n  - {{name: a, kind: fixed, position: {{l: 0.25, alpha: {beta}}}, beta: {beta}, radius: 0.1}}\n  - {{name: b, kind: fixed, position: {{l: 0.25, alpha: {}}}, beta: {beta}, radius: 0.1}}\n",
+        beta + std::f64::consts::PI
+    );
+    let m = Model::parse("t.yaml", &text).unwrap();
+    assert_eq!(m.class.axle, wmr::AxleCase::OnAxle);
+    let sliding = wmr::model::constraints::sliding(0.0, 0.0, beta);
+    let v = 1.0;
+    let printed = [v * beta.tan(), v, 0.0];
+    let corrected = [-v * beta.tan(), v, 0.0];
+    let row = |eta: [f64; 3]| wmr::model::constraints::dot(sliding, eta);
+    // The printed relation leaves 2 v sin(beta) = 0.78 m/s across the wheels.
+    assert!((row(printed) - 2.0 * v * beta.sin()).abs() < 1e-12);
+    assert!(row(corrected).abs() < 1e-15);
+    let p = wmr::Posture::new(0.0, 0.0, 0.0);
+    let at = |eta: [f64; 3]| {
+        m.inverse(&p, &wmr::Velocity::new(eta[0], eta[1], 0.3), &m.initial_angles())
+    };
+    assert!(matches!(at(printed), Err(wmr::IkError::LateralVelocity { .. })));
+    let sol = at(corrected).unwrap();
+    assert!(residuals(&m, &sol, 0.0).iter().all(|r| r[0].abs() < 1e-12 && r[1].abs() < 1e-12));
+}
+
+/// (20) as printed, with the wheel's radius: on the mecanum template (r = 0.05 m,
+/// r_r = 0.01 m) the second Swedish row keeps a residual; the model's rollers turn
+/// (20) with r_r and leave none.
+#[test]
+fn the_printed_eq_20_slips_on_its_rollers() {
+    let m = template("mecanum");
+    let sol = ik(&m, 0.3, wmr::Velocity::new(0.7, -0.4, 0.5));
+    let theta = 0.3;
+    for (r, (wheel, s)) in
+        residuals(&m, &sol, theta).iter().zip(m.description.wheels.iter().zip(&sol.wheels))
+    {
+        assert!(r[0].abs() < 1e-12 && r[1].abs() < 1e-12, "{}: {r:?}", wheel.name);
+        let KindParams::Swedish { gamma, roller_radius } = wheel.params else { unreachable!() };
+        let (u, v) = wmr::to_robot(theta.sin_cos(), 0.7, -0.4);
+        let lever = wheel.x * wheel.beta.sin() - wheel.y * wheel.beta.cos();
+        let numerator = wheel.beta.cos() * u + wheel.beta.sin() * v + lever * 0.5;
+        let corrected = numerator / (roller_radius * gamma.sin());
+        assert!(close(s.command.roller_phi_dot().unwrap(), corrected), "{}", wheel.name);
+        let printed = numerator / (wheel.radius * gamma.sin());
+        let with_printed = wmr::model::constraints::Motion {
+            phi_dot: s.command.phi_dot(),
+            beta: wheel.beta,
+            beta_dot: 0.0,
+            roller_phi_dot: printed,
+        };
+        let r = wmr::model::constraints::residuals(wheel, [u, v, 0.5], &with_printed);
+        assert!(r[1].abs() > 0.1, "{}: {r:?}", wheel.name);
+    }
+}
+
+/// Section II.B's type 4 sentence repeats type 3's: one orientable wheel among castors
+/// is (m, s) = (2, 1), type 3; with a fixed wheel it is (1, 1), type 4, as the paper's
+/// table of types has it.
+#[test]
+fn type_4_has_a_fixed_wheel_type_3_none() {
+    let load = |f: &str| Model::load(markdown::root().join(f)).unwrap();
+    let synchro = load("robots/steered_castors.yaml");
+    assert_eq!(
+        synchro.description.wheels.iter().filter(|w| w.kind() == WheelKind::Fixed).count(),
+        0
+    );
+    let t = synchro.class.robot_type;
+    assert_eq!((t.number(), t.mobility(), t.steerability()), (3, 2, 1));
+    for f in ["robots/forklift.yaml", "robots/bicycle.yaml", "robots/car.yaml"] {
+        let m = load(f);
+        assert!(m.description.wheels.iter().any(|w| w.kind() == WheelKind::Fixed), "{f}");
+        let t = m.class.robot_type;
+        assert_eq!((t.number(), t.mobility(), t.steerability()), (4, 1, 1), "{f}");
+    }
+}
+
+/// (42) as printed, with the drive wheels' r for the steering wheel: the forklift's
+/// steering wheel (r3 = 0.19 m against 0.229 m) keeps a residual in its rolling row.
+#[test]
+fn the_printed_eq_42_slips_with_unequal_radii() {
+    let m = Model::load(markdown::root().join("robots/forklift.yaml")).unwrap();
+    let (e, l3, r) = (1.45, 2.70, 0.229);
+    let (theta, vx, vy) = (0.3f64, 0.4, 0.9);
+    let sol = ik(&m, theta, wmr::Velocity::linear(vx, vy));
+    let (s, c) = theta.sin_cos();
+    let (fwd, lat) = (vx * c + vy * s, -vx * s + vy * c);
+    let magnitude = (((l3 - e) / e as f64).powi(2) * fwd * fwd + lat * lat).sqrt();
+    let steer = &m.description.wheels[2];
+    assert_eq!(steer.radius, 0.19);
+    // (43): the two-quadrant sign; the model's rate is the corrected (42).
+    let corrected = -lat.signum() * magnitude / steer.radius;
+    assert!(close(sol.wheels[2].command.phi_dot(), corrected));
+    let (u, v) = wmr::to_robot((s, c), vx, vy);
+    let eta = [u, v, sol.velocity.omega];
+    let motion = |phi_dot: f64| wmr::model::constraints::Motion {
+        phi_dot,
+        beta: sol.wheels[2].command.beta().unwrap(),
+        beta_dot: 0.0,
+        roller_phi_dot: 0.0,
+    };
+    let good = wmr::model::constraints::residuals(steer, eta, &motion(corrected));
+    let printed =
+        wmr::model::constraints::residuals(steer, eta, &motion(-lat.signum() * magnitude / r));
+    assert!(good[1].abs() < 1e-12, "{good:?}");
+    assert!(printed[1].abs() > 0.1, "{printed:?}");
+}
