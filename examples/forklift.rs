@@ -56,7 +56,7 @@ fn main() -> Result<(), String> {
         })
         .collect();
     // The forklift moves forward along +Y of R, where a driving wheel turns with
-    // phi_dot < 0 (robot-description.md): phi_dot > 0 on the first samples is backward.
+    // phi_dot < 0 (docs/conventions.md): phi_dot > 0 on the first samples is backward.
     let left: Vec<(f64, f64)> = trace
         .records
         .iter()

@@ -713,3 +713,81 @@ fn the_printed_eq_42_slips_with_unequal_radii() {
     assert!(good[1].abs() < 1e-12, "{good:?}");
     assert!(printed[1].abs() > 0.1, "{printed:?}");
 }
+
+// ---- the README and the repository ---------------------------------------------------
+
+/// The README's catalogue table lists every file of `robots/`, with its type and axle.
+#[test]
+fn the_readmes_catalogue_is_robots() {
+    let readme = std::fs::read_to_string(markdown::root().join("README.md")).unwrap();
+    let rows = table(&readme, "## Descriptions");
+    let mut listed: Vec<String> = keys_of(&rows);
+    listed.sort();
+    let mut files: Vec<String> = std::fs::read_dir(markdown::root().join("robots"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".yaml"))
+        .collect();
+    files.sort();
+    assert_eq!(listed, files);
+    for row in &rows {
+        let m = Model::load(markdown::root().join("robots").join(key(&row[0]))).unwrap();
+        assert_eq!(row[2], m.class.robot_type.number().to_string(), "{row:?}");
+        let axle = match m.class.axle {
+            wmr::AxleCase::OnAxle => "on",
+            wmr::AxleCase::OffAxle => "off",
+            wmr::AxleCase::NoFixedWheel => "-",
+        };
+        assert_eq!(row[3], axle, "{row:?}");
+    }
+}
+
+/// Nothing in the repository points outside it (the developers' notes beside the
+/// checkout are no user's), except `.ci/run`'s smoke test of real URDFs, which skips
+/// without them.
+#[test]
+fn nothing_cites_files_outside_the_repository() {
+    // Spelt in pieces, so that this file does not match itself.
+    let outside = [
+        ["..", "/shared"].concat(),
+        ["shared", "/design"].concat(),
+        ["shared", "/seed"].concat(),
+        ["robot-", "description.md"].concat(),
+    ];
+    let mut found = Vec::new();
+    let mut seen = 0;
+    let mut stack = vec![markdown::root()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            if path.is_dir() {
+                if !matches!(name.as_str(), "target" | ".git") {
+                    stack.push(path);
+                }
+                continue;
+            }
+            let rel =
+                path.strip_prefix(markdown::root()).unwrap().to_string_lossy().replace('\\', "/");
+            if rel == ".ci/run" {
+                continue;
+            }
+            let Ok(text) = std::fs::read_to_string(&path) else { continue };
+            seen += 1;
+            // The pages link each other by file name; elsewhere the page is docs/equations.md
+            // (this file names its pages to `page`).
+            let linked = rel.starts_with("docs/") || rel == "tests/docs.rs";
+            for (i, line) in text.lines().enumerate() {
+                let bare = !linked
+                    && line
+                        .match_indices("equations.md")
+                        .any(|(at, _)| !line[..at].ends_with("docs/"));
+                if outside.iter().any(|o| line.contains(o.as_str())) || bare {
+                    found.push(format!("{rel}:{}: {line}", i + 1));
+                }
+            }
+        }
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+    assert!(seen > 100, "{seen} files read");
+}

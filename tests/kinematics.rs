@@ -9,7 +9,8 @@ use std::f64::consts::FRAC_PI_2;
 use wmr::model::{Model, classify::classify};
 use wmr::{AxleCase, RobotType};
 
-/// The classification each catalogue robot was designed to have (equations.md s. 4, 5).
+/// The classification each catalogue robot was designed to have (docs/equations.md,
+/// "Classification").
 const EXPECTED: &[(&str, u8, AxleCase, &[&str])] = &[
     ("bicycle", 4, AxleCase::OffAxle, &["x", "y"]),
     ("car", 4, AxleCase::OnAxle, &["x", "y"]),

@@ -1,4 +1,4 @@
-//! Every rejection rule of robot-description.md, with its exact message and location.
+//! Every rejection rule of docs/description.md, with its exact message and location.
 
 use wmr::model::Model;
 

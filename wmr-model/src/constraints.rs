@@ -1,5 +1,5 @@
 //! The no-slip constraint rows of each wheel kind: the ground truth (paper eqs. 1-3,
-//! equations.md section 2). Classification, the solvers and the tests all use these.
+//! docs/equations.md, "The no-slip rows"). Classification, the solvers and the tests all use these.
 //!
 //! Positions are Cartesian: with (x, y) = l (cos alpha, sin alpha),
 //! l sin(b - alpha) = x sin b - y cos b and l cos(b - alpha) = x cos b + y sin b,

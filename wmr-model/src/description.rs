@@ -1,4 +1,4 @@
-//! Reading and validating a robot description (`shared/design/robot-description.md`).
+//! Reading and validating a robot description (the format: `docs/description.md`).
 //!
 //! The text is parsed once into a `serde_yaml::Value`; every rule is then checked on
 //! that tree, so all problems of a file are reported together. Positions are looked up
@@ -502,7 +502,7 @@ mod tests {
         assert_eq!(WHEEL_KEYS.last(), Some(&"actuator"));
     }
 
-    /// Each conversion is the contract's formula, and the two directions invert.
+    /// Each conversion is the formula of docs/description.md, and the two directions invert.
     #[test]
     fn conversions() {
         use std::f64::consts::TAU;

@@ -831,7 +831,7 @@ impl<'a> Importer<'a> {
             }
             w.steer_actuator = Some((sign < 0.0, beta_axle));
         } else {
-            // Castor (paper Fig. 1, equations.md eq. 1): the steering link of length d
+            // Castor (paper Fig. 1 and eq. 1, docs/equations.md): the steering link of length d
             // points from the steering axis to the wheel centre at angle beta + pi/2, and
             // the wheel's axle is at beta + delta.
             let link_angle = offset.1.atan2(offset.0);

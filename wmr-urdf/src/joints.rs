@@ -2,7 +2,7 @@
 //! (`- name: W  # urdf: drive "J" (continuous, line N), steer "S" (revolute, line M)`).
 //!
 //! This is the only thing the exports read from the description's text: a wmr
-//! description has no key for URDF joint names (robot-description.md describes the
+//! description has no key for URDF joint names (docs/description.md describes the
 //! robot, not the URDF it came from), so the comment is the only place they are kept.
 //! Everything else (`actuator`, `skid_steer`, the geometry) comes from the typed model.
 

@@ -2,7 +2,7 @@
 //! (issue 15).
 //!
 //! - [`import`] reads a plain URDF (xacro expanded) and writes a wmr robot description
-//!   (YAML, version 1.1 of `robot-description.md`).
+//!   (YAML, format 1.1, `docs/description.md`).
 //! - [`nav2`] writes the nav2 parameters of the robot's motion model and bounds.
 //! - [`ros2_control`] writes the parameters of the ros2_controllers controller that has
 //!   the robot's geometry, or says that none has.

@@ -185,7 +185,7 @@ fn vertices(model: MotionModel, b: [Option<f64>; 3]) -> Vec<[f64; 3]> {
 
 /// Type 4, origin on the fixed axle: the smallest |rho| such that every ICR rho a on
 /// the axle line (a its direction) with |rho| >= it is reachable by every orientable
-/// wheel's steering range (equations.md section 3: beta = atan2(A, B) points the axle
+/// wheel's steering range (docs/equations.md, (7)-(8): beta = atan2(A, B) points the axle
 /// at the ICR; any beta + k pi serves).
 pub(crate) fn min_turning_radius(model: &Model) -> Result<f64, ExportError> {
     let d = &model.description;

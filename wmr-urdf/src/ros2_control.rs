@@ -9,8 +9,8 @@
 //! `ackermann_steering_controller/src/*.yaml`, and
 //! `tricycle_controller/src/tricycle_controller_parameter.yaml`.
 //!
-//! Every controller's wheel commands are checked against wmr's own (equations.md
-//! section 3) for the body velocities (1, 0, 0), (0, 1, 0), (0, 0, 1): a joint that
+//! Every controller's wheel commands are checked against wmr's own (docs/equations.md,
+//! "Inverse kinematics") for the body velocities (1, 0, 0), (0, 1, 0), (0, 0, 1): a joint that
 //! turns backwards, a base frame off the controller's centre, a roller angle the
 //! controller does not assume, each is an error naming the wheel.
 

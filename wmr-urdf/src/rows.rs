@@ -1,5 +1,5 @@
 //! Each wheel's rotation rate as a function of the body velocity (u, v, w) of R
-//! (equations.md sections 2 and 3), for the bounds of the exports.
+//! (docs/equations.md: the no-slip rows and the inverse kinematics), for the bounds of the exports.
 
 use wmr_model::constraints::SkidAxle;
 use wmr_model::{KindParams, Wheel};
@@ -27,7 +27,7 @@ impl Rate {
 
 /// The rate of wheel `w`. `skid` is a skid-steer base's virtual axle
 /// (`Model.class.skid`): its fixed wheels roll by the ICR model's row
-/// ([`SkidAxle::rolling`], robot-description.md "Skid steer"), whose lever along the
+/// ([`SkidAxle::rolling`], docs/description.md, "Skid steer"), whose lever along the
 /// axle is c + CHI (s - c) instead of the wheel's own l cos(beta - alpha).
 pub(crate) fn rate(w: &Wheel, skid: Option<&SkidAxle>) -> Rate {
     let (x, y, r, b) = (w.x, w.y, w.radius, w.beta);

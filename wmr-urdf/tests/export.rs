@@ -1,5 +1,5 @@
 //! nav2 and ros2_control exports: values derived by hand, and the bounds checked against
-//! the no-slip equations written again here from equations.md.
+//! the no-slip equations written again here from docs/equations.md.
 
 mod common;
 
@@ -18,7 +18,7 @@ fn parse(yaml: &str) -> Model {
     Model::parse("t.yaml", yaml).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// |phi_dot| of a fixed wheel from its rolling equation (equations.md section 2):
+/// |phi_dot| of a fixed wheel from its rolling equation (docs/equations.md, eq. 2):
 /// -s(b) u + c(b) v + l c(b - a) w + r phi_dot = 0.
 fn fixed_phi(x: f64, y: f64, b: f64, r: f64, [u, v, w]: [f64; 3]) -> f64 {
     let (l, a) = (x.hypot(y), y.atan2(x));
@@ -133,7 +133,7 @@ fn mecanum_is_omni_with_the_speed_disc_split() {
 }
 
 /// Whether an orientable wheel at (x, y) can roll for body velocity eta within `range`
-/// (equations.md section 3: beta = atan2(-u + w y, v + w x), any beta + k pi).
+/// (docs/equations.md, (7)-(8): beta = atan2(-u + w y, v + w x), any beta + k pi).
 fn reachable(x: f64, y: f64, (lo, hi): (f64, f64), [u, v, w]: [f64; 3]) -> bool {
     let beta = (-u + w * y).atan2(v + w * x);
     (-3..=3).any(|k| {
@@ -315,7 +315,7 @@ fn skid_steer_is_diff_drive_with_the_icr_factor() {
     assert_eq!(side("right_wheel_names"), ["fr", "rr"]);
     close(num(&p["wheel_separation"]), 0.6, "geometric track");
     close(num(&p["wheel_separation_multiplier"]), 1.5, "icr factor");
-    // nav2: each wheel's lever is 1.5 * 0.3 (robot-description.md, skid steer). Alone u
+    // nav2: each wheel's lever is 1.5 * 0.3 (docs/description.md, "Skid steer"). Alone u
     // may reach 10 * 0.12 = 1.2, w 1.2 / 0.45; the corner doubles: half each.
     let b = nav2_bounds(&m).unwrap();
     assert_eq!(b.model, MotionModel::DiffDrive);
@@ -323,7 +323,7 @@ fn skid_steer_is_diff_drive_with_the_icr_factor() {
     close(b.velocity[2].unwrap(), 0.6 / 0.45, "wz");
 }
 
-/// |phi_dot| of a skid-steer wheel by the ICR model (robot-description.md, skid steer;
+/// |phi_dot| of a skid-steer wheel by the ICR model (docs/description.md, "Skid steer";
 /// Mandow et al. 2007), written again here: the wheel at lateral y turns at
 /// (u - CHI y w) / r about a virtual axle through y = 0.
 fn skid_phi(y: f64, chi: f64, r: f64, [u, _, w]: [f64; 3]) -> f64 {

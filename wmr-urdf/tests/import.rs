@@ -83,7 +83,7 @@ fn a_castor_swivel_with_an_offset_wheel_is_a_castor_at_its_swivel() {
     close(d, 0.03, "offset");
     let beta = num(&c["beta"]);
     let delta = c.get("delta").map_or(0.0, num);
-    // The definition (equations.md eq. 1, paper Fig. 1): the steering link points at
+    // The definition (eq. 1 of docs/equations.md, paper Fig. 1): the steering link points at
     // beta + pi/2, from the axis to the wheel centre; the wheel's axle is at beta + delta.
     let centre = (px + d * (beta + FRAC_PI_2).cos(), py + d * (beta + FRAC_PI_2).sin());
     close(centre.0, -0.3 - 0.03 * 0.5f64.cos(), "castor wheel centre x");

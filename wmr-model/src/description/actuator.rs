@@ -1,4 +1,4 @@
-//! The `actuator` block of a wheel (robot-description.md, "Actuators and encoders"):
+//! The `actuator` block of a wheel (docs/description.md, "Actuators and encoders"):
 //! how its motors and encoders see its motions, and the conversions, written once.
 //!
 //! With s = -1 when inverted, else 1, every conversion is exact and invertible:

@@ -1,14 +1,14 @@
-//! The keys of a description, each table in one place (robot-description.md, "Top
-//! level", "A wheel", "Actuators and encoders", "Skid steer"). They are public so that
-//! a documentation test can compare them with the contract's tables.
+//! The keys of a description, each table in one place (docs/description.md, "The
+//! top level", "Wheels", "Actuators and encoders", "Skid steer"). They are public so
+//! that the documentation's tests (`tests/docs.rs`) and `wmr schema` read them.
 
 use wmr_runtime::WheelKind;
 
-/// The keys of the top-level mapping, in the contract's order.
+/// The keys of the top-level mapping, in the order of docs/description.md's table.
 pub const TOP_KEYS: &[&str] = &["name", "description", "angles", "wheels", "limits", "skid_steer"];
 
-/// The keys of a wheel, in the contract's order. Which kinds each belongs to is
-/// [`KIND_KEYS`]; a key not listed there belongs to every kind.
+/// The keys of a wheel, in the order of docs/description.md's table. Which kinds each
+/// belongs to is [`KIND_KEYS`]; a key not listed there belongs to every kind.
 pub const WHEEL_KEYS: &[&str] = &[
     "name",
     "kind",
@@ -25,7 +25,7 @@ pub const WHEEL_KEYS: &[&str] = &[
     "actuator",
 ];
 
-/// The kinds of wheel, in the contract's order; `kind` spells each as
+/// The kinds of wheel, in the order of docs/description.md; `kind` spells each as
 /// [`WheelKind::as_str`] does.
 pub const WHEEL_KINDS: &[WheelKind] =
     &[WheelKind::Fixed, WheelKind::Orientable, WheelKind::Castor, WheelKind::Swedish];

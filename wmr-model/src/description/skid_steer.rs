@@ -1,4 +1,4 @@
-//! The top-level `skid_steer` block (robot-description.md, "Skid steer") and the rules
+//! The top-level `skid_steer` block (docs/description.md, "Skid steer") and the rules
 //! it puts on the wheels. Classifying and solving a skid-steer robot is not done here.
 
 use super::Checker;
