@@ -18,10 +18,6 @@ use wmr::model::description::keys::{
 use wmr::model::description::{self, KindParams};
 use wmr::{Kinematics, LimitKey, WheelKind};
 
-fn column(rows: &[Vec<String>], i: usize) -> Vec<String> {
-    rows.iter().map(|r| r[i].clone()).collect()
-}
-
 fn keys_of(rows: &[Vec<String>]) -> Vec<String> {
     rows.iter().map(|r| key(&r[0])).collect()
 }
@@ -480,7 +476,7 @@ fn wpilib_module_states_are_steering_positions_and_phi_dot_r() {
             let (angle, speed) = (my.atan2(mx).to_degrees(), mx.hypot(my));
             let got_speed = command.phi_dot() * wheel.radius;
             let turn = (motor.steer - angle).rem_euclid(360.0);
-            let same = (turn < 1e-9 || turn > 360.0 - 1e-9) && close(got_speed, speed);
+            let same = !(1e-9..=360.0 - 1e-9).contains(&turn) && close(got_speed, speed);
             let optimized = (turn - 180.0).abs() < 1e-9 && close(got_speed, -speed);
             assert!(
                 same || optimized,
@@ -688,12 +684,12 @@ fn type_4_has_a_fixed_wheel_type_3_none() {
 #[test]
 fn the_printed_eq_42_slips_with_unequal_radii() {
     let m = Model::load(markdown::root().join("robots/forklift.yaml")).unwrap();
-    let (e, l3, r) = (1.45, 2.70, 0.229);
+    let (e, l3, r) = (1.45f64, 2.70, 0.229);
     let (theta, vx, vy) = (0.3f64, 0.4, 0.9);
     let sol = ik(&m, theta, wmr::Velocity::linear(vx, vy));
     let (s, c) = theta.sin_cos();
     let (fwd, lat) = (vx * c + vy * s, -vx * s + vy * c);
-    let magnitude = (((l3 - e) / e as f64).powi(2) * fwd * fwd + lat * lat).sqrt();
+    let magnitude = (((l3 - e) / e).powi(2) * fwd * fwd + lat * lat).sqrt();
     let steer = &m.description.wheels[2];
     assert_eq!(steer.radius, 0.19);
     // (43): the two-quadrant sign; the model's rate is the corrected (42).

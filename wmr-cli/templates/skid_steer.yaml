@@ -9,8 +9,8 @@ name: skid_steer
 description: Four-wheel skid-steer base, X forward, R at the centre of the wheels.
 angles: degrees              # every angle in this file is in degrees (default: radians)
 skid_steer:
-  icr_factor: 1              # 1: the ideal model; a real base skids wider (about 1.5
-                             # to 2): measure it on your floor (`wmr calibrate`)
+  icr_factor: 1              # 1: the ideal model; a real base turns as if its
+                             # track were wider (about 1.4 to 2): measure it on your floor
 wheels:
   - name: front_left
     kind: fixed              # every wheel of a skid-steer base is fixed
