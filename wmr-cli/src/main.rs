@@ -5,8 +5,10 @@ mod args;
 mod estimate;
 mod generate;
 mod kinematics;
+mod new;
 mod render;
 mod ros;
+mod schema;
 mod simulate;
 
 use args::{
@@ -181,6 +183,22 @@ enum Command {
         #[arg(long, default_value = ".")]
         out: String,
     },
+    /// Print a JSON Schema of the description, for editors: save it and start a robot
+    /// file with `# yaml-language-server: $schema=FILE`.
+    Schema,
+    /// Write a commented starting description of a common layout, which `wmr inspect`
+    /// accepts as it is.
+    New {
+        /// The layout.
+        #[arg(long, value_enum, value_name = "KIND")]
+        template: new::Template,
+        /// The robot's name (an identifier such as `my_robot`).
+        name: String,
+        /// Where to write it (default NAME.yaml; `-`: standard output). An existing
+        /// file is never overwritten.
+        #[arg(long, value_name = "FILE")]
+        out: Option<String>,
+    },
 }
 
 /// Exit status for invalid descriptions and arguments, as clap uses for usage errors.
@@ -262,5 +280,7 @@ fn execute(command: Command) -> Result<String, String> {
             };
             generate::generate(&load(&file)?, &request)
         }
+        Command::Schema => Ok(schema::text()),
+        Command::New { template, name, out } => new::new(template, &name, out.as_deref()),
     }
 }
