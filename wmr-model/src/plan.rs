@@ -8,7 +8,7 @@ use crate::constraints::{Row, rolling, sliding};
 use crate::description::{Description, KindParams, Wheel};
 use nalgebra::{DMatrix, SymmetricEigen};
 use wmr_runtime::plan::{
-    ActuatorPlan, Branch, Condition, Equation, FkRow, Folded, ForwardPlan, Lin, MAX_ROWS,
+    ActuatorPlan, Branch, Condition, Equation, FkRow, Flip, Folded, ForwardPlan, Lin, MAX_ROWS,
     Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
 };
 use wmr_runtime::{AxleCase, Constraint, RobotType, WheelKind, WheelName, WheelSpec};
@@ -33,17 +33,33 @@ pub fn plan(d: &Description, class: &Classification) -> Plan {
     };
     p.wheel_count = d.wheels.len().min(wmr_runtime::MAX_WHEELS) as u8;
     for (slot, w) in p.wheels.iter_mut().zip(&d.wheels) {
+        let motion = clean_motion(motion(w, class, &p.omega));
         *slot = WheelPlan {
             name: WheelName::new(&w.name),
             spec: spec(w),
-            motion: clean_motion(motion(w, class, &p.omega)),
+            motion,
+            // The acceleration level: the same forms, differentiated (eqs. 10, 17-20).
+            derivative: motion.derivative(),
             equations: equations(w, class),
             actuator: actuator(w),
         };
     }
     p.forward = forward(d, class);
     p.skid_steer = class.skid.is_some();
+    p.flip = flip_rule(&p);
     p
+}
+
+/// Who decides the flips: the robot where two or more wheels may take either branch
+/// (no range, or one of a half turn or more), so that they never turn opposite ways
+/// near a quarter turn (allwpilib #5313); each wheel otherwise.
+fn flip_rule(p: &Plan) -> Flip {
+    let may_flip = p
+        .wheels()
+        .iter()
+        .filter(|w| matches!(w.motion, Motion::Orientable { branch, .. } if branch.may_flip()))
+        .count();
+    if may_flip >= 2 { Flip::Robot } else { Flip::PerWheel }
 }
 
 /// The conversions of a wheel's motors and encoders (the description's `actuator`):

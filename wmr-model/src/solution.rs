@@ -130,6 +130,26 @@ impl Kinematics for $t {
         eval::inverse_into(&self.plan, posture, velocity, angles, out)
     }
     #[inline]
+    fn inverse_acceleration_into(
+        &self,
+        posture: &Posture,
+        velocity: &Velocity,
+        acceleration: &wmr_runtime::Acceleration,
+        angles: &[f64],
+        out: &mut [WheelCommand],
+        accelerations: &mut [wmr_runtime::WheelAcceleration],
+    ) -> Result<(Rates, wmr_runtime::RobotAcceleration), IkError> {
+        eval::inverse_acceleration_into(
+            &self.plan,
+            posture,
+            velocity,
+            acceleration,
+            angles,
+            out,
+            accelerations,
+        )
+    }
+    #[inline]
     fn forward_from(&self, theta: f64, wheels: &[WheelCommand]) -> Result<Odometry, FkError> {
         eval::forward_from(&self.plan, theta, wheels)
     }

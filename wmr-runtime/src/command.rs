@@ -262,6 +262,111 @@ pub struct Solution<C, F = f64> {
     pub command: C,
 }
 
+/// A robot acceleration in G (m/s^2, m/s^2, rad/s^2): the time derivative of a
+/// [`Velocity`](crate::Velocity), (ax, ay) of the origin of R and alpha of the heading.
+///
+/// `alpha` is `None` where the caller leaves it to the robot to complete, as omega: a
+/// robot of restricted maneuverability whose origin is off its fixed wheels' axle gets
+/// it from the fixed wheels' constraint (eq. 12 differentiated).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Acceleration<F = f64> {
+    /// Acceleration of the origin of R along G's X axis.
+    pub ax: F,
+    /// Along G's Y axis.
+    pub ay: F,
+    /// Angular acceleration, where given.
+    pub alpha: Option<F>,
+}
+
+impl<F: Float> Acceleration<F> {
+    /// An acceleration with all three components given.
+    #[inline]
+    pub const fn new(ax: F, ay: F, alpha: F) -> Self {
+        Self { ax, ay, alpha: Some(alpha) }
+    }
+
+    /// A linear acceleration whose alpha the robot completes (types 2 and 4, off axle).
+    #[inline]
+    pub const fn linear(ax: F, ay: F) -> Self {
+        Self { ax, ay, alpha: None }
+    }
+}
+
+/// A completed robot acceleration in G (m/s^2, m/s^2, rad/s^2).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct RobotAcceleration<F = f64> {
+    /// Along G's X axis.
+    pub ax: F,
+    /// Along G's Y axis.
+    pub ay: F,
+    /// Angular acceleration (completed by eq. 12 differentiated where the robot fixes it).
+    pub alpha: F,
+}
+
+/// One wheel's accelerations (the time derivative of its command), the same type for
+/// every kind: the kind is the command's beside it, and a field a kind does not have is
+/// zero.
+///
+/// - `phi_ddot`: every wheel's rotation acceleration (rad/s^2).
+/// - `beta_dot`: the steering rate (rad/s): an orientable wheel's, from the acceleration
+///   (eq. 8 differentiated); a castor's is eq. (17)'s, the command's own. Zero for fixed
+///   and Swedish wheels.
+/// - `beta_ddot`: a castor's steering acceleration (eq. 17 differentiated). Zero for the
+///   other kinds (an orientable wheel's would need the robot's jerk).
+/// - `roller_phi_ddot`: a Swedish wheel's roller acceleration (eq. 20 differentiated).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct WheelAcceleration<F = f64> {
+    /// Rotation acceleration (rad/s^2).
+    pub phi_ddot: F,
+    /// Steering rate (rad/s).
+    pub beta_dot: F,
+    /// Steering acceleration of a castor (rad/s^2).
+    pub beta_ddot: F,
+    /// Roller acceleration of a Swedish wheel (rad/s^2).
+    pub roller_phi_ddot: F,
+}
+
+impl<F: Float> WheelAcceleration<F> {
+    /// Every field zero.
+    pub const ZERO: WheelAcceleration<F> = WheelAcceleration {
+        phi_ddot: F::ZERO,
+        beta_dot: F::ZERO,
+        beta_ddot: F::ZERO,
+        roller_phi_ddot: F::ZERO,
+    };
+
+    /// The sum of every field: finite exactly when they all are.
+    #[inline]
+    pub fn total(&self) -> F {
+        self.phi_ddot + self.beta_dot + self.beta_ddot + self.roller_phi_ddot
+    }
+}
+
+/// Per-wheel accelerations readable by index without allocating (the derive's
+/// `<Name>Accelerations` implements it).
+pub trait WheelAccelerations<F: Float> {
+    /// The accelerations of wheel `index` (file order).
+    fn acceleration(&self, index: usize) -> Option<WheelAcceleration<F>>;
+}
+
+/// The acceleration-level inverse kinematics of a whole robot: the velocity-level
+/// solution (the completed velocity and every command, as `inverse` gives them) and
+/// the completed acceleration with every wheel's accelerations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AccelerationSolution<C, A, F = f64> {
+    /// The robot velocity, omega completed where the robot fixes it.
+    pub velocity: Rates<F>,
+    /// The robot acceleration, alpha completed where the robot fixes it.
+    pub acceleration: RobotAcceleration<F>,
+    /// Per-wheel commands (the velocity level).
+    pub command: C,
+    /// Per-wheel accelerations.
+    pub accelerations: A,
+}
+
 /// The forward kinematics' answer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -282,24 +387,87 @@ mod ser {
 
     impl<F: Float + Serialize> Serialize for NamedWheel<'_, F> {
         fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-            let c = &self.1;
             let mut m = s.serialize_map(None)?;
-            m.serialize_entry("name", self.0)?;
-            m.serialize_entry("kind", c.kind().as_str())?;
-            m.serialize_entry("phi_dot", &c.phi_dot())?;
-            if let Some(b) = c.beta() {
-                m.serialize_entry("beta", &b)?;
-            }
-            if let Some(b) = c.beta_dot() {
-                m.serialize_entry("beta_dot", &b)?;
-            }
-            if let Some(b) = c.roller_phi_dot() {
-                m.serialize_entry("roller_phi_dot", &b)?;
-            }
-            if c.reorient() {
-                m.serialize_entry("reorient", &true)?;
+            command_entries(&mut m, self.0, &self.1)?;
+            m.end()
+        }
+    }
+
+    /// The entries of one wheel's command.
+    fn command_entries<M: SerializeMap, F: Float + Serialize>(
+        m: &mut M,
+        name: &str,
+        c: &WheelCommand<F>,
+    ) -> Result<(), M::Error> {
+        m.serialize_entry("name", name)?;
+        m.serialize_entry("kind", c.kind().as_str())?;
+        m.serialize_entry("phi_dot", &c.phi_dot())?;
+        if let Some(b) = c.beta() {
+            m.serialize_entry("beta", &b)?;
+        }
+        if let Some(b) = c.beta_dot() {
+            m.serialize_entry("beta_dot", &b)?;
+        }
+        if let Some(b) = c.roller_phi_dot() {
+            m.serialize_entry("roller_phi_dot", &b)?;
+        }
+        if c.reorient() {
+            m.serialize_entry("reorient", &true)?;
+        }
+        Ok(())
+    }
+
+    /// One wheel as `wmr ik --acceleration --json` prints it: its command's entries, then
+    /// `phi_ddot`, an orientable wheel's `beta_dot`, a castor's `beta_ddot` and a Swedish
+    /// wheel's `roller_phi_ddot`.
+    pub struct NamedWheelAcceleration<'a, F>(
+        pub &'a str,
+        pub WheelCommand<F>,
+        pub WheelAcceleration<F>,
+    );
+
+    impl<F: Float + Serialize> Serialize for NamedWheelAcceleration<'_, F> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let (c, a) = (&self.1, &self.2);
+            let mut m = s.serialize_map(None)?;
+            command_entries(&mut m, self.0, c)?;
+            m.serialize_entry("phi_ddot", &a.phi_ddot)?;
+            match c.kind() {
+                WheelKind::Orientable => m.serialize_entry("beta_dot", &a.beta_dot)?,
+                WheelKind::Castor => m.serialize_entry("beta_ddot", &a.beta_ddot)?,
+                WheelKind::Swedish => m.serialize_entry("roller_phi_ddot", &a.roller_phi_ddot)?,
+                WheelKind::Fixed => {}
             }
             m.end()
+        }
+    }
+
+    struct AccelerationWheels<'a, C, A, F>(&'a C, &'a A, core::marker::PhantomData<F>);
+
+    impl<C: Commands<F>, A: WheelAccelerations<F>, F: Float + Serialize> Serialize
+        for AccelerationWheels<'_, C, A, F>
+    {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut seq = s.serialize_seq(Some(C::WHEELS.len()))?;
+            for (i, (name, cmd)) in self.0.wheels().enumerate() {
+                let a = self.1.acceleration(i).unwrap_or(WheelAcceleration::ZERO);
+                seq.serialize_element(&NamedWheelAcceleration(name, cmd, a))?;
+            }
+            seq.end()
+        }
+    }
+
+    impl<C: Commands<F>, A: WheelAccelerations<F>, F: Float + Serialize> Serialize
+        for AccelerationSolution<C, A, F>
+    {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut st = s.serialize_struct("AccelerationSolution", 3)?;
+            st.serialize_field("velocity", &self.velocity)?;
+            st.serialize_field("acceleration", &self.acceleration)?;
+            let wheels =
+                AccelerationWheels(&self.command, &self.accelerations, core::marker::PhantomData);
+            st.serialize_field("wheels", &wheels)?;
+            st.end()
         }
     }
 
@@ -326,4 +494,4 @@ mod ser {
 }
 
 #[cfg(feature = "serde")]
-pub use ser::NamedWheel;
+pub use ser::{NamedWheel, NamedWheelAcceleration};

@@ -134,6 +134,30 @@ pub enum IkError {
     /// The controller was generated from a description that was rejected at compile
     /// time (only the skeleton a failed derive leaves returns this).
     Rejected,
+    /// Alpha must be given; the text says why.
+    MissingAlpha(&'static str),
+    /// The given alpha breaks the fixed wheels' sliding constraint (eq. 12 differentiated).
+    AlphaContradicts {
+        /// The constraint that fixes omega, and so alpha.
+        constraint: Constraint,
+        /// Alpha given (rad/s^2).
+        given: f64,
+        /// Alpha the constraint requires (rad/s^2).
+        required: f64,
+        /// How far apart rounding allows them to be (rad/s^2).
+        tolerance: f64,
+    },
+    /// Origin on the fixed axle and an acceleration that would move it along that axle
+    /// (violates eq. 11 differentiated: across the rolling direction the acceleration must
+    /// be omega times the speed, the centripetal part).
+    LateralAcceleration {
+        /// Whose axle it is.
+        constraint: Constraint,
+        /// The rate of the velocity component along the axle (m/s^2).
+        lateral: f64,
+        /// The largest rate rounding explains (m/s^2).
+        tolerance: f64,
+    },
 }
 
 impl fmt::Display for IkError {
@@ -158,6 +182,20 @@ impl fmt::Display for IkError {
                 Amount(*tolerance)
             ),
             IkError::Rejected => f.write_str(REJECTED),
+            IkError::MissingAlpha(why) => f.write_str(why),
+            IkError::AlphaContradicts { constraint, given, required, tolerance } => write!(
+                f,
+                "alpha = {} rad/s^2 contradicts the sliding constraint of {constraint} (eq. 12 differentiated), which requires alpha = {} rad/s^2 for this velocity and linear acceleration (rounding allows {}); omit alpha to have it completed",
+                Amount(*given),
+                Amount(*required),
+                Amount(*tolerance)
+            ),
+            IkError::LateralAcceleration { constraint, lateral, tolerance } => write!(
+                f,
+                "the origin of R is on the axle of {constraint}, so its velocity stays along the rolling direction (eq. 11 differentiated): across it the acceleration must be omega times the speed, but it is {} m/s^2 off, more than the {} m/s^2 rounding allows",
+                Amount(*lateral),
+                Amount(*tolerance)
+            ),
         }
     }
 }
@@ -236,6 +274,90 @@ pub fn missing_omega_message(t: RobotType, axle: AxleCase) -> &'static str {
         }
         _ => "a type 5 robot has full maneuverability: give omega as well as vx, vy",
     }
+}
+
+/// Missing-alpha messages, per robot type, shared by every solver (the acceleration
+/// level's [`missing_omega_message`]).
+pub fn missing_alpha_message(t: RobotType, axle: AxleCase) -> &'static str {
+    match (axle, t) {
+        (AxleCase::OnAxle, _) => {
+            "the origin of R is on the fixed wheels' axle, so the linear acceleration does not fix alpha: give alpha (eqs. 28, 33 differentiated)"
+        }
+        (_, RobotType::Type1) => {
+            "a type 1 robot has full maneuverability: give alpha as well as ax, ay"
+        }
+        (_, RobotType::Type3) => {
+            "a type 3 robot has full maneuverability: give alpha as well as ax, ay"
+        }
+        _ => "a type 5 robot has full maneuverability: give alpha as well as ax, ay",
+    }
+}
+
+/// Message of a wheel acceleration that overflows although every input is finite.
+pub const ACCELERATION_TOO_LARGE: &str =
+    "a wheel acceleration (the acceleration is too large for this geometry)";
+
+/// The slow path of a failed finiteness test over the acceleration level's inputs and
+/// outputs (the velocity level's passed): names the non-finite acceleration component,
+/// else the outputs (they overflowed).
+#[cold]
+pub fn non_finite_acceleration<F: Float>(a: &crate::command::Acceleration<F>) -> IkError {
+    let checks = [
+        (a.ax, "acceleration ax"),
+        (a.ay, "acceleration ay"),
+        (a.alpha.unwrap_or(F::ZERO), "acceleration alpha"),
+    ];
+    let what = checks.iter().find(|(x, _)| !x.is_finite()).map(|(_, what)| *what);
+    IkError::NonFinite(what.unwrap_or(ACCELERATION_TOO_LARGE))
+}
+
+/// Checks a given alpha against the one the fixed wheels require (eq. 12
+/// differentiated); returns the required one. `linear` is the body acceleration's size
+/// (|a_u| + |a_v| + |omega| (|u| + |v|)) divided by the robot's length scale: alpha and
+/// it are compared to the type's [`Float::TOLERANCE`], as [`check_omega`] compares omega.
+#[inline]
+pub fn check_alpha<F: Float>(
+    constraint: Constraint,
+    given: Option<F>,
+    required: F,
+    linear: F,
+) -> Result<F, IkError> {
+    if let Some(g) = given {
+        if !g.is_finite() {
+            return Err(IkError::NonFinite("acceleration alpha"));
+        }
+        let big = if required.abs() > g.abs() { required.abs() } else { g.abs() };
+        let tol = F::TOLERANCE * (big + linear);
+        if (g - required).abs() > tol {
+            return Err(IkError::AlphaContradicts {
+                constraint,
+                given: g.to_f64(),
+                required: required.to_f64(),
+                tolerance: tol.to_f64(),
+            });
+        }
+    }
+    Ok(required)
+}
+
+/// Checks the rate of the velocity component along the fixed axle (eq. 11
+/// differentiated), given the body acceleration's size |a_u| + |a_v| + |omega| (|u| +
+/// |v|), to the type's [`Float::TOLERANCE`], as [`check_lateral`] checks the velocity.
+#[inline]
+pub fn check_lateral_acceleration<F: Float>(
+    constraint: Constraint,
+    lateral: F,
+    size: F,
+) -> Result<(), IkError> {
+    let tol = F::TOLERANCE * size;
+    if lateral.abs() > tol {
+        return Err(IkError::LateralAcceleration {
+            constraint,
+            lateral: lateral.to_f64(),
+            tolerance: tol.to_f64(),
+        });
+    }
+    Ok(())
 }
 
 /// Message of an odometry that overflows although every reading is finite.

@@ -3,14 +3,18 @@
 //! walking the same plan; the two are tested against each other and against the
 //! no-slip rows on every catalogue robot.
 
+use crate::command::OrientableCommand;
+use crate::command::{Acceleration, RobotAcceleration, WheelAcceleration};
 use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
-use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite};
+use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite, non_finite_acceleration};
+use crate::error::{check_alpha, check_lateral_acceleration, missing_alpha_message};
 use crate::error::{check_lateral, check_omega, missing_omega_message};
 use crate::kinematics::MAX_WHEELS;
 use crate::lsq::{least_squares_in, norm};
 use crate::math::Float;
-use crate::plan::{Folded, ForwardPlan, MAX_ROWS, Motion, Omega, Plan, Term};
-use crate::steer::steer;
+use crate::plan::Term;
+use crate::plan::{Flip, Folded, ForwardPlan, MAX_ROWS, Motion, MotionDerivative, Omega, Plan};
+use crate::steer::{flip_robot, steer, steer_acceleration};
 use crate::types::{Posture, Velocity, WheelKind, to_global, to_robot};
 
 /// Omega by the plan's rule (eqs. 11, 12), from the body velocity's (u, v).
@@ -61,7 +65,8 @@ pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelC
 
 /// Inverse kinematics: every wheel's command for a robot velocity at a posture, into
 /// `out` (one entry per wheel); `angles` holds per wheel the previous steering angle
-/// (orientable) or the sensed one (castor); other entries are ignored.
+/// (orientable) or the sensed one (castor); other entries are ignored. Where the plan
+/// decides the flips for the robot ([`Flip::Robot`]), [`flip_robot`] does.
 pub fn inverse_into<F: Float>(
     plan: &Plan<F>,
     posture: &Posture<F>,
@@ -69,12 +74,35 @@ pub fn inverse_into<F: Float>(
     angles: &[F],
     out: &mut [WheelCommand<F>],
 ) -> Result<Rates<F>, IkError> {
+    velocity_level(plan, posture, velocity, angles, out).map(|(rates, _)| rates)
+}
+
+/// The velocity level's state the acceleration level reuses: (sin, cos) of the heading
+/// and the body velocity (u, v, w).
+#[derive(Clone, Copy)]
+struct Body<F> {
+    sin_cos: (F, F),
+    u: F,
+    v: F,
+    w: F,
+}
+
+/// [`inverse_into`], with the body velocity.
+#[inline]
+fn velocity_level<F: Float>(
+    plan: &Plan<F>,
+    posture: &Posture<F>,
+    velocity: &Velocity<F>,
+    angles: &[F],
+    out: &mut [WheelCommand<F>],
+) -> Result<(Rates<F>, Body<F>), IkError> {
     let wheels = plan.wheels();
     let n = wheels.len();
     if angles.len() < n || out.len() < n {
         return Err(IkError::AngleCount { expected: n, found: angles.len().min(out.len()) });
     }
-    let (u, v) = to_robot(posture.theta.sin_cos(), velocity.vx, velocity.vy); // eq. (4)
+    let sin_cos = posture.theta.sin_cos();
+    let (u, v) = to_robot(sin_cos, velocity.vx, velocity.vy); // eq. (4)
     let w = omega(plan, u, v, velocity.omega)?;
     // One finiteness test for every input and output, as the derived code does: NaN and
     // infinities propagate through the sum (u carries theta, vx and vy; w a given
@@ -95,7 +123,158 @@ pub fn inverse_into<F: Float>(
     if !(sum + sensed).is_finite() {
         return Err(non_finite(posture, velocity, sensed.is_finite()));
     }
-    Ok(Rates { vx: velocity.vx, vy: velocity.vy, omega: w })
+    if plan.flip == Flip::Robot {
+        flip(plan, angles, out);
+    }
+    Ok((Rates { vx: velocity.vx, vy: velocity.vy, omega: w }, Body { sin_cos, u, v, w }))
+}
+
+/// The robot-wide flip decision ([`flip_robot`]) over the wheels that may flip.
+fn flip<F: Float>(plan: &Plan<F>, angles: &[F], out: &mut [WheelCommand<F>]) {
+    let rest = OrientableCommand { beta: F::ZERO, phi_dot: F::ZERO, reorient: false };
+    let mut commands = [rest; MAX_WHEELS];
+    let mut previous = [F::ZERO; MAX_WHEELS];
+    let mut ranges = [None; MAX_WHEELS];
+    let mut index = [0usize; MAX_WHEELS];
+    let mut k = 0;
+    for (i, ((wp, c), &angle)) in plan.wheels().iter().zip(out.iter()).zip(angles).enumerate() {
+        if let (Motion::Orientable { branch, .. }, WheelCommand::Orientable(c)) = (&wp.motion, c)
+            && branch.may_flip()
+            && k < MAX_WHEELS
+        {
+            (commands[k], previous[k], ranges[k], index[k]) = (*c, angle, branch.range(), i);
+            k += 1;
+        }
+    }
+    flip_robot(&mut commands[..k], &previous[..k], &ranges[..k]);
+    for (c, &i) in commands[..k].iter().zip(&index[..k]) {
+        if let Some(slot) = out.get_mut(i) {
+            *slot = WheelCommand::Orientable(*c);
+        }
+    }
+}
+
+/// Eq. (4) differentiated: the body acceleration (u_dot, v_dot), the time derivative of
+/// (u, v), from the acceleration (ax, ay) in G, the heading's (sin, cos) and the body
+/// velocity: u_dot = a_u + w v, v_dot = a_v - w u, with (a_u, a_v) the acceleration in R.
+#[inline]
+pub fn body_acceleration<F: Float>(sin_cos: (F, F), ax: F, ay: F, u: F, v: F, w: F) -> (F, F) {
+    let (au, av) = to_robot(sin_cos, ax, ay);
+    (au + w * v, av - w * u)
+}
+
+/// Alpha by the plan's rule (eqs. 11, 12 differentiated), from the body velocity and
+/// the body acceleration's (u_dot, v_dot): completed from the fixed wheels (a given one
+/// must agree), or given, where on the fixed axle the acceleration must keep the
+/// velocity along it.
+#[inline]
+pub fn alpha<F: Float>(
+    plan: &Plan<F>,
+    (u, v, w): (F, F, F),
+    (ud, vd): (F, F),
+    given: Option<F>,
+) -> Result<F, IkError> {
+    // The size of (u_dot, v_dot)'s parts, for the tolerances: at least |a_u| + |a_v|
+    // and |w| (|u| + |v|).
+    let size = ud.abs() + vd.abs() + w.abs() * (u.abs() + v.abs());
+    let missing = || IkError::MissingAlpha(missing_alpha_message(plan.robot_type, plan.axle));
+    match plan.omega {
+        Omega::Completed { constraint, form, inv_scale } => {
+            check_alpha(constraint, given, form.eval(ud, vd, F::ZERO), size * inv_scale)
+        }
+        Omega::OnAxle { constraint, lateral } => {
+            check_lateral_acceleration(constraint, lateral.eval(ud, vd, F::ZERO), size)?;
+            given.ok_or_else(missing)
+        }
+        Omega::Given => given.ok_or_else(missing),
+    }
+}
+
+/// One wheel's accelerations ([`MotionDerivative`]) for the body velocity (u, v, w),
+/// the body acceleration (u_dot, v_dot, w_dot) and its velocity-level `command`.
+#[inline]
+pub fn wheel_acceleration<F: Float>(
+    derivative: &MotionDerivative<F>,
+    (u, v, w): (F, F, F),
+    (ud, vd, wd): (F, F, F),
+    command: &WheelCommand<F>,
+) -> WheelAcceleration<F> {
+    let z = F::ZERO;
+    match (derivative, command) {
+        (MotionDerivative::Fixed { phi }, _) => {
+            WheelAcceleration { phi_ddot: phi.eval(ud, vd, wd), ..WheelAcceleration::ZERO }
+        }
+        (MotionDerivative::Swedish { phi, roller }, _) => WheelAcceleration {
+            phi_ddot: phi.eval(ud, vd, wd),
+            beta_dot: z,
+            beta_ddot: z,
+            roller_phi_ddot: roller.eval(ud, vd, wd),
+        },
+        (MotionDerivative::Orientable { a, b, inv_radius, mid }, WheelCommand::Orientable(c)) => {
+            steer_acceleration(
+                (a.eval(u, v, w), b.eval(u, v, w)),
+                (a.eval(ud, vd, wd), b.eval(ud, vd, wd)),
+                *inv_radius,
+                *mid,
+                c,
+            )
+        }
+        (MotionDerivative::Castor { beta_dot, beta_dot_beta, phi, phi_beta }, c) => {
+            let rate = c.beta_dot().unwrap_or(z);
+            let sc = c.beta().unwrap_or(z).sin_cos();
+            WheelAcceleration {
+                phi_ddot: phi_beta.eval(sc, u, v, w) * rate + phi.eval(sc, ud, vd, wd),
+                beta_dot: rate,
+                beta_ddot: beta_dot_beta.eval(sc, u, v, w) * rate + beta_dot.eval(sc, ud, vd, wd),
+                roller_phi_ddot: z,
+            }
+        }
+        // A command of another kind than its plan: not made by this evaluator.
+        (MotionDerivative::Orientable { .. }, _) => WheelAcceleration::ZERO,
+    }
+}
+
+/// Acceleration-level inverse kinematics: the velocity level's commands into `out` (as
+/// [`inverse_into`]) and every wheel's accelerations into `accelerations` (one entry per
+/// wheel), the time derivative of the velocity level along a motion with this velocity
+/// and acceleration: eq. (4) differentiated for the body acceleration, alpha by eq. (12)
+/// differentiated where the fixed wheels fix omega (a given alpha must agree) and the
+/// lateral condition of eq. (11) differentiated on the axle, then each wheel's
+/// [`MotionDerivative`]. Returns the completed velocity and acceleration. NaN and
+/// infinite inputs are refused as by the velocity level.
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_acceleration_into<F: Float>(
+    plan: &Plan<F>,
+    posture: &Posture<F>,
+    velocity: &Velocity<F>,
+    acceleration: &Acceleration<F>,
+    angles: &[F],
+    out: &mut [WheelCommand<F>],
+    accelerations: &mut [WheelAcceleration<F>],
+) -> Result<(Rates<F>, RobotAcceleration<F>), IkError> {
+    let n = plan.wheels().len();
+    if accelerations.len() < n {
+        return Err(IkError::AngleCount { expected: n, found: accelerations.len() });
+    }
+    let (rates, Body { sin_cos, u, v, w }) = velocity_level(plan, posture, velocity, angles, out)?;
+    let (ud, vd) = body_acceleration(sin_cos, acceleration.ax, acceleration.ay, u, v, w);
+    let wd = alpha(plan, (u, v, w), (ud, vd), acceleration.alpha)?;
+    // One finiteness test, as the velocity level's: u_dot and v_dot carry ax and ay (and
+    // the velocity level's numbers, already finite), w_dot a given alpha.
+    let mut sum = ud + vd;
+    if !matches!(plan.omega, Omega::Completed { .. }) {
+        sum = sum + wd;
+    }
+    for ((wp, c), slot) in plan.wheels().iter().zip(out.iter()).zip(accelerations.iter_mut()) {
+        let a = wheel_acceleration(&wp.derivative, (u, v, w), (ud, vd, wd), c);
+        sum = sum + a.total();
+        *slot = a;
+    }
+    if !sum.is_finite() {
+        return Err(non_finite_acceleration(acceleration));
+    }
+    let (ax, ay) = (acceleration.ax, acceleration.ay);
+    Ok((rates, RobotAcceleration { ax, ay, alpha: wd }))
 }
 
 /// What is read of one wheel, for the forward kinematics.

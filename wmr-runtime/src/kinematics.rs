@@ -3,6 +3,7 @@
 //! both. Wheel data travel as slices of [`WheelCommand`] in file order, at most
 //! [`MAX_WHEELS`] long.
 
+use crate::command::{Acceleration, RobotAcceleration, WheelAcceleration, WheelAccelerations};
 use crate::command::{Commands, Motor, Odometry, Rates, WheelCommand};
 use crate::error::{FkError, IkError};
 use crate::limits::Limits;
@@ -78,6 +79,21 @@ pub trait Kinematics {
         angles: &[Self::Float],
         out: &mut [WheelCommand<Self::Float>],
     ) -> Result<Rates<Self::Float>, IkError>;
+    /// Acceleration-level inverse kinematics: the commands of
+    /// [`Kinematics::inverse_into`] into `out` and every wheel's accelerations into
+    /// `accelerations` (one entry per wheel): the time derivative of the velocity level
+    /// along a motion with this velocity and acceleration (eqs. 4, 11, 12 and each
+    /// wheel's equations differentiated). Returns the completed velocity and acceleration.
+    #[allow(clippy::type_complexity)]
+    fn inverse_acceleration_into(
+        &self,
+        posture: &Posture<Self::Float>,
+        velocity: &Velocity<Self::Float>,
+        acceleration: &Acceleration<Self::Float>,
+        angles: &[Self::Float],
+        out: &mut [WheelCommand<Self::Float>],
+        accelerations: &mut [WheelAcceleration<Self::Float>],
+    ) -> Result<(Rates<Self::Float>, RobotAcceleration<Self::Float>), IkError>;
     /// Forward kinematics from wheel motions given as commands (driven wheels' rotation,
     /// steering angles, steered castors' rates).
     fn forward_from(
@@ -213,6 +229,35 @@ impl<R: Robot> Kinematics for R {
         }
         Ok(sol.velocity)
     }
+    fn inverse_acceleration_into(
+        &self,
+        posture: &Posture<R::Float>,
+        velocity: &Velocity<R::Float>,
+        acceleration: &Acceleration<R::Float>,
+        angles: &[R::Float],
+        out: &mut [WheelCommand<R::Float>],
+        accelerations: &mut [WheelAcceleration<R::Float>],
+    ) -> Result<(Rates<R::Float>, RobotAcceleration<R::Float>), IkError> {
+        let n = R::INFO.wheels.len();
+        let found = angles.len().min(out.len()).min(accelerations.len());
+        if found < n {
+            return Err(IkError::AngleCount { expected: n, found });
+        }
+        let mut sensed = R::Sensed::default();
+        for (i, a) in angles.iter().enumerate().take(n) {
+            R::set_angle(&mut sensed, i, *a);
+        }
+        let sol = R::inverse_acceleration(posture, velocity, acceleration, &sensed)?;
+        for (i, (slot, acc)) in out.iter_mut().zip(accelerations.iter_mut()).enumerate().take(n) {
+            if let Some(c) = sol.command.wheel(i) {
+                *slot = c;
+            }
+            if let Some(a) = sol.accelerations.acceleration(i) {
+                *acc = a;
+            }
+        }
+        Ok((sol.velocity, sol.acceleration))
+    }
     fn forward_from(
         &self,
         theta: R::Float,
@@ -291,6 +336,26 @@ impl<F: Float> Kinematics for $t {
         out: &mut [WheelCommand<F>],
     ) -> Result<Rates<F>, IkError> {
         crate::eval::inverse_into(self, posture, velocity, angles, out)
+    }
+    #[inline]
+    fn inverse_acceleration_into(
+        &self,
+        posture: &Posture<F>,
+        velocity: &Velocity<F>,
+        acceleration: &Acceleration<F>,
+        angles: &[F],
+        out: &mut [WheelCommand<F>],
+        accelerations: &mut [WheelAcceleration<F>],
+    ) -> Result<(Rates<F>, RobotAcceleration<F>), IkError> {
+        crate::eval::inverse_acceleration_into(
+            self,
+            posture,
+            velocity,
+            acceleration,
+            angles,
+            out,
+            accelerations,
+        )
     }
     #[inline]
     fn forward_from(&self, theta: F, wheels: &[WheelCommand<F>]) -> Result<Odometry<F>, FkError> {

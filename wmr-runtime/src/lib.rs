@@ -25,16 +25,19 @@ pub mod safety;
 pub mod steer;
 mod types;
 
-#[cfg(feature = "serde")]
-pub use command::NamedWheel;
+pub use command::{
+    Acceleration, AccelerationSolution, RobotAcceleration, WheelAcceleration, WheelAccelerations,
+};
 pub use command::{
     CastorCommand, Commands, FixedCommand, Motor, Odometry, OrientableCommand, Rates, Solution,
     SwedishCommand, WheelCommand, WheelIter,
 };
+#[cfg(feature = "serde")]
+pub use command::{NamedWheel, NamedWheelAcceleration};
 pub use control::{ControlError, Controller, DeadReckoning, Integral, Output};
 pub use error::{
-    Constraint, FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE, TOO_LARGE, WheelName,
-    missing_omega_message,
+    ACCELERATION_TOO_LARGE, Constraint, FkError, IkError, NAME_CAPACITY, READINGS_TOO_LARGE,
+    TOO_LARGE, WheelName, missing_alpha_message, missing_omega_message,
 };
 pub use estimate::{EstimateError, Estimator, Fix, GyroReading, Heading};
 pub use eval::WheelReading;
@@ -53,16 +56,22 @@ pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind, to_global, to
 #[doc(hidden)]
 pub mod __private {
     pub use crate::error::{
-        READINGS_TOO_LARGE, check_lateral, check_omega, missing_omega_message, non_finite,
+        READINGS_TOO_LARGE, check_alpha, check_lateral, check_lateral_acceleration, check_omega,
+        missing_alpha_message, missing_omega_message, non_finite, non_finite_acceleration,
     };
+    pub use crate::eval::body_acceleration;
     pub use crate::lsq::{least_squares_in, norm};
     pub use crate::plan::{ActuatorPlan, Condition, Equation, Manoeuvre, Tracking};
-    pub use crate::steer::{steer_free, steer_narrow, steer_rare, steer_two_quadrant, steer_wide};
+    pub use crate::steer::{
+        flip_robot, steer_acceleration, steer_free, steer_narrow, steer_rare, steer_two_quadrant,
+        steer_wide,
+    };
     pub use crate::types::{to_global, to_robot};
     pub use crate::{
-        AxleCase, CastorCommand, Commands, Constraint, FixedCommand, FkError, Float, IkError,
-        Limits, Motor, Odometry, OrientableCommand, Posture, Rates, Robot, RobotInfo, RobotType,
-        Solution, SwedishCommand, Velocity, WheelCommand, WheelInfo, WheelKind, WheelName,
+        Acceleration, AccelerationSolution, AxleCase, CastorCommand, Commands, Constraint,
+        FixedCommand, FkError, Float, IkError, Limits, Motor, Odometry, OrientableCommand, Posture,
+        Rates, Robot, RobotAcceleration, RobotInfo, RobotType, Solution, SwedishCommand, Velocity,
+        WheelAcceleration, WheelAccelerations, WheelCommand, WheelInfo, WheelKind, WheelName,
     };
     pub use core;
 }

@@ -306,6 +306,14 @@ pub enum Branch<F = f64> {
 }
 
 impl<F: Float> Branch<F> {
+    /// Whether the wheel may take either of two branches (beta, beta +/- pi), so that a
+    /// robot with several such wheels decides their flips together ([`Flip::Robot`]):
+    /// [`Branch::Free`] and [`Branch::Wide`]. (A two-quadrant or narrow range has one
+    /// reachable branch.)
+    pub fn may_flip(&self) -> bool {
+        matches!(self, Branch::Free | Branch::Wide { .. })
+    }
+
     /// The steering range the branch keeps to, if any.
     pub fn range(&self) -> Option<(F, F)> {
         match *self {
@@ -398,6 +406,122 @@ impl<F: Float> Motion<F> {
     }
 }
 
+/// The time derivative of a wheel's [`Motion`]: eqs. (10) and (17)-(20) differentiated,
+/// made by [`Motion::derivative`] from the same forms. It gives the wheel's accelerations
+/// from the body velocity (u, v, w), the body acceleration (u_dot, v_dot, w_dot) of
+/// eq. (4) differentiated (u_dot = a_u + w v, v_dot = a_v - w u, w_dot = alpha, with
+/// omega's rate completed by eq. 12 differentiated where the fixed wheels fix omega), and
+/// the velocity-level command (its branch and sensed angle). For a linear form f of the
+/// body velocity, d/dt f(u, v, w) = f(u_dot, v_dot, w_dot).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MotionDerivative<F = f64> {
+    /// Fixed wheel: phi_ddot = `phi`(u_dot, v_dot, w_dot).
+    Fixed {
+        /// The rotation rate's form (the velocity level's).
+        phi: Lin<F>,
+    },
+    /// Swedish wheel: phi_ddot = `phi`(u_dot, v_dot, w_dot), the roller's likewise.
+    Swedish {
+        /// Rotation rate's form.
+        phi: Lin<F>,
+        /// Roller rotation rate's form.
+        roller: Lin<F>,
+    },
+    /// Centred orientable wheel, contact point at (-a, b) (eq. 7): with a_dot =
+    /// `a`(u_dot, v_dot, w_dot), b_dot likewise and n^2 = a^2 + b^2, the steering rate
+    /// beta_dot = (a_dot b - a b_dot) / n^2 (eq. 8 differentiated, every branch) and
+    /// phi_ddot = phi_dot (a a_dot + b b_dot) / n^2 (eq. 10 differentiated, the branch's
+    /// sign in phi_dot). At standstill (n at most [`Float::STANDSTILL`]) the angle is held:
+    /// beta_dot = 0 and phi_ddot = -(a_dot sin(beta - mid) + b_dot cos(beta - mid)) / r,
+    /// the rate at which the rolling speed grows along the held direction.
+    Orientable {
+        /// The form a (for a narrow range: rotated by -mid, as the velocity level's).
+        a: Lin<F>,
+        /// The form b (likewise).
+        b: Lin<F>,
+        /// 1 / r.
+        inv_radius: F,
+        /// The angle the forms are rotated by: a narrow range's middle, else 0.
+        mid: F,
+    },
+    /// Castor at its sensed angle beta, moving at eq. (17)'s beta_dot: beta_ddot =
+    /// `beta_dot_beta`(beta; u, v, w) beta_dot + `beta_dot`(beta; u_dot, v_dot, w_dot)
+    /// (eq. 17 differentiated), phi_ddot likewise from eq. (18).
+    Castor {
+        /// Eq. (17)'s form.
+        beta_dot: TrigLin<F>,
+        /// Its derivative in beta.
+        beta_dot_beta: TrigLin<F>,
+        /// Eq. (18)'s form.
+        phi: TrigLin<F>,
+        /// Its derivative in beta.
+        phi_beta: TrigLin<F>,
+    },
+}
+
+impl<F: Float> Motion<F> {
+    /// Its time derivative (see [`MotionDerivative`]).
+    pub fn derivative(&self) -> MotionDerivative<F> {
+        match *self {
+            Motion::Fixed { phi } => MotionDerivative::Fixed { phi },
+            Motion::Swedish { phi, roller } => MotionDerivative::Swedish { phi, roller },
+            Motion::Orientable { a, b, inv_radius, branch } => {
+                let mid = match branch {
+                    Branch::Narrow { mid, .. } => mid,
+                    _ => F::ZERO,
+                };
+                MotionDerivative::Orientable { a, b, inv_radius, mid }
+            }
+            Motion::Castor { beta_dot, phi } => MotionDerivative::Castor {
+                beta_dot,
+                beta_dot_beta: beta_dot.derivative(),
+                phi,
+                phi_beta: phi.derivative(),
+            },
+        }
+    }
+}
+
+impl<F: Float> MotionDerivative<F> {
+    fn cast<G: Float>(&self) -> MotionDerivative<G> {
+        match *self {
+            MotionDerivative::Fixed { phi } => MotionDerivative::Fixed { phi: phi.cast() },
+            MotionDerivative::Swedish { phi, roller } => {
+                MotionDerivative::Swedish { phi: phi.cast(), roller: roller.cast() }
+            }
+            MotionDerivative::Orientable { a, b, inv_radius, mid } => {
+                MotionDerivative::Orientable {
+                    a: a.cast(),
+                    b: b.cast(),
+                    inv_radius: G::from_f64(inv_radius.to_f64()),
+                    mid: G::from_f64(mid.to_f64()),
+                }
+            }
+            MotionDerivative::Castor { beta_dot, beta_dot_beta, phi, phi_beta } => {
+                MotionDerivative::Castor {
+                    beta_dot: beta_dot.cast(),
+                    beta_dot_beta: beta_dot_beta.cast(),
+                    phi: phi.cast(),
+                    phi_beta: phi_beta.cast(),
+                }
+            }
+        }
+    }
+}
+
+/// Who decides the branch (beta or beta +/- pi) of wheels that can take either.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Flip {
+    /// Each wheel by its own rule ([`Branch`]): robots with at most one wheel that may
+    /// flip (a [`Branch::Free`] or [`Branch::Wide`] one).
+    #[default]
+    PerWheel,
+    /// The robot, once, for its [`Branch::Free`] and [`Branch::Wide`] wheels
+    /// ([`crate::steer::flip_robot`]): near a quarter turn from their commands, modules
+    /// choosing one by one can turn opposite ways (allwpilib issue #5313).
+    Robot,
+}
+
 /// How a wheel's motors and encoders see its motions (the description's `actuator`),
 /// as the numbers of the conversions, each exact and invertible:
 /// drive motor rate = `drive` (phi_dot - `coupling` beta_dot), steering motor position
@@ -448,6 +572,8 @@ pub struct WheelPlan<F = f64> {
     pub spec: WheelSpec<F>,
     /// How its motion follows from the robot's.
     pub motion: Motion<F>,
+    /// How its accelerations follow from the robot's: `motion`'s time derivative.
+    pub derivative: MotionDerivative<F>,
     /// The paper's equations that give it.
     pub equations: &'static [Equation],
     /// Its motors' and encoders' conversions.
@@ -467,6 +593,7 @@ impl<F: Float> WheelPlan<F> {
             position: (F::ZERO, F::ZERO),
         },
         motion: Motion::Fixed { phi: Lin { u: F::ZERO, v: F::ZERO, w: F::ZERO } },
+        derivative: MotionDerivative::Fixed { phi: Lin { u: F::ZERO, v: F::ZERO, w: F::ZERO } },
         equations: &[],
         actuator: ActuatorPlan::NONE,
     };
@@ -717,6 +844,8 @@ pub struct Plan<F = f64> {
     pub limits: Limits<F>,
     /// Whether the fixed wheels skid by design (the ICR model of a skid-steer base).
     pub skid_steer: bool,
+    /// Who decides the branch of the wheels that may flip.
+    pub flip: Flip,
 }
 
 impl<F: Float> Plan<F> {
@@ -745,6 +874,7 @@ impl<F: Float> Plan<F> {
                 name: w.name,
                 spec: w.spec.cast(),
                 motion: w.motion.cast(),
+                derivative: w.derivative.cast(),
                 equations: w.equations,
                 actuator: w.actuator.cast(),
             };
@@ -785,6 +915,7 @@ impl<F: Float> Plan<F> {
             rolling_direction: self.rolling_direction.map(c),
             limits: self.limits.cast(),
             skid_steer: self.skid_steer,
+            flip: self.flip,
         }
     }
 
@@ -811,5 +942,6 @@ impl<F: Float> Plan<F> {
         rolling_direction: None,
         limits: Limits::NONE,
         skid_steer: false,
+        flip: Flip::PerWheel,
     };
 }

@@ -1,6 +1,7 @@
 //! The trait every derived controller implements.
 
-use crate::command::{Commands, Odometry, Solution};
+use crate::command::WheelAccelerations;
+use crate::command::{Acceleration, AccelerationSolution, Commands, Odometry, Solution};
 use crate::error::{FkError, IkError};
 use crate::info::RobotInfo;
 use crate::math::Float;
@@ -17,6 +18,9 @@ pub trait Robot {
     /// Motor set-points or encoder readings in the motors' units, one [`Motor`](crate::Motor) field
     /// per wheel with a motor or an encoder (driven wheels, steered wheels, castors).
     type Motors: Default + Copy + core::fmt::Debug;
+    /// Per-wheel accelerations, one [`WheelAcceleration`](crate::WheelAcceleration) field
+    /// per wheel, named as in the file.
+    type Accelerations: WheelAccelerations<Self::Float> + Copy + Default + core::fmt::Debug;
     /// The classification and wheels.
     const INFO: RobotInfo;
     /// Inverse kinematics: every wheel's motion for a robot velocity at a posture,
@@ -26,6 +30,20 @@ pub trait Robot {
         velocity: &Velocity<Self::Float>,
         sensed: &Self::Sensed,
     ) -> Result<Solution<Self::Command, Self::Float>, IkError>;
+    /// Acceleration-level inverse kinematics: [`Robot::inverse`]'s solution (the same
+    /// commands) with every wheel's accelerations for a robot acceleration in G, the time
+    /// derivative of the velocity level along a motion with this velocity and
+    /// acceleration. Alpha is completed as omega is (eq. 12 differentiated; a given one
+    /// must agree); with the origin on the fixed axle it must be given and the
+    /// acceleration must keep the velocity along the rolling direction (eq. 11
+    /// differentiated). NaN and infinite inputs are errors, as for `inverse`.
+    #[allow(clippy::type_complexity)]
+    fn inverse_acceleration(
+        posture: &Posture<Self::Float>,
+        velocity: &Velocity<Self::Float>,
+        acceleration: &Acceleration<Self::Float>,
+        sensed: &Self::Sensed,
+    ) -> Result<AccelerationSolution<Self::Command, Self::Accelerations, Self::Float>, IkError>;
     /// Forward kinematics (odometry) at heading `theta` from wheel readings given as a
     /// command: the rotation rate of driven wheels, the angle of orientable and castor
     /// wheels and the steering rate of steered castors are read; the rest is ignored.

@@ -5,7 +5,7 @@
 //! beta = atan2(a, b) + k pi satisfies both no-slip rows, with phi_dot = -sqrt(a^2 + b^2)
 //! / r for even k and its opposite for odd k (eqs. 8, 10). The rules pick k.
 
-use crate::command::OrientableCommand;
+use crate::command::{OrientableCommand, WheelAcceleration};
 use crate::math::Float;
 use crate::plan::Branch;
 
@@ -156,6 +156,155 @@ pub fn steer_wide<F: Float>(
 pub fn steer_rare<F: Float>(a: F, b: F, inv_radius: F, range: (F, F), previous: F) -> (F, F) {
     let c = steer_wide(a, b, inv_radius, range, previous);
     (c.beta, c.phi_dot)
+}
+
+/// An orientable wheel's steering rate and rotation acceleration (eqs. 8 and 10
+/// differentiated), for its contact point at (-a, b) moving at (-a_dot, b_dot) (eq. 7 at
+/// the body velocity and at the body acceleration) and its velocity-level `command` (its
+/// branch: phi_dot's sign). With n^2 = a^2 + b^2:
+///
+/// - beta_dot = (a_dot b - a b_dot) / n^2, the same on every branch beta + k pi (at
+///   b = 0, eq. 43's singular point, it is -b_dot / a: finite);
+/// - phi_ddot = phi_dot (a a_dot + b b_dot) / n^2, which is -(a_dot sin(beta) + b_dot
+///   cos(beta)) / r on the branch;
+/// - at standstill (n at most [`Float::STANDSTILL`], where the velocity level holds the
+///   angle) the angle stays held: beta_dot = 0 and phi_ddot = -(a_dot sin(beta - mid) +
+///   b_dot cos(beta - mid)) / r, the rate at which the rolling speed grows along the held
+///   direction (the projection of the contact acceleration on it): finite, never NaN.
+///
+/// `mid` is the angle the plan rotated the forms by (a narrow range's middle, else 0).
+#[inline]
+pub fn steer_acceleration<F: Float>(
+    (a, b): (F, F),
+    (a_dot, b_dot): (F, F),
+    inv_radius: F,
+    mid: F,
+    command: &OrientableCommand<F>,
+) -> WheelAcceleration<F> {
+    let n2 = a * a + b * b;
+    // The velocity level's standstill test, on the same number.
+    if n2.sqrt() <= F::STANDSTILL {
+        return held_acceleration(a_dot, b_dot, inv_radius, command.beta - mid);
+    }
+    let inv = F::ONE / n2;
+    WheelAcceleration {
+        phi_ddot: command.phi_dot * (a * a_dot + b * b_dot) * inv,
+        beta_dot: (a_dot * b - a * b_dot) * inv,
+        beta_ddot: F::ZERO,
+        roller_phi_ddot: F::ZERO,
+    }
+}
+
+/// [`steer_acceleration`] at standstill, out of line (one `sin_cos`).
+#[inline(never)]
+fn held_acceleration<F: Float>(
+    a_dot: F,
+    b_dot: F,
+    inv_radius: F,
+    angle: F,
+) -> WheelAcceleration<F> {
+    let (s, c) = angle.sin_cos();
+    WheelAcceleration {
+        phi_ddot: -(a_dot * s + b_dot * c) * inv_radius,
+        beta_dot: F::ZERO,
+        beta_ddot: F::ZERO,
+        roller_phi_ddot: F::ZERO,
+    }
+}
+
+/// The margin of the robot-wide flip decision ([`flip_robot`]), 15 degrees: a wheel whose
+/// own branch turns it by at least a quarter turn less this, and whose other branch (the
+/// opposite way round, phi_dot flipped) turns it by at most a quarter turn more, is
+/// undecided: its two choices differ by at most 30 degrees of steering.
+pub const FLIP_MARGIN: f64 = core::f64::consts::PI / 12.0;
+
+/// One flip decision for the whole robot (allwpilib issue #5313): near a quarter turn
+/// from their commands, wheels choosing their branch one by one can turn opposite ways
+/// (three modules 88 degrees clockwise, the fourth 88 degrees anticlockwise), twisting
+/// the robot while they turn. `commands` are the wheels' commands as their own rules
+/// chose them (the wheels whose branch is [`Branch::Free`] or [`Branch::Wide`]),
+/// `previous` their previous angles, `ranges` their steering ranges.
+///
+/// A moving wheel (phi_dot not zero, not flagged `reorient`) is undecided when its
+/// steering change d = beta - previous and the other branch's, d -/+ pi (reachable in
+/// its range), are both within [`FLIP_MARGIN`] of a quarter turn. Where undecided wheels
+/// would turn both ways, the robot turns them all one way: of the two senses, the one
+/// whose largest steering change over the wheels is smaller (then the smaller total),
+/// each undecided wheel taking its branch in that sense (beta -/+ pi, phi_dot flipped:
+/// the same no-slip rows). Decided wheels keep their own branch, so wheels a degree
+/// either side of their commands never swing half a turn.
+#[inline]
+pub fn flip_robot<F: Float>(
+    commands: &mut [OrientableCommand<F>],
+    previous: &[F],
+    ranges: &[Option<(F, F)>],
+) {
+    // The common case: no two undecided wheels turn opposite ways.
+    let (mut anticlockwise, mut clockwise) = (false, false);
+    for ((c, &p), &r) in commands.iter().zip(previous).zip(ranges) {
+        if undecided(c, p, r).is_some() {
+            if c.beta > p {
+                anticlockwise = true;
+            } else {
+                clockwise = true;
+            }
+        }
+    }
+    if anticlockwise && clockwise {
+        decide_flips(commands, previous, ranges);
+    }
+}
+
+/// Of an undecided wheel ([`flip_robot`]), its other branch's angle.
+#[inline]
+fn undecided<F: Float>(c: &OrientableCommand<F>, previous: F, range: Option<(F, F)>) -> Option<F> {
+    let half = F::PI / F::from_f64(2.0);
+    let margin = F::from_f64(FLIP_MARGIN);
+    let d = c.beta - previous;
+    if c.phi_dot == F::ZERO || c.reorient || d.abs() < half - margin {
+        return None;
+    }
+    let other = if d > F::ZERO { c.beta - F::PI } else { c.beta + F::PI };
+    let reachable = range.is_none_or(|r| within(r, other));
+    ((other - previous).abs() <= half + margin && reachable).then_some(other)
+}
+
+/// The robot-wide choice of [`flip_robot`], out of line (rare).
+#[inline(never)]
+fn decide_flips<F: Float>(
+    commands: &mut [OrientableCommand<F>],
+    previous: &[F],
+    ranges: &[Option<(F, F)>],
+) {
+    // (largest change, total change) when every undecided wheel turns anticlockwise
+    // (`sense` true) or clockwise.
+    let cost = |commands: &[OrientableCommand<F>], sense: bool| {
+        let (mut largest, mut total) = (F::ZERO, F::ZERO);
+        for ((c, &p), &r) in commands.iter().zip(previous).zip(ranges) {
+            let mut d = c.beta - p;
+            if let Some(other) = undecided(c, p, r)
+                && (d > F::ZERO) != sense
+            {
+                d = other - p;
+            }
+            let d = d.abs();
+            largest = if d > largest { d } else { largest };
+            total = total + d;
+        }
+        (largest, total)
+    };
+    let (l_a, t_a) = cost(commands, true);
+    let (l_c, t_c) = cost(commands, false);
+    // Largest changes equal to rounding (the same angles reached two ways) tie.
+    let tie = (l_a - l_c).abs() <= F::ANGLE_TOLERANCE;
+    let sense = if tie { t_a <= t_c } else { l_a < l_c };
+    for ((c, &p), &r) in commands.iter_mut().zip(previous).zip(ranges) {
+        if let Some(other) = undecided(c, p, r)
+            && (c.beta > p) != sense
+        {
+            *c = OrientableCommand { beta: other, phi_dot: -c.phi_dot, reorient: false };
+        }
+    }
 }
 
 /// Whether `beta` is in `range`, to the type's [`Float::ANGLE_TOLERANCE`].

@@ -10,8 +10,8 @@ use quote::{format_ident, quote};
 use syn::Visibility;
 use wmr_model::Model;
 use wmr_runtime::plan::{
-    Branch, Condition, Equation, Equations, Folded, ForwardPlan, Lin, Manoeuvre, Motion, Omega,
-    Plan, Term, Trig, TrigLin, WheelPlan,
+    Branch, Condition, Equation, Equations, Flip, Folded, ForwardPlan, Lin, Manoeuvre, Motion,
+    MotionDerivative, Omega, Plan, Term, Trig, TrigLin, WheelPlan,
 };
 use wmr_runtime::{AxleCase, Constraint, LimitKey, RobotType, WheelKind};
 
@@ -95,6 +95,12 @@ impl Gen {
         self.sum(&[(l.u, Some(quote!(u))), (l.v, Some(quote!(v))), (l.w, Some(quote!(w)))])
     }
 
+    /// A linear form at the body acceleration (u_dot, v_dot, w_dot), bound to `ud`, `vd`,
+    /// `wd`: the form's time derivative.
+    fn lin_dot(&self, l: &Lin) -> TokenStream {
+        self.sum(&[(l.u, Some(quote!(ud))), (l.v, Some(quote!(vd))), (l.w, Some(quote!(wd)))])
+    }
+
     /// A coefficient k + s sin(beta) + c cos(beta), with (sin, cos) bound to `s`, `c`.
     fn trig(&self, t: &Trig, s: &Ident, c: &Ident) -> Vec<Term2> {
         vec![(t.k, None), (t.s, Some(quote!(#s))), (t.c, Some(quote!(#c)))]
@@ -108,9 +114,14 @@ impl Gen {
 
     /// A form of (u, v, w) with coefficients in an angle.
     fn trig_lin(&self, l: &TrigLin, s: &Ident, c: &Ident) -> TokenStream {
-        let mut terms = self.trig_times(&l.u, s, c, &quote!(u));
-        terms.extend(self.trig_times(&l.v, s, c, &quote!(v)));
-        terms.extend(self.trig_times(&l.w, s, c, &quote!(w)));
+        self.trig_lin_at(l, s, c, [quote!(u), quote!(v), quote!(w)])
+    }
+
+    /// The same form at other arguments (the body acceleration `ud`, `vd`, `wd`).
+    fn trig_lin_at(&self, l: &TrigLin, s: &Ident, c: &Ident, x: [TokenStream; 3]) -> TokenStream {
+        let mut terms = self.trig_times(&l.u, s, c, &x[0]);
+        terms.extend(self.trig_times(&l.v, s, c, &x[1]));
+        terms.extend(self.trig_times(&l.w, s, c, &x[2]));
         self.sum(&terms)
     }
 
@@ -209,6 +220,7 @@ struct Names {
     cmd: Ident,
     sensed: Ident,
     motors: Ident,
+    accels: Ident,
     wheels: Vec<Ident>,
 }
 
@@ -229,19 +241,23 @@ pub fn expand_model(
         cmd: format_ident!("{}Command", ident),
         sensed: format_ident!("{}Sensed", ident),
         motors: format_ident!("{}Motors", ident),
+        accels: format_ident!("{}Accelerations", ident),
         wheels: plan.wheels().iter().map(|w| format_ident!("{}", w.name.as_str())).collect(),
     };
     let command = command_struct(&g, plan, &names, vis, path);
     let sensed = sensed_struct(&g, plan, &names, vis);
     let motors = motors_struct(&g, plan, &names, vis);
+    let accels = accelerations_struct(&g, plan, &names, vis);
     let sensed_default = sensed_default(&g, plan, &names);
     let commands = commands_impl(&g, plan, &names);
+    let accels_impl = accelerations_impl(&g, plan, &names);
     let robot = robot_impl(&g, model, &names);
     let include = quote!(::core::concat!(::core::env!("CARGO_MANIFEST_DIR"), "/", #path));
     quote! {
         #command
         #sensed
         #motors
+        #accels
         // Folded constants (pi/2, 1/sqrt 2, ...) and straight-line code trip style lints
         // that are no concern of the user's crate.
         #[allow(clippy::all, clippy::pedantic)]
@@ -250,8 +266,66 @@ pub fn expand_model(
             const _: &str = ::core::include_str!(#include);
             #sensed_default
             #commands
+            #accels_impl
             #robot
         };
+    }
+}
+
+/// `<Name>Accelerations`: one `WheelAcceleration` field per wheel, documented with the
+/// equations it differentiates.
+fn accelerations_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let fields = plan.wheels().iter().zip(&n.wheels).map(|(w, field)| {
+        let what = match w.spec.kind {
+            WheelKind::Fixed => "phi_ddot",
+            WheelKind::Orientable => "phi_ddot, beta_dot",
+            WheelKind::Castor => "phi_ddot, beta_dot, beta_ddot",
+            WheelKind::Swedish => "phi_ddot, roller_phi_ddot",
+        };
+        let doc = format!(
+            " Wheel `{}` ({}): {what}, eqs. {} differentiated.",
+            w.name,
+            w.spec.kind.as_str(),
+            Equations(w.equations)
+        );
+        quote!(#[doc = #doc] pub #field: #rt::WheelAcceleration<#f>)
+    });
+    let doc = format!(
+        " Wheel accelerations of `{}` (the time derivative of its commands), one field per wheel, named as in the file.",
+        n.ident
+    );
+    let accels = &n.accels;
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #vis struct #accels {
+            #(#fields,)*
+        }
+    }
+}
+
+/// `impl WheelAccelerations`: access by index.
+fn accelerations_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let (f, rt) = (&g.f, &g.rt);
+    let get = n
+        .wheels
+        .iter()
+        .zip(plan.wheels())
+        .enumerate()
+        .map(|(i, (field, _))| quote!(#i => #rt::core::option::Option::Some(self.#field)));
+    let accels = &n.accels;
+    quote! {
+        #[automatically_derived]
+        impl #rt::WheelAccelerations<#f> for #accels {
+            #[inline]
+            fn acceleration(&self, index: usize) -> #rt::core::option::Option<#rt::WheelAcceleration<#f>> {
+                match index {
+                    #(#get,)*
+                    _ => #rt::core::option::Option::None,
+                }
+            }
+        }
     }
 }
 
@@ -509,7 +583,7 @@ fn commands_impl(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
 fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
     let (f, rt) = (&g.f, &g.rt);
     let plan = &model.plan;
-    let (ident, cmd, sensed, motors) = (&n.ident, &n.cmd, &n.sensed, &n.motors);
+    let (ident, cmd, sensed, motors, accels) = (&n.ident, &n.cmd, &n.sensed, &n.motors, &n.accels);
     let to_motors = to_motors_body(g, plan, n);
     let from_encoders = from_encoders_body(g, plan, n);
     let doc = robot_doc(model);
@@ -522,6 +596,8 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
     let limits = limits_tokens(g, plan);
     let inverse = inverse_body(g, plan, n);
     let inverse_doc = inverse_doc(plan);
+    let acceleration = acceleration_body(g, plan, n);
+    let acceleration_doc = acceleration_doc(plan);
     let forward = forward_body(g, &plan.forward, plan, n);
     let remember = steerable(plan, n)
         .filter(|(_, w, _)| w.spec.kind == WheelKind::Orientable)
@@ -536,6 +612,7 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
             type Command = #cmd;
             type Sensed = #sensed;
             type Motors = #motors;
+            type Accelerations = #accels;
             const INFO: #rt::RobotInfo = #rt::RobotInfo {
                 name: #name,
                 robot_type: #type_tokens,
@@ -555,6 +632,17 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
                 sensed: &#sensed,
             ) -> #rt::core::result::Result<#rt::Solution<#cmd, #f>, #rt::IkError> {
                 #inverse
+            }
+
+            #[doc = #acceleration_doc]
+            #[inline]
+            fn inverse_acceleration(
+                posture: &#rt::Posture<#f>,
+                velocity: &#rt::Velocity<#f>,
+                acceleration: &#rt::Acceleration<#f>,
+                sensed: &#sensed,
+            ) -> #rt::core::result::Result<#rt::AccelerationSolution<#cmd, #accels, #f>, #rt::IkError> {
+                #acceleration
             }
 
             /// Odometry: least squares over every read no-slip row (eqs. 1-3), inside
@@ -737,8 +825,11 @@ fn motion_code(g: &Gen, w: &WheelPlan, field: &Ident) -> TokenStream {
     }
 }
 
-/// The body of `inverse`.
-fn inverse_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+/// The velocity level's statements, shared by `inverse` and `inverse_acceleration`:
+/// they bind `u`, `v` (eq. 4), `w` (eqs. 11, 12, or given) and `command` (each wheel's
+/// equation, then the robot's flip decision where the plan makes one), after the
+/// finiteness test. `sin_cos`: the tokens of (sin, cos) of the heading.
+fn velocity_code(g: &Gen, plan: &Plan, n: &Names, sin_cos: &TokenStream) -> TokenStream {
     let rt = &g.rt;
     let cmd = &n.cmd;
     let omega = omega_code(g, plan);
@@ -788,19 +879,228 @@ fn inverse_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
     } else {
         g.call("is_finite", quote!(#(#sensed_terms)+*))
     };
-    let sin_cos = g.call("sin_cos", quote!(posture.theta));
+    let flip = flip_code(g, plan, n);
+    let binding = if flip.is_empty() { quote!(let command) } else { quote!(let mut command) };
     quote! {
         // Eq. (4): the velocity in R.
         let (u, v) = #rt::to_robot(#sin_cos, velocity.vx, velocity.vy);
         #omega
-        let command = #cmd { #(#fields,)* };
+        #binding = #cmd { #(#fields,)* };
         // The slow path names the culprit.
         if !#all_finite {
             return #rt::core::result::Result::Err(#rt::non_finite(posture, velocity, #sensed_finite));
         }
+        #flip
+    }
+}
+
+/// The robot's flip decision over the wheels that may flip (the plan's `Flip::Robot`),
+/// or nothing.
+fn flip_code(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    if plan.flip != Flip::Robot {
+        return TokenStream::new();
+    }
+    let mut fields = Vec::new();
+    let mut ranges = Vec::new();
+    for (w, field) in plan.wheels().iter().zip(&n.wheels) {
+        if let Motion::Orientable { branch, .. } = w.motion
+            && branch.may_flip()
+        {
+            fields.push(field.clone());
+            ranges.push(g.option(branch.range().map(|(lo, hi)| {
+                let (lo, hi) = (g.lit(lo), g.lit(hi));
+                quote!((#lo, #hi))
+            })));
+        }
+    }
+    quote! {
+        // One flip decision for the robot (allwpilib #5313): undecided wheels near a
+        // quarter turn all turn the same way.
+        {
+            let mut steered = [#(command.#fields),*];
+            #rt::flip_robot(&mut steered, &[#(sensed.#fields),*], &[#(#ranges),*]);
+            [#(command.#fields),*] = steered;
+        }
+    }
+}
+
+/// The body of `inverse`.
+fn inverse_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let sin_cos = g.call("sin_cos", quote!(posture.theta));
+    let velocity = velocity_code(g, plan, n, &sin_cos);
+    quote! {
+        #velocity
         #rt::core::result::Result::Ok(#rt::Solution {
             velocity: #rt::Rates { vx: velocity.vx, vy: velocity.vy, omega: w },
             command,
+        })
+    }
+}
+
+/// The docs of `inverse_acceleration`.
+fn acceleration_doc(plan: &Plan) -> String {
+    let mut s = String::from(
+        " Acceleration-level inverse kinematics: `inverse`'s commands, and the time derivative of each: eq. (4) differentiated for the body acceleration",
+    );
+    match plan.omega {
+        Omega::Completed { constraint, .. } => s.push_str(&format!(
+            ", alpha from the sliding constraint of {constraint} (eq. 12 differentiated)"
+        )),
+        Omega::OnAxle { constraint, .. } => s.push_str(&format!(
+            ", the velocity kept along the axle of {constraint} (eq. 11 differentiated)"
+        )),
+        Omega::Given => {}
+    }
+    s.push_str(", then per wheel:");
+    for w in plan.wheels() {
+        s.push_str(&format!(" `{}` {} differentiated;", w.name, Equations(w.equations)));
+    }
+    s.pop();
+    s.push('.');
+    s
+}
+
+/// The code that binds `wd` (alpha: eqs. 11, 12 differentiated, or given).
+fn alpha_code(g: &Gen, plan: &Plan) -> TokenStream {
+    let rt = &g.rt;
+    let t = robot_type_tokens(g, plan.robot_type);
+    let axle = axle_tokens(g, plan.axle);
+    let given = quote! {
+        let wd = match acceleration.alpha {
+            #rt::core::option::Option::Some(wd) => wd,
+            #rt::core::option::Option::None => {
+                return #rt::core::result::Result::Err(#rt::IkError::MissingAlpha(
+                    #rt::missing_alpha_message(#t, #axle),
+                ));
+            }
+        };
+    };
+    // The size of (u_dot, v_dot)'s parts, for the tolerances (as the evaluator's).
+    let size = {
+        let abs = |x: TokenStream| g.call("abs", x);
+        let (aud, avd, aw, au, av) =
+            (abs(quote!(ud)), abs(quote!(vd)), abs(quote!(w)), abs(quote!(u)), abs(quote!(v)));
+        quote!((#aud + #avd + #aw * (#au + #av)))
+    };
+    match plan.omega {
+        Omega::Completed { constraint, form, inv_scale } => {
+            let required = g.lin_dot(&form);
+            let constraint = constraint_tokens(g, constraint);
+            let inv_scale = g.lit(inv_scale);
+            quote! {
+                // Eq. (12) differentiated: the fixed wheels fix alpha; a given one must agree.
+                let wd = #required;
+                if let #rt::core::option::Option::Some(given) = acceleration.alpha {
+                    const CONSTRAINT: #rt::Constraint = #constraint;
+                    #rt::check_alpha(CONSTRAINT, #rt::core::option::Option::Some(given), wd, #size * #inv_scale)?;
+                }
+            }
+        }
+        Omega::OnAxle { constraint, lateral } => {
+            let lateral = g.lin_dot(&lateral);
+            let constraint = constraint_tokens(g, constraint);
+            quote! {
+                // Eq. (11) differentiated: the velocity stays along the fixed axle's
+                // rolling direction.
+                {
+                    const CONSTRAINT: #rt::Constraint = #constraint;
+                    #rt::check_lateral_acceleration(CONSTRAINT, #lateral, #size)?;
+                }
+                #given
+            }
+        }
+        Omega::Given => given,
+    }
+}
+
+/// One wheel's acceleration expression (the plan's `MotionDerivative`).
+fn acceleration_code(g: &Gen, w: &WheelPlan, field: &Ident) -> TokenStream {
+    let rt = &g.rt;
+    let z = g.lit(0.0);
+    match &w.derivative {
+        MotionDerivative::Fixed { phi } => {
+            let phi = g.lin_dot(phi);
+            quote!(#rt::WheelAcceleration { phi_ddot: #phi, beta_dot: #z, beta_ddot: #z, roller_phi_ddot: #z })
+        }
+        MotionDerivative::Swedish { phi, roller } => {
+            let (phi, roller) = (g.lin_dot(phi), g.lin_dot(roller));
+            quote!(#rt::WheelAcceleration { phi_ddot: #phi, beta_dot: #z, beta_ddot: #z, roller_phi_ddot: #roller })
+        }
+        MotionDerivative::Orientable { a, b, inv_radius, mid } => {
+            let (a0, b0, a1, b1) = (g.lin(a), g.lin(b), g.lin_dot(a), g.lin_dot(b));
+            let (inv_r, mid) = (g.lit(*inv_radius), g.lit(*mid));
+            quote!(#rt::steer_acceleration((#a0, #b0), (#a1, #b1), #inv_r, #mid, &command.#field))
+        }
+        MotionDerivative::Castor { beta_dot, beta_dot_beta, phi, phi_beta } => {
+            let (s, c) = (format_ident!("sb"), format_ident!("cb"));
+            let sin_cos = g.call("sin_cos", quote!(command.#field.beta));
+            let at = || [quote!(ud), quote!(vd), quote!(wd)];
+            let (bb, b1) =
+                (g.trig_lin(beta_dot_beta, &s, &c), g.trig_lin_at(beta_dot, &s, &c, at()));
+            let (pb, p1) = (g.trig_lin(phi_beta, &s, &c), g.trig_lin_at(phi, &s, &c, at()));
+            quote!({
+                // Eqs. (17), (18) differentiated along the castor's own swing.
+                let (sb, cb) = #sin_cos;
+                let rate = command.#field.beta_dot;
+                #rt::WheelAcceleration {
+                    phi_ddot: (#pb) * rate + #p1,
+                    beta_dot: rate,
+                    beta_ddot: (#bb) * rate + #b1,
+                    roller_phi_ddot: #z,
+                }
+            })
+        }
+    }
+}
+
+/// The body of `inverse_acceleration`.
+fn acceleration_body(g: &Gen, plan: &Plan, n: &Names) -> TokenStream {
+    let rt = &g.rt;
+    let accels = &n.accels;
+    let sin_cos = g.call("sin_cos", quote!(posture.theta));
+    let velocity = velocity_code(g, plan, n, &quote!(theta_sc));
+    let alpha = alpha_code(g, plan);
+    let fields = plan.wheels().iter().zip(&n.wheels).map(|(w, field)| {
+        let body = acceleration_code(g, w, field);
+        quote!(#field: #body)
+    });
+    // One finiteness test: u_dot and v_dot carry ax and ay, w_dot a given alpha.
+    let wd_term = match plan.omega {
+        Omega::Completed { .. } => None,
+        _ => Some(quote!(wd)),
+    };
+    let outputs = plan.wheels().iter().zip(&n.wheels).flat_map(|(w, field)| {
+        let parts: &[&str] = match w.spec.kind {
+            WheelKind::Fixed => &["phi_ddot"],
+            WheelKind::Orientable => &["phi_ddot", "beta_dot"],
+            WheelKind::Castor => &["phi_ddot", "beta_ddot"],
+            WheelKind::Swedish => &["phi_ddot", "roller_phi_ddot"],
+        };
+        parts.iter().map(move |p| {
+            let p = format_ident!("{}", p);
+            quote!(accelerations.#field.#p)
+        })
+    });
+    let all: Vec<TokenStream> =
+        [quote!(ud), quote!(vd)].into_iter().chain(wd_term).chain(outputs).collect();
+    let all_finite = g.call("is_finite", quote!(#(#all)+*));
+    quote! {
+        let theta_sc = #sin_cos;
+        #velocity
+        // Eq. (4) differentiated: the body acceleration.
+        let (ud, vd) = #rt::body_acceleration(theta_sc, acceleration.ax, acceleration.ay, u, v, w);
+        #alpha
+        let accelerations = #accels { #(#fields,)* };
+        if !#all_finite {
+            return #rt::core::result::Result::Err(#rt::non_finite_acceleration(acceleration));
+        }
+        #rt::core::result::Result::Ok(#rt::AccelerationSolution {
+            velocity: #rt::Rates { vx: velocity.vx, vy: velocity.vy, omega: w },
+            acceleration: #rt::RobotAcceleration { ax: acceleration.ax, ay: acceleration.ay, alpha: wd },
+            command,
+            accelerations,
         })
     }
 }
@@ -1046,6 +1346,7 @@ pub fn skeleton(
     let cmd = format_ident!("{}Command", ident);
     let sensed = format_ident!("{}Sensed", ident);
     let motors = format_ident!("{}Motors", ident);
+    let accels = format_ident!("{}Accelerations", ident);
     quote! {
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #cmd {}
@@ -1053,8 +1354,15 @@ pub fn skeleton(
         #vis struct #sensed {}
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #motors {}
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #vis struct #accels {}
         #[allow(clippy::all, clippy::pedantic)]
         const _: () = {
+            impl #rt::WheelAccelerations<#f> for #accels {
+                fn acceleration(&self, _: usize) -> #rt::core::option::Option<#rt::WheelAcceleration<#f>> {
+                    #rt::core::option::Option::None
+                }
+            }
             impl #rt::Commands<#f> for #cmd {
                 const WHEELS: &'static [#rt::WheelInfo] = &[];
                 fn wheel(&self, _: usize) -> #rt::core::option::Option<#rt::WheelCommand<#f>> {
@@ -1069,6 +1377,7 @@ pub fn skeleton(
                 type Command = #cmd;
                 type Sensed = #sensed;
                 type Motors = #motors;
+                type Accelerations = #accels;
                 const INFO: #rt::RobotInfo = #rt::RobotInfo {
                     name: "",
                     robot_type: #rt::RobotType::Type1,
@@ -1088,6 +1397,14 @@ pub fn skeleton(
                     _: &#rt::Velocity<#f>,
                     _: &#sensed,
                 ) -> #rt::core::result::Result<#rt::Solution<#cmd, #f>, #rt::IkError> {
+                    #rt::core::result::Result::Err(#rt::IkError::Rejected)
+                }
+                fn inverse_acceleration(
+                    _: &#rt::Posture<#f>,
+                    _: &#rt::Velocity<#f>,
+                    _: &#rt::Acceleration<#f>,
+                    _: &#sensed,
+                ) -> #rt::core::result::Result<#rt::AccelerationSolution<#cmd, #accels, #f>, #rt::IkError> {
                     #rt::core::result::Result::Err(#rt::IkError::Rejected)
                 }
                 fn forward(_: #f, _: &#cmd) -> #rt::core::result::Result<#rt::Odometry<#f>, #rt::FkError> {
