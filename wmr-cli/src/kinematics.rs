@@ -2,7 +2,8 @@
 
 use crate::render;
 use wmr::model::Model;
-use wmr::{Kinematics, Motor, Posture, Velocity, WheelCommand, WheelKind, WheelReading};
+use wmr::{Acceleration, Kinematics, Motor, Posture, Velocity, WheelCommand, WheelKind};
+use wmr::{RobotAcceleration, WheelAcceleration, WheelReading};
 
 /// `wmr inspect`: the classification and each wheel's equations.
 pub fn inspect(model: &Model, json: bool) -> Result<String, String> {
@@ -13,12 +14,30 @@ pub fn inspect(model: &Model, json: bool) -> Result<String, String> {
     })
 }
 
-/// `wmr ik`: every wheel's motion for a velocity at a posture; with `steering_rates`
-/// (`--actuators`), every motor's set-points too.
+/// `--acceleration AX,AY[,ALPHA]`: an acceleration in G, alpha completed where omega is.
+pub fn parse_acceleration(s: &str) -> Result<Acceleration, String> {
+    let v = crate::args::parse_velocity(s)?;
+    Ok(Acceleration { ax: v.vx, ay: v.vy, alpha: v.omega })
+}
+
+/// The acceleration level of `wmr ik --acceleration`: the completed acceleration and
+/// every wheel's accelerations, in file order.
+pub struct Accelerations {
+    /// The robot's acceleration, alpha completed.
+    pub robot: RobotAcceleration,
+    /// Per wheel.
+    pub wheels: Vec<WheelAcceleration>,
+}
+
+/// `wmr ik`: every wheel's motion for a velocity at a posture; with `acceleration`,
+/// every wheel's accelerations (the acceleration level, eqs. 4, 11, 12 and each wheel's
+/// equations differentiated); with `steering_rates` (`--actuators`), every motor's
+/// set-points too.
 pub fn ik(
     model: &Model,
     posture: &Posture,
     velocity: &Velocity,
+    acceleration: Option<&Acceleration>,
     betas: &[(String, f64)],
     steering_rates: Option<&[(String, f64)]>,
     json: bool,
@@ -28,6 +47,18 @@ pub fn ik(
         angles[steerable_wheel(model, "--beta", name)?] = *angle;
     }
     let solution = model.inverse(posture, velocity, &angles).map_err(|e| format!("error: {e}"))?;
+    let accelerations = match acceleration {
+        Some(a) => {
+            let n = angles.len();
+            let mut out = vec![WheelCommand::rest(WheelKind::Fixed, 0.0); n];
+            let mut wheels = vec![WheelAcceleration::default(); n];
+            let (_, robot) = model
+                .inverse_acceleration_into(posture, velocity, a, &angles, &mut out, &mut wheels)
+                .map_err(|e| format!("error: {e}"))?;
+            Some(Accelerations { robot, wheels })
+        }
+        None => None,
+    };
     let motors = match steering_rates {
         Some(given) => {
             let mut rates = vec![0.0; model.description.wheels.len()];
@@ -42,9 +73,14 @@ pub fn ik(
         None => None,
     };
     Ok(if json {
-        render::to_json(&render::IkJson::new(model, &solution, motors.as_deref()))
+        let acc = accelerations.as_ref();
+        render::to_json(&render::IkJson::new(model, &solution, acc, motors.as_deref()))
     } else {
-        render::ik(model, &solution, velocity.omega.is_none(), motors.as_deref())
+        let mut out = render::ik(model, &solution, velocity.omega.is_none(), motors.as_deref());
+        if let (Some(acc), Some(a)) = (&accelerations, acceleration) {
+            out.push_str(&render::ik_acceleration(model, &solution, acc, a.alpha.is_none()));
+        }
+        out
     })
 }
 
@@ -139,4 +175,84 @@ fn steerable_wheel(model: &Model, flag: &str, name: &str) -> Result<usize, Strin
         ));
     }
     Ok(i)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(name: &str) -> Model {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+        Model::load(format!("{root}/robots/{name}.yaml")).unwrap()
+    }
+
+    #[test]
+    fn acceleration_json_is_the_acceleration_level() {
+        // `wmr ik ... --acceleration AX,AY[,ALPHA] --json`: each wheel entry gains
+        // phi_ddot, an orientable wheel's beta_dot, a castor's beta_ddot; the top level
+        // the completed acceleration. The numbers are the loaded model's (tested against
+        // finite differences in tests/acceleration.rs).
+        for (name, velocity, acceleration) in [
+            ("forklift", "0.2,0.5", "0.1,-0.3"),
+            ("swerve", "0.4,-0.2,0.3", "0.5,0.1,-0.2"),
+            ("powered_castor", "0.3,0.1,0.2", "0.1,-0.2,0.05"),
+            ("mecanum", "0.3,-0.7,0.4", "1,0,0.1"),
+        ] {
+            let m = model(name);
+            let p = Posture::new(1.0, -2.0, 0.4);
+            let v = crate::args::parse_velocity(velocity).unwrap();
+            let a = parse_acceleration(acceleration).unwrap();
+            let out = ik(&m, &p, &v, Some(&a), &[], None, true).unwrap();
+            let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+            let n = m.description.wheels.len();
+            let mut cmds = vec![WheelCommand::rest(WheelKind::Fixed, 0.0); n];
+            let mut acc = vec![WheelAcceleration::default(); n];
+            let (_, robot) = m
+                .inverse_acceleration_into(&p, &v, &a, &m.initial_angles(), &mut cmds, &mut acc)
+                .unwrap();
+            assert_eq!(json["acceleration"]["alpha"].as_f64(), Some(robot.alpha), "{name}");
+            assert_eq!(json["acceleration"]["ax"].as_f64(), Some(a.ax));
+            for ((w, c), x) in json["wheels"].as_array().unwrap().iter().zip(&cmds).zip(&acc) {
+                assert_eq!(w["phi_dot"].as_f64(), Some(c.phi_dot()), "{name}");
+                assert_eq!(w["phi_ddot"].as_f64(), Some(x.phi_ddot), "{name}");
+                let key = |k: &str| w.get(k).and_then(serde_json::Value::as_f64);
+                match c.kind() {
+                    WheelKind::Orientable => assert_eq!(key("beta_dot"), Some(x.beta_dot)),
+                    WheelKind::Castor => {
+                        assert_eq!(key("beta_ddot"), Some(x.beta_ddot));
+                        assert_eq!(key("beta_dot"), c.beta_dot());
+                    }
+                    WheelKind::Swedish => {
+                        assert_eq!(key("roller_phi_ddot"), Some(x.roller_phi_ddot))
+                    }
+                    WheelKind::Fixed => assert!(w.get("beta_dot").is_none()),
+                }
+            }
+            // Without --acceleration, the JSON is the velocity level's alone.
+            let plain = ik(&m, &p, &v, None, &[], None, true).unwrap();
+            assert!(!plain.contains("phi_ddot") && !plain.contains("\"acceleration\""));
+            // The table shows the same numbers.
+            let table = ik(&m, &p, &v, Some(&a), &[], None, false).unwrap();
+            assert!(table.contains(&format!("alpha = {:.6} rad/s^2", robot.alpha)), "{table}");
+        }
+    }
+
+    #[test]
+    fn acceleration_errors_are_the_models() {
+        let m = model("differential_drive");
+        // Along the rolling direction (x in R at theta = 0), turning at 0.5 rad/s.
+        let v = crate::args::parse_velocity("1,0,0.5").unwrap();
+        // On the axle, with the centripetal part (omega times the speed across): no alpha
+        // given.
+        let a = parse_acceleration("0.1,0.5").unwrap();
+        let e = ik(&m, &Posture::default(), &v, Some(&a), &[], None, false).unwrap_err();
+        assert!(e.starts_with("error: the origin of R is on the fixed wheels' axle"), "{e}");
+        // A lateral acceleration without its centripetal part.
+        let a = parse_acceleration("0.3,0,0.1").unwrap();
+        let e = ik(&m, &Posture::default(), &v, Some(&a), &[], None, false).unwrap_err();
+        assert!(e.contains("eq. 11 differentiated") && e.contains("0.500000 m/s^2 off"), "{e}");
+        let a = parse_acceleration("0.3,0.5,0.1").unwrap();
+        assert!(ik(&m, &Posture::default(), &v, Some(&a), &[], None, false).is_ok());
+        assert!(parse_acceleration("1").is_err() && parse_acceleration("1,NaN").is_err());
+    }
 }

@@ -45,6 +45,12 @@ enum Command {
         /// fixes it (types 2 and 4 off axle).
         #[arg(long, allow_hyphen_values = true, value_parser = parse_velocity)]
         velocity: Velocity,
+        /// Acceleration AX,AY[,ALPHA] in G (m/s^2, rad/s^2): also every wheel's
+        /// accelerations (phi_ddot; beta_dot of orientable wheels, beta_ddot of castors).
+        /// Alpha is completed where omega is; on the fixed axle it must be given and the
+        /// acceleration must keep the velocity along the rolling direction.
+        #[arg(long, allow_hyphen_values = true, value_parser = kinematics::parse_acceleration)]
+        acceleration: Option<wmr::Acceleration>,
         /// Sensed castor angle or previous steering angle, WHEEL=ANGLE (radians).
         #[arg(long = "beta", allow_hyphen_values = true, value_parser = parse_named)]
         betas: Vec<(String, f64)>,
@@ -202,9 +208,19 @@ pub(crate) fn load(file: &str) -> Result<Model, String> {
 fn execute(command: Command) -> Result<String, String> {
     match command {
         Command::Inspect { file, json } => kinematics::inspect(&load(&file)?, json),
-        Command::Ik { file, posture, velocity, betas, actuators, steering_rates, json } => {
+        Command::Ik {
+            file,
+            posture,
+            velocity,
+            acceleration,
+            betas,
+            actuators,
+            steering_rates,
+            json,
+        } => {
             let rates = actuators.then_some(steering_rates.as_slice());
-            kinematics::ik(&load(&file)?, &posture, &velocity, &betas, rates, json)
+            let acc = acceleration.as_ref();
+            kinematics::ik(&load(&file)?, &posture, &velocity, acc, &betas, rates, json)
         }
         Command::Fk { file, theta, rates, betas, beta_dots, encoders, json } => {
             let read = kinematics::Readings { rates: &rates, betas: &betas, beta_dots: &beta_dots };

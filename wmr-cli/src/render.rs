@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 use wmr::model::{Model, Solution};
-use wmr::{AxleCase, Motor, Odometry};
+use wmr::{AxleCase, Motor, Odometry, WheelKind};
 
 /// Pretty JSON and a newline.
 pub fn to_json<T: Serialize>(value: &T) -> String {
@@ -144,13 +144,30 @@ pub fn inspect(model: &Model) -> String {
     out
 }
 
-/// `wmr ik --json`: the solution, each wheel entry with its motors' set-points where
-/// asked (`drive`, and `steer` and `steer_rate` for steered wheels, in their units).
+/// `wmr ik --json`: the solution, with the acceleration level where asked (the
+/// completed `acceleration`, and each wheel entry as the runtime serializes it:
+/// `phi_ddot`, an orientable wheel's `beta_dot`, a castor's `beta_ddot`, a Swedish
+/// wheel's `roller_phi_ddot`), each wheel entry with its motors' set-points where asked
+/// (`drive`, and `steer` and `steer_rate` for steered wheels, in their units).
 pub struct IkJson(serde_json::Value);
 
 impl IkJson {
-    pub fn new(model: &Model, solution: &Solution, motors: Option<&[Motor]>) -> Self {
+    pub fn new(
+        model: &Model,
+        solution: &Solution,
+        accelerations: Option<&crate::kinematics::Accelerations>,
+        motors: Option<&[Motor]>,
+    ) -> Self {
         let mut v = serde_json::to_value(solution).unwrap_or_default();
+        if let Some(acc) = accelerations {
+            v["acceleration"] = serde_json::to_value(acc.robot).unwrap_or_default();
+            if let Some(wheels) = v["wheels"].as_array_mut() {
+                for ((entry, w), a) in wheels.iter_mut().zip(&solution.wheels).zip(&acc.wheels) {
+                    let named = wmr::NamedWheelAcceleration(&w.name, w.command, *a);
+                    *entry = serde_json::to_value(named).unwrap_or_default();
+                }
+            }
+        }
         if let (Some(motors), Some(wheels)) = (motors, v["wheels"].as_array_mut()) {
             for ((entry, m), w) in wheels.iter_mut().zip(motors).zip(model.plan.wheels()) {
                 if w.actuator.drive != 0.0 {
@@ -263,6 +280,52 @@ pub fn ik(model: &Model, s: &Solution, completed: bool, motors: Option<&[Motor]>
                 show(w.actuator.steer != 0.0, m.steer_rate, &format!("{su}/s")),
             );
         }
+    }
+    out
+}
+
+/// `wmr ik --acceleration`'s lines after the velocity's: the completed acceleration and
+/// each wheel's accelerations ("-" where its kind has none).
+pub fn ik_acceleration(
+    model: &Model,
+    s: &Solution,
+    acc: &crate::kinematics::Accelerations,
+    completed: bool,
+) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let a = acc.robot;
+    let how = match model.plan.omega {
+        wmr::plan::Omega::Completed { .. } if completed => {
+            " (alpha completed by eq. 12 differentiated)"
+        }
+        _ => "",
+    };
+    let _ = writeln!(
+        out,
+        "
+acceleration: ax = {:.6} m/s^2, ay = {:.6} m/s^2, alpha = {:.6} rad/s^2{how}",
+        a.ax, a.ay, a.alpha
+    );
+    let _ = writeln!(
+        out,
+        "
+{:<14} {:<10} {:>12} {:>12} {:>12} {:>15}",
+        "wheel", "kind", "phi_ddot", "beta_dot", "beta_ddot", "roller_phi_ddot"
+    );
+    for (w, x) in s.wheels.iter().zip(&acc.wheels) {
+        let kind = w.command.kind();
+        let show = |on: bool, v: f64| if on { format!("{v:.6}") } else { "-".to_string() };
+        let _ = writeln!(
+            out,
+            "{:<14} {:<10} {:>12.6} {:>12} {:>12} {:>15}",
+            w.name,
+            kind.as_str(),
+            x.phi_ddot,
+            show(matches!(kind, WheelKind::Orientable | WheelKind::Castor), x.beta_dot),
+            show(kind == WheelKind::Castor, x.beta_ddot),
+            show(kind == WheelKind::Swedish, x.roller_phi_ddot),
+        );
     }
     out
 }
