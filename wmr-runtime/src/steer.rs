@@ -168,11 +168,14 @@ pub fn steer_rare<F: Float>(a: F, b: F, inv_radius: F, range: (F, F), previous: 
 /// - phi_ddot = phi_dot (a a_dot + b b_dot) / n^2, which is -(a_dot sin(beta) + b_dot
 ///   cos(beta)) / r on the branch;
 /// - at standstill (n at most [`Float::STANDSTILL`], where the velocity level holds the
-///   angle) the angle stays held: beta_dot = 0 and phi_ddot = -(a_dot sin(beta - mid) +
-///   b_dot cos(beta - mid)) / r, the rate at which the rolling speed grows along the held
-///   direction (the projection of the contact acceleration on it): finite, never NaN.
+///   angle and commands phi_dot = 0) the angle stays held: beta_dot = 0 and phi_ddot =
+///   -(a_dot sin(beta - mid) + b_dot cos(beta - mid)) / r, the rate at which the rolling
+///   speed grows along the held direction (the projection of the contact acceleration
+///   on it): finite, never NaN.
 ///
 /// `mid` is the angle the plan rotated the forms by (a narrow range's middle, else 0).
+/// The command must be the velocity level's for (a, b): its phi_dot is zero exactly
+/// where that held the angle (elsewhere |phi_dot| = n / r > 0), which is the test here.
 #[inline]
 pub fn steer_acceleration<F: Float>(
     (a, b): (F, F),
@@ -181,12 +184,11 @@ pub fn steer_acceleration<F: Float>(
     mid: F,
     command: &OrientableCommand<F>,
 ) -> WheelAcceleration<F> {
-    let n2 = a * a + b * b;
-    // The velocity level's standstill test, on the same number.
-    if n2.sqrt() <= F::STANDSTILL {
+    // The velocity level's standstill decision, as it made it.
+    if command.phi_dot == F::ZERO {
         return held_acceleration(a_dot, b_dot, inv_radius, command.beta - mid);
     }
-    let inv = F::ONE / n2;
+    let inv = F::ONE / (a * a + b * b);
     WheelAcceleration {
         phi_ddot: command.phi_dot * (a * a_dot + b * b_dot) * inv,
         beta_dot: (a_dot * b - a * b_dot) * inv,
@@ -277,30 +279,26 @@ fn decide_flips<F: Float>(
     ranges: &[Option<(F, F)>],
 ) {
     // (largest change, total change) when every undecided wheel turns anticlockwise
-    // (`sense` true) or clockwise.
-    let cost = |commands: &[OrientableCommand<F>], sense: bool| {
-        let (mut largest, mut total) = (F::ZERO, F::ZERO);
-        for ((c, &p), &r) in commands.iter().zip(previous).zip(ranges) {
-            let mut d = c.beta - p;
-            if let Some(other) = undecided(c, p, r)
-                && (d > F::ZERO) != sense
-            {
-                d = other - p;
-            }
-            let d = d.abs();
-            largest = if d > largest { d } else { largest };
-            total = total + d;
-        }
-        (largest, total)
-    };
-    let (l_a, t_a) = cost(commands, true);
-    let (l_c, t_c) = cost(commands, false);
+    // (`a`) or clockwise (`c`), in one pass.
+    let (mut la, mut ta, mut lc, mut tc) = (F::ZERO, F::ZERO, F::ZERO, F::ZERO);
+    for ((c, &p), &r) in commands.iter().zip(previous).zip(ranges) {
+        let d = (c.beta - p).abs();
+        let (da, dc) = match undecided(c, p, r) {
+            Some(other) if c.beta > p => (d, (other - p).abs()),
+            Some(other) => ((other - p).abs(), d),
+            None => (d, d),
+        };
+        la = if da > la { da } else { la };
+        lc = if dc > lc { dc } else { lc };
+        ta = ta + da;
+        tc = tc + dc;
+    }
     // Largest changes equal to rounding (the same angles reached two ways) tie.
-    let tie = (l_a - l_c).abs() <= F::ANGLE_TOLERANCE;
-    let sense = if tie { t_a <= t_c } else { l_a < l_c };
+    let tie = (la - lc).abs() <= F::ANGLE_TOLERANCE;
+    let anticlockwise = if tie { ta <= tc } else { la < lc };
     for ((c, &p), &r) in commands.iter_mut().zip(previous).zip(ranges) {
-        if let Some(other) = undecided(c, p, r)
-            && (c.beta > p) != sense
+        if (c.beta > p) != anticlockwise
+            && let Some(other) = undecided(c, p, r)
         {
             *c = OrientableCommand { beta: other, phi_dot: -c.phi_dot, reorient: false };
         }
