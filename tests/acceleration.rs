@@ -502,6 +502,35 @@ fn standstill_holds_the_angle_and_projects_the_acceleration() {
 }
 
 #[test]
+fn standstill_of_narrow_ranged_wheels() {
+    // The car (narrow ranges [55, 125] degrees: the plan rotates the forms by the
+    // range's middle) at rest, accelerating along its rolling direction (x in R) and
+    // turning up: each front wheel holds its angle and rolls up at the contact point's
+    // acceleration (a - alpha y, alpha x) along the held rolling direction.
+    let m = Model::load("robots/car.yaml").unwrap();
+    for (au, al, held) in [(0.8, 0.2, 1.3), (-0.5, 0.0, 1.9), (0.0, -0.3, 1.0)] {
+        let mut angles = m.initial_angles();
+        angles[2] = held;
+        angles[3] = held + 0.1;
+        let (cmds, acc, _) = acceleration_level(
+            &m,
+            &Posture::new(0.0, 0.0, 0.0),
+            &Velocity::new(0.0, 0.0, 0.0),
+            &Acceleration::new(au, 0.0, al),
+            &angles,
+        )
+        .unwrap();
+        for i in [2, 3] {
+            let w = &m.description.wheels[i];
+            assert_eq!((cmds[i].beta(), acc[i].beta_dot), (Some(angles[i]), 0.0));
+            let (cx, cy) = (au - al * w.y, al * w.x);
+            let expected = -(-angles[i].sin() * cx + angles[i].cos() * cy) / w.radius;
+            assert!((acc[i].phi_ddot - expected).abs() < 1e-12, "{:?} vs {expected}", acc[i]);
+        }
+    }
+}
+
+#[test]
 fn a_plane_speed_crossing_zero_is_finite_and_continuous() {
     // A swerve whose velocity passes through zero along a line, v(t) = t (ax, ay): each
     // module's contact velocity is t times its acceleration. With the module held along
