@@ -4,7 +4,7 @@
 
 mod common;
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 use wmr::model::Model;
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
 use wmr_sim::analysis::{Break, Manoeuvre, Planned, analyse};
@@ -67,6 +67,84 @@ fn errors_decay_at_the_poles() {
         vec![1, 2, 3, 4, 5],
         "one off-axle robot of every type"
     );
+}
+
+/// The heading error of an on-axle robot's trace: the angle from its rolling direction
+/// (forward or backward) to the control velocity pdot_ref + a (p_ref - p).
+fn heading_errors(m: &Model, t: &Trace, a: f64) -> Vec<(f64, f64)> {
+    let dir = m.rolling_direction().unwrap();
+    t.records
+        .iter()
+        .map(|r| {
+            let (wx, wy) = (r.reference.vx + a * r.errors[0], r.reference.vy + a * r.errors[1]);
+            let d = wmr::reference::wrap(wy.atan2(wx) - r.posture.theta - dir);
+            let d = if d > FRAC_PI_2 {
+                d - PI
+            } else if d < -FRAC_PI_2 {
+                d + PI
+            } else {
+                d
+            };
+            (r.t, d)
+        })
+        .collect()
+}
+
+/// Minus the log-slope of |d| over [from, until it falls below `fraction` of |d(from)|].
+fn decay_of(points: &[(f64, f64)], from: f64, fraction: f64) -> f64 {
+    let d0 = points.iter().find(|p| p.0 >= from).unwrap().1.abs();
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.0 >= from)
+        .take_while(|p| p.1.abs() > fraction * d0)
+        .map(|p| (p.0, p.1.abs().ln()))
+        .collect();
+    let n = pts.len() as f64;
+    let (mt, my) =
+        (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    -pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>()
+}
+
+/// On the fixed axle the origin moves only along the heading, so (6) cannot hold from
+/// any start: the heading loop makes the heading error delta to the control velocity
+/// decay at the heading pole a_h (2a by default), and every error obeys e' = -a e +
+/// sigma with |sigma| = |w| sin(delta): once aligned, it decays at its pole; started
+/// aligned, from the start. A differential drive on a circle, a = 1 1/s; a car (whose
+/// steering range bounds the curvature) from a small offset, a = 0.5 1/s.
+#[test]
+fn on_axle_errors_decay_at_the_poles_once_aligned() {
+    let models = common::catalogue();
+    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
+    let r = Circle { cx: 0.0, cy: 0.0, radius: 6.0, speed: 0.5, phase: 0.0 };
+    let s0 = r.sample(0.0);
+    for (name, a, offsets) in [
+        ("differential_drive", 1.0, [(0.1, -0.05, 0.05), (0.3, 0.0, 0.0), (0.0, 0.3, 0.5)]),
+        ("car", 0.5, [(0.1, -0.05, 0.05); 3]),
+    ] {
+        let m = get(name);
+        let dir = m.rolling_direction().unwrap();
+        let a_h = Controller::new(&m, &[a], 1e-3).unwrap().heading_pole();
+        assert_eq!(a_h, 2.0 * a);
+        for (dx, dy, dth) in offsets {
+            let start = Posture::new(s0.x + dx, s0.y + dy, s0.chi - dir + dth);
+            let t = simulate(&m, &r, &[a], start, Actuators::IDEAL, 12.0);
+            let delta = heading_errors(&m, &t, a);
+            let rate = decay_of(&delta, 0.2, 1e-3);
+            assert!((rate / a_h - 1.0).abs() < 0.01, "{name} {start:?}: delta decays at {rate}");
+            // Aligned within 1 % by 5 / a_h (a = 1: 2.5 s; fit from 3 s), then (6).
+            for k in 0..2 {
+                let e = t.decay_rate(k, 6.0 / a_h, 6.0 / a_h + 5.0, 1e-9).unwrap();
+                assert!((e / a - 1.0).abs() < 0.02, "{name} {start:?} e{k}: {e}");
+            }
+        }
+    }
+    // Started aligned (offset along the tangent, delta = 0): e_y at the pole from t = 0.
+    let dd = get("differential_drive");
+    let start = Posture::new(s0.x, s0.y + 0.3, s0.chi - dd.rolling_direction().unwrap());
+    let t = simulate(&dd, &r, &[1.0], start, Actuators::IDEAL, 12.0);
+    let e = t.fitted_decay(1, 1e-3).unwrap();
+    assert!((e - 1.0).abs() < 0.001, "aligned: e_y decays at {e}");
 }
 
 /// The derived forklift runs the same loop through the common interface.

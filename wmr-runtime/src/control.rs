@@ -93,10 +93,14 @@ pub struct Integral<F> {
 /// x, y and theta. Restricted, origin off the fixed axle (types 2, 4): the same in x, y;
 /// the robot completes omega (eq. 12). Restricted with the origin on the fixed axle: (5)
 /// cannot be realized exactly, since the origin moves only along its heading (eq. 11);
-/// the robot turns toward the direction of the control velocity with a heading loop,
-/// omega = w_t + a_h wrap(chi_control - heading) (w_t the reference's turning velocity,
-/// the feed-forward of eq. 28), and drives at the control velocity's projection on its
-/// heading (forward or backward, whichever is nearer).
+/// the robot turns toward the direction chi_c of the control velocity w = pdot_ref +
+/// A (p_ref - p) with a heading loop, omega = dchi_c/dt + a_h wrap(chi_c - heading)
+/// (the feed-forward is the control velocity's own turning rate; on the path it is the
+/// reference's w_t, eq. 28), and drives at w's projection on its heading (forward or
+/// backward, whichever is nearer). The heading error delta then decays at a_h, and each
+/// referenced error obeys e' = -a e + sigma, where sigma = |w| sin(delta) across the
+/// heading is the part of (5) the robot cannot realize: once aligned, every error
+/// decays at its pole as (6) says; from a start with delta = 0, from the start.
 #[derive(Clone, Debug)]
 pub struct Controller<K: Kinematics> {
     kin: K,
@@ -185,6 +189,11 @@ impl<K: Kinematics> Controller<K> {
     /// The poles (x, y, theta).
     pub fn poles(&self) -> [K::Float; 3] {
         self.poles
+    }
+
+    /// The heading loop's pole (used where the origin is on the fixed axle).
+    pub fn heading_pole(&self) -> K::Float {
+        self.heading_pole
     }
 
     /// The sample time.
@@ -292,7 +301,21 @@ impl<K: Kinematics> Controller<K> {
                         err = err + K::Float::PI;
                     }
                 }
-                let omega = r.w_t + self.heading_pole * err;
+                // Feed-forward of the control velocity's own turning rate, so that the
+                // heading error decays at the heading pole exactly: d(chi_control)/dt =
+                // (w x w') / |w|^2 for w = pdot_ref + A e, w' = pddot_ref + A (pdot_ref -
+                // pdot), pdot the motion along the heading commanded here and pddot_ref
+                // the reference's normal acceleration v_t w_t (eq. 23; its tangential part
+                // is left out, it turns w only where the robot is already off the path).
+                let dvx = -r.w_t * r.vy + a[0] * (r.vx - along * c);
+                let dvy = r.w_t * r.vx + a[1] * (r.vy - along * s);
+                let norm2 = vx * vx + vy * vy;
+                let chi_rate = if vx.hypot(vy) > K::Float::from_f64(1e-9) {
+                    (vx * dvy - vy * dvx) / norm2
+                } else {
+                    r.w_t
+                };
+                let omega = chi_rate + self.heading_pole * err;
                 Velocity::new(along * c, along * s, omega)
             }
             _ => Velocity::linear(vx, vy),
