@@ -75,7 +75,8 @@ pub enum DriveDynamics {
     /// The rotation rate follows the command at once.
     Ideal,
     /// Second order with the given 2 % settling time (s) and overshoot (fraction):
-    /// zeta = -ln(os) / sqrt(pi^2 + ln(os)^2), omega_n = 4 / (zeta settling).
+    /// zeta = -ln(os) / sqrt(pi^2 + ln(os)^2), omega_n = 4 / (zeta settling); solved
+    /// exactly over each step.
     SecondOrder {
         /// Settling time (s).
         settling: f64,
@@ -313,15 +314,22 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
     }
 
-    /// Advances `dt` under the commands: actuator dynamics, then the motion the actual
-    /// wheel motions produce (forward kinematics, exact arc step).
+    /// Advances `dt` under the commands, held over the step (the controller's zero-order
+    /// hold): actuator dynamics integrated exactly, then the motion that the wheel
+    /// motions, averaged over the step, produce (forward kinematics, exact arc step).
+    /// Averaging matters for the sample time's effect: moving on the motions reached at
+    /// the step's end would advance the plant by dt / 2 and hide the hold's delay.
     pub fn step(&mut self, commands: &[WheelCommand], dt: f64) -> Result<(), FkError> {
         let a = self.actuators;
+        // Each wheel's driven rotation and steering angle averaged over the step, where
+        // the loops' dynamics make them differ from the motions at its end.
+        let mut means: [Option<(f64, Option<f64>)>; MAX_WHEELS] = [None; MAX_WHEELS];
         for i in 0..self.n.min(commands.len()) {
             let spec = self.kin.wheel(i);
             let actual = &mut self.actual[i];
             let cmd = commands[i];
-            let phi = drive(a.drive, actual.phi_dot(), &mut self.rate[i], cmd.phi_dot(), dt);
+            let (phi, phi_mean) =
+                drive(a.drive, actual.phi_dot(), &mut self.rate[i], cmd.phi_dot(), dt);
             *actual = match (*actual, cmd) {
                 (WheelCommand::Fixed(mut c), _) => {
                     c.phi_dot = if spec.driven { phi } else { c.phi_dot };
@@ -336,8 +344,11 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
                         Some((lo, hi)) => k.beta.clamp(lo, hi),
                         None => k.beta,
                     };
-                    c.beta = steer(a, c.beta, target, dt);
+                    let (beta, beta_mean) = steer(a, c.beta, target, dt);
+                    c.beta = beta;
                     c.phi_dot = if spec.driven { phi } else { c.phi_dot };
+                    let rotation = if spec.driven { phi_mean } else { c.phi_dot };
+                    means[i] = Some((rotation, Some(beta_mean)));
                     WheelCommand::Orientable(c)
                 }
                 (WheelCommand::Castor(mut c), WheelCommand::Castor(k)) => {
@@ -349,6 +360,21 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
                 }
                 (same, _) => same,
             };
+            if means[i].is_none() && spec.driven {
+                means[i] = Some((phi_mean, None));
+            }
+        }
+        let mut mean = self.actual;
+        let mut averaged = false;
+        for i in 0..self.n {
+            if let Some((phi, beta)) = means[i] {
+                let mut m = mean[i].with_phi_dot(phi);
+                if let (WheelCommand::Orientable(c), Some(b)) = (&mut m, beta) {
+                    c.beta = b;
+                }
+                averaged |= m != mean[i];
+                mean[i] = m;
+            }
         }
         // Passive wheels (non-driven rotations, free castors) follow the motion: fill
         // them from the inverse kinematics of the velocity the driven ones produce.
@@ -382,8 +408,12 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
                 };
             }
         }
-        self.posture =
-            arc_step(&self.posture, body_velocity(&odo.velocity, self.posture.theta), dt);
+        let moved = if averaged {
+            self.kin.forward_from(self.posture.theta, &mean[..self.n])?.velocity
+        } else {
+            odo.velocity
+        };
+        self.posture = arc_step(&self.posture, body_velocity(&moved, self.posture.theta), dt);
         self.time += dt;
         if self.odometry.is_some() || self.estimating.is_some() {
             // What the encoders read over this step, integrated as an application would.
@@ -456,15 +486,26 @@ impl Estimating {
     }
 }
 
-/// One step of a traction loop: ideal, or second order integrated exactly enough
-/// (semi-implicit Euler, stable for omega_n dt < 2).
-fn drive(d: DriveDynamics, x: f64, rate: &mut f64, u: f64, dt: f64) -> f64 {
+/// One step of a traction loop under a command `u` held for `dt`: the rate at the
+/// step's end and its mean over the step. Ideal, or second order solved exactly
+/// (underdamped: the clamp in [`second_order`] keeps zeta below 1), so that the
+/// simulation's own step adds no numerical damping to the loop.
+fn drive(d: DriveDynamics, x: f64, rate: &mut f64, u: f64, dt: f64) -> (f64, f64) {
     match d {
-        DriveDynamics::Ideal => u,
+        DriveDynamics::Ideal => (u, u),
         DriveDynamics::SecondOrder { settling, overshoot } => {
             let (zeta, wn) = second_order(settling, overshoot);
-            *rate += (wn * wn * (u - x) - 2.0 * zeta * wn * *rate) * dt;
-            x + *rate * dt
+            let (sigma, wd) = (zeta * wn, wn * libm::sqrt(1.0 - zeta * zeta));
+            // y = x - u obeys y'' + 2 sigma y' + wn^2 y = 0.
+            let (y0, r0) = (x - u, *rate);
+            let decay = libm::exp(-sigma * dt);
+            let (s, c) = (libm::sin(wd * dt), libm::cos(wd * dt));
+            let y = decay * (y0 * c + (r0 + sigma * y0) / wd * s);
+            let r = decay * (r0 * c - (sigma * r0 + wn * wn * y0) / wd * s);
+            // The ODE integrated over the step gives the integral of y.
+            let mean = -(r - r0 + 2.0 * sigma * (y - y0)) / (wn * wn * dt);
+            *rate = r;
+            (u + y, u + mean)
         }
     }
 }
@@ -477,18 +518,25 @@ pub fn second_order(settling: f64, overshoot: f64) -> (f64, f64) {
     (zeta, 4.0 / (zeta * settling))
 }
 
-/// One step of a steering loop, with the rate limit.
-fn steer(a: Actuators, beta: f64, target: f64, dt: f64) -> f64 {
-    let mut step = match a.steer {
-        SteerDynamics::Ideal => target - beta,
+/// One step of a steering loop toward `target` held for `dt`, with the rate limit: the
+/// angle at the step's end and its mean over the step (exact for the first order; a
+/// rate-limited step moves at the limit, its mean half way).
+fn steer(a: Actuators, beta: f64, target: f64, dt: f64) -> (f64, f64) {
+    let (step, mean) = match a.steer {
+        SteerDynamics::Ideal => (target - beta, target - beta),
         SteerDynamics::FirstOrder { settling } => {
-            (target - beta) * (1.0 - libm::exp(-4.0 * dt / settling))
+            let tau = settling / 4.0;
+            let left = 1.0 - libm::exp(-dt / tau);
+            ((target - beta) * left, (target - beta) * (1.0 - tau / dt * left))
         }
     };
-    if let Some(limit) = a.steer_rate_limit {
-        step = step.clamp(-limit * dt, limit * dt);
+    match a.steer_rate_limit {
+        Some(limit) if step.abs() > limit * dt => {
+            let step = step.clamp(-limit * dt, limit * dt);
+            (beta + step, beta + step / 2.0)
+        }
+        _ => (beta + step, beta + mean),
     }
-    beta + step
 }
 
 /// One recorded instant of a closed-loop run.
