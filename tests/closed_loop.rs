@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use wmr::model::Model;
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
 use wmr_sim::analysis::{Break, Manoeuvre, Planned, analyse};
-use wmr_sim::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
+use wmr_sim::sim::{Actuators, Noise, Plant, Threshold, Trace, practical_pole_limit, run, sweep};
 
 fn simulate(
     m: &Model,
@@ -240,26 +240,74 @@ fn planned_stops_remove_the_corner_error() {
     assert!(s < 1e-3 && s < 0.005 * p, "with the stop {s} m, without {p} m");
 }
 
-fn stability_run(m: &Model, a: f64) -> Trace {
-    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
-    let act = Actuators::PAPER_FORKLIFT;
-    simulate(m, &r, &[a], Posture::new(0.3, 0.0, 0.0), act, 60.0)
+fn stability_run(m: &Model, a: f64, duration: f64, dt: f64) -> Trace {
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration };
+    let mut ctrl = Controller::new(m, &[a], dt).unwrap();
+    let mut plant = Plant::new(m, Actuators::PAPER_FORKLIFT, Posture::new(0.3, 0.0, 0.0));
+    let every = ((0.01 / dt).round() as usize).max(1);
+    run(&mut ctrl, &mut plant, &r, duration, every, |_| {}).unwrap()
 }
 
-/// Paper section V.C: with first-order steering (1.5 s) and second-order traction
-/// (3.5 s, 15 %) on a straight line at 0.5 m/s, the errors stop converging for
-/// a >= 2.2 1/s; the practical criterion is a <= 5 / (2 * 3.5) = 0.71 1/s.
+fn stability_sweep(m: &Model, poles: &[f64], duration: f64, window: f64, dt: f64) -> Threshold {
+    sweep(poles, window, false, |a| Some(stability_run(m, a, duration, dt))).1
+}
+
+/// Paper section V.C: first-order steering (1.5 s) and second-order traction (3.5 s,
+/// 15 %) on a straight line at 0.5 m/s. The paper's simulation found the errors stop
+/// converging at a = 2.2 1/s (the real forklift at about 1.2), and proposed the
+/// practical criterion a <= 5 / (2 * 3.5) = 0.71 1/s. Along the line the loop is
+/// e' = -a G(s) e with G the traction's second order, s^3 + 2 zeta wn s^2 + wn^2 s +
+/// a wn^2: stable for a < 2 zeta wn = 8 / T_s = 2.286 1/s (Routh-Hurwitz); the
+/// controller's zero-order hold, a delay of T / 2, lowers it to 8 / (T_s + 4 T) to first
+/// order in T. The sweep finds its threshold where the envelope's decay rate reaches
+/// zero at that closed form, the same for 60 s runs judged on 10 s windows and for
+/// 120 s runs on 20 s windows.
 #[test]
 fn forklift_stability_threshold() {
     let (_, fork) =
         common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
     let limit = practical_pole_limit(&[1.5, 3.5]);
     assert!((limit - 5.0 / 7.0).abs() < 1e-15);
-    assert!(stability_run(&fork, 0.71).converges(10.0, false));
-    let poles: Vec<f64> = (0..9).map(|k| 1.8 + 0.1 * k as f64).collect();
-    let (_, threshold) = sweep(&poles, 10.0, false, |a| Some(stability_run(&fork, a)));
-    let threshold = threshold.expect("some pole is unstable");
-    assert!((1.9..=2.6).contains(&threshold), "threshold {threshold}");
+    assert!(stability_run(&fork, 0.71, 60.0, 1e-3).converges(10.0, false));
+    let poles: Vec<f64> = (0..6).map(|k| 2.1 + 0.05 * k as f64).collect();
+    let closed_form = |dt: f64| 8.0 / (3.5 + 4.0 * dt);
+    let mut crossings = Vec::new();
+    for (duration, window, dt) in [(60.0, 10.0, 1e-3), (120.0, 20.0, 1e-3), (60.0, 10.0, 1e-2)] {
+        let Threshold::At { pole, below, crossing: Some(c) } =
+            stability_sweep(&fork, &poles, duration, window, dt)
+        else {
+            panic!("{duration} s, {window} s window, dt {dt}: no threshold in {poles:?}");
+        };
+        assert!(below < c && c <= pole, "{c} outside [{below}, {pole}]");
+        assert!((c - closed_form(dt)).abs() < 0.01, "dt {dt}: {c} vs {}", closed_form(dt));
+        crossings.push((pole, c));
+    }
+    // The verdict does not depend on how long one looks ...
+    let ((p60, c60), (p120, c120)) = (crossings[0], crossings[1]);
+    assert!((p60 - p120).abs() < 0.05 + 1e-9 && (c60 - c120).abs() < 0.05, "{crossings:?}");
+    // ... and a longer sample time lowers the threshold, as the hold's delay does.
+    assert!(crossings[2].1 < c60 - 0.015, "{crossings:?}");
+    // Every pole of a range converging, or none: the threshold is outside it.
+    let fast = stability_sweep(&fork, &[2.4, 2.5], 60.0, 10.0, 1e-2);
+    assert_eq!(fast, Threshold::BelowRange { first: 2.4 });
+    let slow = stability_sweep(&fork, &[1.0, 1.5], 60.0, 10.0, 1e-2);
+    assert_eq!(slow, Threshold::AboveRange { last: 1.5 });
+}
+
+/// Just above the threshold the error does not grow without bound: it settles into a
+/// sustained oscillation (about 0.24 m at a = 2.3 1/s), which is not convergence,
+/// however long the run: its envelope is no exponential, at 60 s as at 120 s.
+#[test]
+fn a_sustained_oscillation_does_not_converge() {
+    let (_, fork) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
+    for (duration, window) in [(60.0, 10.0), (120.0, 20.0)] {
+        let v = stability_run(&fork, 2.3, duration, 1e-3).verdict(window, false);
+        assert!(!v.converges, "{duration} s: {v:?}");
+        assert!(v.late_peak > 0.2 && v.level > 0.5 && v.level < 1.0, "{duration} s: {v:?}");
+        let fit = v.fit.unwrap();
+        assert!(fit.rate.abs() < 1e-3 && fit.r_squared < 0.5, "{duration} s: {v:?}");
+    }
 }
 
 /// A seeded noisy run is bit-for-bit repeatable; another seed differs.

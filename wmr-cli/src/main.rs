@@ -132,8 +132,9 @@ enum Command {
         /// Poles FROM:TO:STEP (1/s).
         #[arg(long, value_parser = parse_range)]
         poles: PoleRange,
-        /// Convergence is judged on the peak error of the last WINDOW seconds against
-        /// the WINDOW before.
+        /// Convergence is judged on the error's envelope, its peaks over quarters of
+        /// WINDOW seconds: its decay rate over the run's second half and its last level
+        /// against the first WINDOW's.
         #[arg(long, default_value_t = 10.0)]
         window: f64,
     },

@@ -8,7 +8,7 @@ use wmr::{Controller, Posture, Reference};
 use wmr_sim::analysis::{Break, Planned, analyse};
 use wmr_sim::sim::practical_pole_limit;
 use wmr_sim::spec::parse_reference;
-use wmr_sim::{Plant, Trace, run};
+use wmr_sim::{Plant, Threshold, Trace, run};
 
 /// `wmr simulate`: one closed loop, its summary, and optionally CSV and SVG.
 pub fn simulate(
@@ -86,16 +86,48 @@ pub fn sweep(
     }
     use std::fmt::Write as _;
     let mut out = format!(
-        "{}: {} over {duration} s\n{:>8} {:>10} {:>16}\n",
-        model.description.name, run.reference, "pole", "converges", "late peak [m]"
+        "{}: {} over {duration} s, dt {} s; envelope judged in quarters of {window} s\n{:>8} {:>10} {:>18} {:>10} {:>15}\n",
+        model.description.name,
+        run.reference,
+        run.dt,
+        "pole",
+        "converges",
+        "decay [1/s] (R^2)",
+        "level",
+        "late peak [m]"
     );
     for p in &points {
-        let yes = if p.converges { "yes" } else { "no" };
-        let _ = writeln!(out, "{:>8.3} {:>10} {:>16.3e}", p.pole, yes, p.late_peak);
+        let v = p.verdict;
+        let yes = if v.converges { "yes" } else { "no" };
+        let rate = v.fit.map_or("-".to_string(), |f| format!("{:.4} ({:.2})", f.rate, f.r_squared));
+        let _ = writeln!(
+            out,
+            "{:>8.3} {:>10} {:>18} {:>10.2e} {:>15.3e}",
+            p.pole, yes, rate, v.level, v.late_peak
+        );
     }
     let _ = match threshold {
-        Some(t) => writeln!(out, "threshold: the errors stop converging at a = {t:.3} 1/s"),
-        None => writeln!(out, "threshold: every pole converged"),
+        Threshold::At { pole, below, crossing } => {
+            let _ = write!(
+                out,
+                "threshold: the errors stop converging at a = {pole:.3} 1/s (a = {below:.3} converges)"
+            );
+            match crossing {
+                Some(c) => writeln!(
+                    out,
+                    "; the envelope's decay rate reaches zero at a = {c:.3} 1/s (extrapolated)"
+                ),
+                None => writeln!(out),
+            }
+        }
+        Threshold::BelowRange { first } => writeln!(
+            out,
+            "threshold: below the range: the first pole, a = {first:.3} 1/s, already does not converge"
+        ),
+        Threshold::AboveRange { last } => writeln!(
+            out,
+            "threshold: above the range: every pole up to a = {last:.3} 1/s converges"
+        ),
     };
     let settlings: Vec<f64> =
         [run.steer_settling, run.drive_settling].into_iter().flatten().collect();

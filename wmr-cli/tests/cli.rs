@@ -417,34 +417,55 @@ fn references_and_sweep_report_the_paper_results() {
     );
     let out = wmr(&["references", "robots/mecanum.yaml", "--reference", "circle:2,0.5"]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("no break"));
-    let out = wmr(&[
-        "sweep",
-        "robots/forklift.yaml",
-        "--reference",
-        "line:0.5,1.5707963267948966",
-        "--poles",
-        "2.0:2.5:0.1",
-        "--steer-settling",
-        "1.5",
-        "--drive-settling",
-        "3.5",
-        "--drive-overshoot",
-        "0.15",
-        "--start",
-        "0.3,0,0",
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).unwrap();
-    let threshold: f64 = text
-        .lines()
-        .find_map(|l| l.strip_prefix("threshold: the errors stop converging at a = "))
-        .and_then(|l| l.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("{text}"));
-    assert!((1.9..=2.6).contains(&threshold), "{text}");
+    // The forklift's stability study (paper V.C): the envelope's decay rate reaches zero
+    // at the along-track loop's Routh-Hurwitz bound with the hold's delay,
+    // 8 / (T_s + 4 T) = 8 / 3.504 = 2.283 1/s at T = 1 ms.
+    let sweep = |poles: &str| {
+        let out = wmr(&[
+            "sweep",
+            "robots/forklift.yaml",
+            "--reference",
+            "line:0.5,1.5707963267948966",
+            "--poles",
+            poles,
+            "--steer-settling",
+            "1.5",
+            "--drive-settling",
+            "3.5",
+            "--drive-overshoot",
+            "0.15",
+            "--start",
+            "0.3,0,0",
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let text = sweep("2.1:2.4:0.05");
+    assert!(
+        text.starts_with(
+            "forklift: line:0.5,1.5707963267948966 over 60 s, dt 0.001 s; envelope judged in quarters of 10 s\n"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "threshold: the errors stop converging at a = 2.300 1/s (a = 2.250 converges); the envelope's decay rate reaches zero at a = 2.283 1/s (extrapolated)\n"
+        ),
+        "{text}"
+    );
+    let row = |pole: &str| text.lines().find(|l| l.trim_start().starts_with(pole)).unwrap();
+    assert!(row("2.250").contains(" yes "), "{text}");
+    assert!(row("2.300").contains(" no "), "{text}");
     assert!(
         text.contains("practical criterion (paper V.C): a <= 5 / (2 x 3.500 s) = 0.714 1/s"),
         "{text}"
+    );
+    assert!(sweep("2.4:2.5:0.1").contains(
+        "threshold: below the range: the first pole, a = 2.400 1/s, already does not converge\n"
+    ));
+    assert!(
+        sweep("1:1.5:0.5")
+            .contains("threshold: above the range: every pole up to a = 1.500 1/s converges\n")
     );
 }
 

@@ -11,4 +11,7 @@ pub mod report;
 pub mod sim;
 pub mod spec;
 
-pub use sim::{Actuators, DriveDynamics, Noise, Plant, Rng, SteerDynamics, Trace, run, sweep};
+pub use sim::{
+    Actuators, DriveDynamics, EnvelopeFit, Noise, Plant, Rng, SteerDynamics, Threshold, Trace,
+    Verdict, run, sweep,
+};

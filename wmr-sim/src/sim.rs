@@ -618,13 +618,54 @@ impl Trace {
             .fold(0.0, f64::max)
     }
 
-    /// Whether the errors still decay at the end of the run: the peak over the last
-    /// `window` seconds is below the peak over the window before it.
+    /// Whether the errors converge: [`Trace::verdict`]'s answer.
     pub fn converges(&self, window: f64, full: bool) -> bool {
+        self.verdict(window, full).converges
+    }
+
+    /// How the errors (x, y, and theta if `full`) end, judged on their envelope: the
+    /// peaks over consecutive quarters of `window`. An exponential is fitted to it over
+    /// the run's second half (after the start's transient); the level is the last
+    /// quarter's peak against the first window's. The errors converge where the level
+    /// is below 1 and the envelope decays exponentially (a positive rate, R^2 at least
+    /// 0.9), or, decaying or not, once they settle within 2 % of the start (a noise
+    /// floor; an envelope at the numerical floor has no fit). A sustained oscillation
+    /// above that band does not converge. The verdict rests on the rate, which a longer
+    /// run measures more precisely but does not change, so it does not depend on how
+    /// long one looks.
+    pub fn verdict(&self, window: f64, full: bool) -> Verdict {
         let end = self.records.last().map_or(0.0, |r| r.t);
-        let late = self.envelope(end - window, end + 1.0, full);
-        let before = self.envelope(end - 2.0 * window, end - window, full);
-        late.is_finite() && late < before
+        let late_peak = self.envelope(end - window, end + 1.0, full);
+        let k = if full { 3 } else { 2 };
+        let finite = self.records.iter().all(|r| r.errors[..k].iter().all(|e| e.is_finite()));
+        let quarter = window / 4.0;
+        let start = self.envelope(f64::NEG_INFINITY, window, full);
+        let fails = Verdict { converges: false, fit: None, level: f64::INFINITY, late_peak };
+        if !finite || quarter.is_nan() || quarter <= 0.0 || end < 2.0 * window {
+            return fails;
+        }
+        let quarters = libm::floor(end / quarter + 1e-9) as usize;
+        let peaks: Vec<(f64, f64)> = (0..quarters)
+            .map(|i| {
+                let from = i as f64 * quarter;
+                (from + quarter / 2.0, self.envelope(from, from + quarter, full))
+            })
+            .collect();
+        let last = peaks.last().map_or(f64::INFINITY, |p| p.1);
+        let level = if start > 0.0 { last / start } else { 0.0 };
+        // Below this the envelope is rounding, not motion.
+        let floor = 1e-9 * start;
+        let late: Vec<(f64, f64)> = peaks
+            .iter()
+            .filter(|p| p.0 >= end / 2.0 && p.1 > floor)
+            .map(|p| (p.0, libm::log(p.1)))
+            .collect();
+        let fit = fit_envelope(&late);
+        // Decaying means decaying exponentially, as a linear mode does: a sustained
+        // oscillation's envelope wanders about a level that no exponential explains.
+        let decays = fit.is_some_and(|f| f.rate > 0.0 && f.r_squared >= EXPONENTIAL);
+        let converges = level < 1.0 && (decays || level <= SETTLED);
+        Verdict { converges, fit, level, late_peak }
     }
 
     /// The decay rate (1/s) of a coordinate's error, fitted on its clean exponential
@@ -732,37 +773,224 @@ where
     Ok(trace)
 }
 
+/// The least-squares line through (t, ln e) points (from three on): minus its slope,
+/// and the share of the points' variance it explains.
+fn fit_envelope(pts: &[(f64, f64)]) -> Option<EnvelopeFit> {
+    if pts.len() < 3 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mt, my) =
+        (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mt) * (p.0 - mt)).sum();
+    let syy: f64 = pts.iter().map(|p| (p.1 - my) * (p.1 - my)).sum();
+    if sxx.is_nan() || sxx <= 0.0 {
+        return None;
+    }
+    let slope = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>() / sxx;
+    let residual: f64 = pts.iter().map(|p| (p.1 - my - slope * (p.0 - mt)).powi(2)).sum();
+    let r_squared = if syy > 0.0 { 1.0 - residual / syy } else { 0.0 };
+    Some(EnvelopeFit { rate: -slope, r_squared })
+}
+
+/// An exponential fitted to an error envelope.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvelopeFit {
+    /// Decay rate (1/s); negative where the envelope grows.
+    pub rate: f64,
+    /// The share of ln(envelope)'s variance the exponential explains (R^2): near 1
+    /// for a mode decaying or growing, small for a sustained oscillation.
+    pub r_squared: f64,
+}
+
+/// How a run's errors end ([`Trace::verdict`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Verdict {
+    /// Whether the errors converge.
+    pub converges: bool,
+    /// The exponential fitted to the envelope over the run's second half; `None` where
+    /// the envelope is at the numerical floor or the run is too short to fit one.
+    pub fit: Option<EnvelopeFit>,
+    /// The envelope's last quarter window against its first window (infinite for a
+    /// run too short to judge or with non-finite errors).
+    pub level: f64,
+    /// Peak error over the last window (m).
+    pub late_peak: f64,
+}
+
+/// The share of an envelope's variance an exponential must explain for a decay.
+const EXPONENTIAL: f64 = 0.9;
+/// The band (against the start) within which errors have settled, as a 2 % settling
+/// time counts them.
+const SETTLED: f64 = 0.02;
+
 /// One pole of a stability sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepPoint {
     /// The pole (1/s).
     pub pole: f64,
-    /// Whether the errors still decayed at the end of the run.
-    pub converges: bool,
-    /// Peak error over the last window (m).
-    pub late_peak: f64,
+    /// Whether the errors converge, the envelope's rate and level; a run that could not
+    /// be simulated does not converge.
+    pub verdict: Verdict,
 }
 
-/// The stability study: runs `simulate` for each pole and reports whether its errors
-/// converge (see [`Trace::converges`], over the last `window` seconds). The threshold
-/// is the first pole of the sweep that does not converge.
+impl SweepPoint {
+    /// Whether the errors converge.
+    pub fn converges(&self) -> bool {
+        self.verdict.converges
+    }
+}
+
+/// Where a sweep's errors stop converging.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Threshold {
+    /// `pole` is the first that does not converge after `below`, which does.
+    /// `crossing` is where the envelope's decay rate reaches zero, extrapolated from
+    /// the last two converging poles' rates, where it falls in [`below`, `pole`].
+    At {
+        /// The first pole that does not converge (1/s).
+        pole: f64,
+        /// The pole before it (1/s).
+        below: f64,
+        /// The decay rate's zero (1/s).
+        crossing: Option<f64>,
+    },
+    /// The first pole already does not converge: the threshold is below the range.
+    BelowRange {
+        /// The sweep's first pole (1/s).
+        first: f64,
+    },
+    /// Every pole converges: the threshold is above the range.
+    AboveRange {
+        /// The sweep's last pole (1/s).
+        last: f64,
+    },
+}
+
+impl Threshold {
+    /// The first pole that does not converge, where the sweep saw the change.
+    pub fn pole(&self) -> Option<f64> {
+        match self {
+            Threshold::At { pole, .. } => Some(*pole),
+            _ => None,
+        }
+    }
+}
+
+/// The stability study: runs `simulate` for each pole (increasing) and judges whether
+/// its errors converge ([`Trace::verdict`] with `window`), then where they stop.
 pub fn sweep(
     poles: &[f64],
     window: f64,
     full: bool,
     mut simulate: impl FnMut(f64) -> Option<Trace>,
-) -> (Vec<SweepPoint>, Option<f64>) {
+) -> (Vec<SweepPoint>, Threshold) {
     let mut points = Vec::new();
     for &pole in poles {
-        let (converges, late_peak) = match simulate(pole) {
-            Some(t) => {
-                let end = t.records.last().map_or(0.0, |r| r.t);
-                (t.converges(window, full), t.envelope(end - window, end + 1.0, full))
-            }
-            None => (false, f64::INFINITY),
+        let verdict = match simulate(pole) {
+            Some(t) => t.verdict(window, full),
+            None => Verdict {
+                converges: false,
+                fit: None,
+                level: f64::INFINITY,
+                late_peak: f64::INFINITY,
+            },
         };
-        points.push(SweepPoint { pole, converges, late_peak });
+        points.push(SweepPoint { pole, verdict });
     }
-    let threshold = points.iter().find(|p| !p.converges).map(|p| p.pole);
+    let threshold = match points.iter().position(|p| !p.converges()) {
+        Some(0) => Threshold::BelowRange { first: points[0].pole },
+        None => Threshold::AboveRange { last: points.last().map_or(f64::NAN, |p| p.pole) },
+        Some(i) => {
+            let (pole, below) = (points[i].pole, points[i - 1].pole);
+            let rate = |p: &SweepPoint| p.verdict.fit.map(|f| f.rate);
+            let crossing = match (i >= 2).then(|| (&points[i - 2], &points[i - 1])) {
+                Some((a, b)) => match (rate(a), rate(b)) {
+                    (Some(ra), Some(rb)) if ra > rb && rb > 0.0 => {
+                        Some(b.pole + rb * (b.pole - a.pole) / (ra - rb))
+                            .filter(|c| (below..=pole).contains(c))
+                    }
+                    _ => None,
+                },
+                None => None,
+            };
+            Threshold::At { pole, below, crossing }
+        }
+    };
     (points, threshold)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A trace whose x error is `e(t)`, sampled every 10 ms for `duration`.
+    fn trace(duration: f64, e: impl Fn(f64) -> f64) -> Trace {
+        let records = (0..=(duration * 100.0).round() as usize)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                Record {
+                    t,
+                    reference: Sample::default(),
+                    posture: Posture::new(0.0, 0.0, 0.0),
+                    errors: [e(t), 0.0, 0.0],
+                    commands: Vec::new(),
+                    actual: Vec::new(),
+                    estimate: None,
+                }
+            })
+            .collect();
+        Trace { records, ..Trace::default() }
+    }
+
+    #[test]
+    fn the_verdict_rests_on_the_envelope_not_on_the_run_length() {
+        for (duration, window) in [(60.0, 10.0), (120.0, 20.0)] {
+            // A slowly decaying oscillation: its rate, however long one looks.
+            let slow = trace(duration, |t| 0.3 * libm::exp(-0.01 * t) * libm::cos(2.2 * t));
+            let v = slow.verdict(window, false);
+            let fit = v.fit.unwrap();
+            assert!(v.converges && (fit.rate / 0.01 - 1.0).abs() < 0.02, "{v:?}");
+            // The same growing: no.
+            let grows = trace(duration, |t| 0.3 * libm::exp(0.01 * t) * libm::cos(2.2 * t));
+            let v = grows.verdict(window, false);
+            assert!(!v.converges && (v.fit.unwrap().rate / -0.01 - 1.0).abs() < 0.02, "{v:?}");
+            // A sustained oscillation below the start, beating: no exponential, no.
+            let beats = trace(duration, |t| {
+                0.3 * libm::exp(-t) + 0.2 * libm::cos(2.2 * t) * (1.0 + 0.1 * libm::cos(0.7 * t))
+            });
+            let v = beats.verdict(window, false);
+            assert!(!v.converges && v.level > 0.2 && v.level < 1.0, "{v:?}");
+            // A noise floor below 2 % of the start has settled.
+            let floor = trace(duration, |t| 0.3 * libm::exp(-t) + 1e-4 * libm::sin(37.0 * t));
+            assert!(floor.converges(window, false));
+            // The numerical floor: nothing left to fit.
+            let v = trace(duration, |t| 0.3 * libm::exp(-2.0 * t)).verdict(window, false);
+            assert!(v.converges && v.fit.is_none() && v.level < 1e-9, "{v:?}");
+        }
+        // Too short to judge, and non-finite errors, do not converge.
+        assert!(!trace(15.0, |t| libm::exp(-t)).converges(10.0, false));
+        assert!(!trace(60.0, |t| if t > 30.0 { f64::NAN } else { 0.1 }).converges(10.0, false));
+    }
+
+    #[test]
+    fn sweeps_say_where_the_threshold_is_or_that_it_is_outside() {
+        // Rates falling through zero at a = 2.25: extrapolated from the last two.
+        let rate = |a: f64| 0.2 * (2.25 - a);
+        let run = |a: f64| Some(trace(60.0, move |t| 0.3 * libm::exp(-rate(a) * t)));
+        let (points, threshold) = sweep(&[2.0, 2.1, 2.2, 2.3], 10.0, false, run);
+        assert_eq!(
+            points.iter().map(|p| p.converges()).collect::<Vec<_>>(),
+            [true; 3].iter().copied().chain([false]).collect::<Vec<_>>()
+        );
+        let Threshold::At { pole, below, crossing: Some(c) } = threshold else {
+            panic!("{threshold:?}")
+        };
+        assert_eq!((pole, below), (2.3, 2.2));
+        assert!((c - 2.25).abs() < 1e-3, "{c}");
+        assert_eq!(sweep(&[2.3, 2.4], 10.0, false, run).1, Threshold::BelowRange { first: 2.3 });
+        assert_eq!(sweep(&[2.0, 2.1], 10.0, false, run).1, Threshold::AboveRange { last: 2.1 });
+        // A run that cannot be simulated does not converge.
+        assert_eq!(sweep(&[1.0], 10.0, false, |_| None).1, Threshold::BelowRange { first: 1.0 });
+    }
 }
