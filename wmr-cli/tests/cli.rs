@@ -361,6 +361,10 @@ fn simulate_writes_a_csv_whose_errors_decay_at_the_pole() {
             "e_x",
             "e_y",
             "e_theta",
+            "v_cmd",
+            "v",
+            "omega_cmd",
+            "omega",
             "left_phi_dot_cmd",
             "left_phi_dot",
             "right_phi_dot_cmd",
@@ -390,6 +394,14 @@ fn simulate_writes_a_csv_whose_errors_decay_at_the_pole() {
             "column {col}: rate {} for pole {pole}",
             -slope
         );
+    }
+    // Ideal low level: the robot moves at the velocity commanded (v, omega against
+    // v_cmd, omega_cmd), and v is the speed the posture's own differences show.
+    for w in rows.windows(2) {
+        let (r, next) = (&w[0], &w[1]);
+        assert!((r[10] - r[11]).abs() < 1e-9 && (r[12] - r[13]).abs() < 1e-9, "{r:?}");
+        let moved = (next[4] - r[4]).hypot(next[5] - r[5]) / (next[0] - r[0]);
+        assert!((moved - r[11]).abs() < 0.02 * r[11], "{moved} against v = {}", r[11]);
     }
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     std::fs::remove_dir_all(&dir).ok();

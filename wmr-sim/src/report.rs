@@ -2,10 +2,10 @@
 //! fitted decay rate of each referenced coordinate), the time series as CSV, and SVG
 //! plots. Generic over the robot's [`Kinematics`].
 
-use crate::sim::Trace;
+use crate::sim::{Record, Trace};
 use plotters::prelude::*;
 use std::fmt::Write as _;
-use wmr_runtime::{AxleCase, Kinematics, WheelCommand, WheelKind};
+use wmr_runtime::{AxleCase, Kinematics, Posture, Rates, WheelCommand, WheelKind};
 
 /// How many coordinates the planner gives (x, y, and theta for full maneuverability).
 pub fn referenced<K: Kinematics>(robot: &K) -> usize {
@@ -87,11 +87,20 @@ fn steering(c: &WheelCommand) -> Option<f64> {
     c.beta()
 }
 
+/// The forward velocity (the speed of the origin of R, eq. 22 applied to the robot)
+/// and the turning velocity of a robot velocity.
+pub fn forward_turning(v: &Rates) -> (f64, f64) {
+    (v.vx.hypot(v.vy), v.omega)
+}
+
 /// The time series as CSV. Columns: `t`, `x_ref`, `y_ref`, `theta_ref`, `x`, `y`,
-/// `theta`, `e_x`, `e_y`, `e_theta`, then per wheel `NAME_phi_dot_cmd`,
-/// `NAME_phi_dot` (actual), and for steerable wheels `NAME_beta_cmd`, `NAME_beta`.
+/// `theta`, `e_x`, `e_y`, `e_theta`, `v_cmd`, `v`, `omega_cmd`, `omega` (the robot's
+/// forward and turning velocities commanded and actual, [`forward_turning`]: the
+/// paper's Fig. 9(c)), then per wheel `NAME_phi_dot_cmd`, `NAME_phi_dot` (actual), and
+/// for steerable wheels `NAME_beta_cmd`, `NAME_beta`.
 pub fn csv<K: Kinematics>(robot: &K, trace: &Trace) -> String {
-    let mut out = String::from("t,x_ref,y_ref,theta_ref,x,y,theta,e_x,e_y,e_theta");
+    let mut out =
+        String::from("t,x_ref,y_ref,theta_ref,x,y,theta,e_x,e_y,e_theta,v_cmd,v,omega_cmd,omega");
     let n = robot.wheel_count();
     let steered =
         |i: usize| matches!(robot.wheel(i).kind, WheelKind::Orientable | WheelKind::Castor);
@@ -106,9 +115,11 @@ pub fn csv<K: Kinematics>(robot: &K, trace: &Trace) -> String {
     for r in &trace.records {
         let s = &r.reference;
         let p = &r.posture;
+        let (v_cmd, w_cmd) = forward_turning(&r.commanded);
+        let (v, w) = forward_turning(&r.velocity);
         let _ = write!(
             out,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{v_cmd},{v},{w_cmd},{w}",
             r.t, s.x, s.y, s.theta, p.x, p.y, p.theta, r.errors[0], r.errors[1], r.errors[2]
         );
         for i in 0..n {
@@ -165,9 +176,82 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A step of about an eighth of `span`, the nearest of 1, 2, 5 times a power of ten.
+fn snapshot_step(span: f64) -> f64 {
+    let raw = (span / 8.0).max(1e-3);
+    let decade = libm::pow(10.0, libm::floor(libm::log10(raw)));
+    let nearest = |a: &f64, b: &f64| libm::log(a / raw).abs().total_cmp(&libm::log(b / raw).abs());
+    [1.0, 2.0, 5.0, 10.0].into_iter().map(|k| k * decade).min_by(nearest).unwrap_or(raw)
+}
+
+/// The records at which the robot is drawn: every `every` seconds, and where a planned
+/// stop begins and ends.
+fn snapshots(trace: &Trace, every: f64) -> Vec<&Record> {
+    let mut out: Vec<&Record> = Vec::new();
+    let mut next = 0.0;
+    let mut holding = false;
+    for r in &trace.records {
+        let edge = r.reference.hold != holding;
+        holding = r.reference.hold;
+        if r.t + 1e-9 >= next || edge {
+            if r.t + 1e-9 >= next {
+                next += every;
+            }
+            out.push(r);
+        }
+    }
+    out
+}
+
+/// A line segment in G.
+type Segment = [(f64, f64); 2];
+/// A robot drawn: its wheels and the spokes from the origin of R to them.
+type Outline = (Vec<Segment>, Vec<Segment>);
+/// (forward, turning) velocity.
+type Motion = (f64, f64);
+
+/// The robot drawn at a posture as the paper's figures draw it: each wheel a segment
+/// along its rolling direction at its angle (commanded for orientable wheels, sensed
+/// for castors), joined to the origin of R. Returns the wheel segments and the spokes.
+fn robot_outline<K: Kinematics<Float = f64>>(
+    robot: &K,
+    p: &Posture,
+    commands: &[WheelCommand],
+    actual: &[WheelCommand],
+) -> Outline {
+    let n = robot.wheel_count();
+    let size = (0..n)
+        .map(|i| robot.wheel(i).position)
+        .map(|(x, y)| x.hypot(y))
+        .fold(0.0, f64::max)
+        .max(robot.scale());
+    let half = (0.12 * size).max(0.02);
+    let (s, c) = p.theta.sin_cos();
+    let to_g = |x: f64, y: f64| (p.x + x * c - y * s, p.y + x * s + y * c);
+    let mut wheels = Vec::new();
+    let mut spokes = Vec::new();
+    for i in 0..n {
+        let w = robot.wheel(i);
+        let beta = match w.kind {
+            WheelKind::Orientable => commands.get(i).and_then(|c| c.beta()),
+            WheelKind::Castor => actual.get(i).and_then(|c| c.beta()),
+            WheelKind::Fixed | WheelKind::Swedish => None,
+        }
+        .unwrap_or(w.initial_angle);
+        // A wheel with axle angle beta rolls along (-sin beta, cos beta) in R.
+        let (sb, cb) = beta.sin_cos();
+        let (x, y) = w.position;
+        wheels.push([to_g(x + half * sb, y - half * cb), to_g(x - half * sb, y + half * cb)]);
+        spokes.push([to_g(0.0, 0.0), to_g(x, y)]);
+    }
+    (wheels, spokes)
+}
+
 /// Plots a person would look at: the path (reference, tracked point, midpoint of the
-/// fixed wheels, and where the plant localizes by an estimate, the estimate and its
-/// fixes), the errors, the steering angles and the wheel speeds over time.
+/// fixed wheels, the robot itself every few seconds, and where the plant localizes by
+/// an estimate, the estimate and its fixes), the errors, the steering angles, the wheel
+/// speeds, and the robot's forward and turning velocities commanded and actual with
+/// their differences (the paper's Fig. 9(c)).
 pub fn svg<K: Kinematics<Float = f64>>(
     robot: &K,
     trace: &Trace,
@@ -183,10 +267,10 @@ fn draw<K: Kinematics<Float = f64>>(
     title: &str,
     path: &str,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (1200, 900)).into_drawing_area();
+    let root = SVGBackend::new(path, (1200, 1350)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 22))?;
-    let panels = root.split_evenly((2, 2));
+    let panels = root.split_evenly((3, 2));
     let recs = &trace.records;
     let t_end = recs.last().map_or(1.0, |r| r.t).max(1e-3);
     let n = robot.wheel_count();
@@ -199,8 +283,16 @@ fn draw<K: Kinematics<Float = f64>>(
             recs.iter().flat_map(|r| [r.reference.x, r.posture.x]).chain(mids.iter().map(|m| m.0));
         let ys =
             recs.iter().flat_map(|r| [r.reference.y, r.posture.y]).chain(mids.iter().map(|m| m.1));
-        let (x0, x1) = bounds(xs);
-        let (y0, y1) = bounds(ys);
+        // The robots drawn stay inside the plot.
+        let every = snapshot_step(t_end);
+        let shots = snapshots(trace, every);
+        let outlines: Vec<(f64, Outline)> = shots
+            .iter()
+            .map(|r| (r.t, robot_outline(robot, &r.posture, &r.commands, &r.actual)))
+            .collect();
+        let ends = || outlines.iter().flat_map(|(_, (w, _))| w.iter().flatten().copied());
+        let (x0, x1) = bounds(xs.chain(ends().map(|p| p.0)));
+        let (y0, y1) = bounds(ys.chain(ends().map(|p| p.1)));
         // Equal scales on both axes.
         let span = (x1 - x0).max(y1 - y0);
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
@@ -241,7 +333,39 @@ fn draw<K: Kinematics<Float = f64>>(
                 .label("fixed wheels' midpoint")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
         }
-        ch.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        // The robot every few seconds and at planned stops: the reader sees a backward
+        // start or a reorientation rather than infers it.
+        let body = RGBColor(90, 90, 90);
+        for (k, (t, (wheels, spokes))) in outlines.into_iter().enumerate() {
+            let origin = spokes.first().map(|s| s[0]);
+            ch.draw_series(
+                spokes.into_iter().map(|s| PathElement::new(s.to_vec(), body.mix(0.5))),
+            )?;
+            let series = ch.draw_series(
+                wheels.into_iter().map(|w| PathElement::new(w.to_vec(), body.stroke_width(3))),
+            )?;
+            if k == 0 {
+                series
+                    .label(format!(
+                        "robot every {every} s and at stops (wheels at their commanded angles)"
+                    ))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], body.stroke_width(3))
+                    });
+            }
+            if let Some(o) = origin {
+                ch.draw_series(std::iter::once(Text::new(
+                    format!("{t:.1} s"),
+                    o,
+                    ("sans-serif", 11).into_font().color(&body),
+                )))?;
+            }
+        }
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.7))
+            .border_style(BLACK)
+            .draw()?;
     }
     // Errors.
     {
@@ -302,6 +426,55 @@ fn draw<K: Kinematics<Float = f64>>(
                 .border_style(BLACK)
                 .draw()?;
         }
+    }
+    // The robot's forward and turning velocities, and their errors (Fig. 9(c)).
+    let motion: Vec<(f64, Motion, Motion)> = recs
+        .iter()
+        .map(|r| (r.t, forward_turning(&r.commanded), forward_turning(&r.velocity)))
+        .collect();
+    {
+        let (lo, hi) = bounds(motion.iter().flat_map(|(_, c, a)| [c.0, c.1, a.0, a.1]));
+        let mut ch = ChartBuilder::on(&panels[4])
+            .caption(
+                "forward v and turning omega velocities (command, actual dashed)",
+                ("sans-serif", 16),
+            )
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+        ch.configure_mesh().x_desc("t [s]").y_desc("m/s, rad/s").draw()?;
+        for (k, (name, color)) in [("v", RED), ("omega", BLUE)].into_iter().enumerate() {
+            let pick = |x: (f64, f64)| if k == 0 { x.0 } else { x.1 };
+            ch.draw_series(LineSeries::new(motion.iter().map(|m| (m.0, pick(m.1))), &color))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            let actual: Vec<(f64, f64)> = motion.iter().map(|m| (m.0, pick(m.2))).collect();
+            ch.draw_series(DashedLineSeries::new(actual, 6, 4, color.into()))?;
+        }
+        ch.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    }
+    {
+        // The last record has no step after it to compare its command with.
+        let errors: Vec<(f64, f64, f64)> = motion[..motion.len().saturating_sub(1)]
+            .iter()
+            .map(|(t, c, a)| (*t, c.0 - a.0, c.1 - a.1))
+            .collect();
+        let (lo, hi) = bounds(errors.iter().flat_map(|e| [e.1, e.2]));
+        let mut ch = ChartBuilder::on(&panels[5])
+            .caption("velocity errors, command - actual (Fig. 9(c))", ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+        ch.configure_mesh().x_desc("t [s]").y_desc("m/s, rad/s").draw()?;
+        ch.draw_series(LineSeries::new(errors.iter().map(|e| (e.0, e.1)), &RED))?
+            .label("v_cmd - v")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        ch.draw_series(LineSeries::new(errors.iter().map(|e| (e.0, e.2)), &BLUE))?
+            .label("omega_cmd - omega")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        ch.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
     }
     root.present()?;
     Ok(())

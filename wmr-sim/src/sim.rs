@@ -11,7 +11,7 @@ use wmr_runtime::control::{arc_step, body_velocity};
 use wmr_runtime::reference::wrap;
 use wmr_runtime::{
     ControlError, Controller, DeadReckoning, EstimateError, Estimator, Fix, FkError, GyroReading,
-    Kinematics, MAX_WHEELS, Posture, Reference, Sample, Velocity, WheelCommand, WheelKind,
+    Kinematics, MAX_WHEELS, Posture, Rates, Reference, Sample, Velocity, WheelCommand, WheelKind,
 };
 
 /// Steps of history the plant's estimator keeps: late fixes up to this many control
@@ -180,6 +180,7 @@ pub struct Plant<K: Kinematics<Float = f64>> {
     odometry: Option<DeadReckoning<f64>>,
     estimating: Option<Box<Estimating>>,
     time: f64,
+    velocity: Rates,
 }
 
 impl<K: Kinematics<Float = f64>> Plant<K> {
@@ -204,6 +205,7 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
             odometry: None,
             estimating: None,
             time: 0.0,
+            velocity: Rates::default(),
         }
     }
 
@@ -255,6 +257,12 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
     /// The dead reckoning, when the plant localizes by it.
     pub fn odometry(&self) -> Option<&DeadReckoning<f64>> {
         self.odometry.as_ref()
+    }
+
+    /// The robot's velocity over the last step: the forward kinematics of the wheel
+    /// motions averaged over it (zero before the first step).
+    pub fn velocity(&self) -> Rates {
+        self.velocity
     }
 
     /// The actual wheel motions (what encoders would read).
@@ -413,6 +421,7 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         } else {
             odo.velocity
         };
+        self.velocity = moved;
         self.posture = arc_step(&self.posture, body_velocity(&moved, self.posture.theta), dt);
         self.time += dt;
         if self.odometry.is_some() || self.estimating.is_some() {
@@ -554,6 +563,13 @@ pub struct Record {
     pub commands: Vec<WheelCommand>,
     /// The actual wheel motions.
     pub actual: Vec<WheelCommand>,
+    /// The robot velocity commanded: the control velocity (eq. 5), omega completed by
+    /// the robot where it fixes it (the last one a step could give).
+    pub commanded: Rates,
+    /// The robot's actual velocity over the step the command is held for (the
+    /// forward kinematics of the wheel motions averaged over it; the last record keeps
+    /// the step before). The paper's Fig. 9(c) sets the two side by side.
+    pub velocity: Rates,
     /// The posture the controller was given, where the plant localizes by odometry or
     /// an estimator (after the step's measurements).
     pub estimate: Option<Posture>,
@@ -733,13 +749,17 @@ where
     let mut trace = Trace::default();
     let mut sensed = [0.0; MAX_WHEELS];
     let mut last: [WheelCommand; MAX_WHEELS] = plant.actual;
+    let mut commanded = Rates::default();
     for k in 0..=steps {
         let t = k as f64 * dt;
         let r = reference.sample(t);
         let p = plant.measured_posture();
         plant.measured_angles(&mut sensed[..n]);
         match controller.step(&r, &p, &sensed[..n]) {
-            Ok(out) => last[..n].copy_from_slice(out.wheels),
+            Ok(out) => {
+                last[..n].copy_from_slice(out.wheels);
+                commanded = out.velocity;
+            }
             Err(ControlError::Kinematics(_)) => trace.failed_steps += 1,
             Err(ControlError::NonFinite(w)) => return Err(ControlError::NonFinite(w)),
             Err(_) => trace.failed_steps += 1,
@@ -753,6 +773,8 @@ where
                 errors: [r.x - pt.x, r.y - pt.y, wrap(r.theta - pt.theta)],
                 commands: last[..n].to_vec(),
                 actual: plant.wheels().to_vec(),
+                commanded,
+                velocity: Rates::default(),
                 estimate: plant
                     .odometry()
                     .map(|o| o.posture)
@@ -762,6 +784,11 @@ where
         }
         if k < steps && plant.step(&last[..n], dt).is_err() {
             trace.failed_steps += 1;
+        }
+        if k % record_every.max(1) == 0
+            && let Some(record) = trace.records.last_mut()
+        {
+            record.velocity = plant.velocity();
         }
     }
     trace.drift = plant.odometry().map(|o| {
@@ -936,6 +963,8 @@ mod tests {
                     errors: [e(t), 0.0, 0.0],
                     commands: Vec::new(),
                     actual: Vec::new(),
+                    commanded: Rates::default(),
+                    velocity: Rates::default(),
                     estimate: None,
                 }
             })
