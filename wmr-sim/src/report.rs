@@ -293,18 +293,19 @@ fn draw<K: Kinematics<Float = f64>>(
         let ends = || outlines.iter().flat_map(|(_, (w, _))| w.iter().flatten().copied());
         let (x0, x1) = bounds(xs.chain(ends().map(|p| p.0)));
         let (y0, y1) = bounds(ys.chain(ends().map(|p| p.1)));
-        // Equal scales on both axes.
-        let span = (x1 - x0).max(y1 - y0);
+        // Equal scales on both axes: the spans in the plot area's proportions (the
+        // panel less its margins, label areas and caption).
+        let (w, h) = panels[0].dim_in_pixel();
+        let aspect = (f64::from(w) - 65.0).max(1.0) / (f64::from(h) - 76.0).max(1.0);
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let half_y = ((x1 - x0) / aspect).max(y1 - y0) / 2.0;
+        let half_x = half_y * aspect;
         let mut ch = ChartBuilder::on(&panels[0])
             .caption("path in G", ("sans-serif", 16))
             .margin(10)
             .x_label_area_size(30)
             .y_label_area_size(45)
-            .build_cartesian_2d(
-                cx - span / 2.0..cx + span / 2.0,
-                cy - span / 2.0..cy + span / 2.0,
-            )?;
+            .build_cartesian_2d(cx - half_x..cx + half_x, cy - half_y..cy + half_y)?;
         ch.configure_mesh().x_desc("x [m]").y_desc("y [m]").draw()?;
         ch.draw_series(LineSeries::new(
             recs.iter().map(|r| (r.reference.x, r.reference.y)),
