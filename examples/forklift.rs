@@ -4,12 +4,15 @@
 //! Shows: the errors decay at rate 2; the start is a backward manoeuvre (the control
 //! does not tell forward from backward); the steering angle has the pi step of the
 //! two-quadrant form (43) forced by the +/-90 degree range, and the pi/2 step at the
-//! corner that Table 4 flags (chi jumps); with a finite steering rate the corner costs
-//! a tracking error, and the planned stop (hold, reorient, continue) removes it.
+//! corner that Table 4 flags (chi jumps); analysed from the start, the path the loop
+//! drives from the null posture needs the wheel turned before it starts and a half-turn
+//! where it reverses, and the plan makes both at rest; with a finite steering rate the
+//! corner costs a tracking error, and the planned stop (hold, reorient, continue)
+//! removes it.
 
 use std::f64::consts::FRAC_PI_2;
 use wmr::{Polyline, Posture, Reference, WheelCommand};
-use wmr_sim::analysis::{Planned, analyse};
+use wmr_sim::analysis::{Planned, analyse, plan};
 use wmr_sim::sim::Actuators;
 
 #[path = "common/demo.rs"]
@@ -79,6 +82,35 @@ fn main() -> Result<(), String> {
             println!("  t = {:.2} s: beta3 steps by {step:+.3} rad: {why}", b.0);
         }
     }
+
+    // The start, analysed on the path (6) drives from the null posture, and planned:
+    // every steering jump then happens at rest.
+    let null = Posture::new(0.0, 0.0, 0.0);
+    let (planned_start, events) = plan(&&model, path.clone(), 16.0, null, [2.0; 3], 0.5);
+    println!("\nfrom the null posture, the connected reference (eq. 6 from the start) breaks:");
+    for e in &events {
+        println!("  t = {:.3} s: {:?}, jump {:.4}: {}", e.t, e.what, e.jump, e.manoeuvre.as_str());
+    }
+    let start_demo = Demo {
+        reference: &planned_start,
+        duration: planned_start.duration(),
+        name: "forklift_fig7_planned_start",
+        ..fig7
+    };
+    let (_, t) = demo(&start_demo)?;
+    let at_rest = t
+        .records
+        .windows(2)
+        .filter(|w| match (w[0].commands.get(2), w[1].commands.get(2)) {
+            (Some(a), Some(b)) => (a.beta().unwrap_or(0.0) - b.beta().unwrap_or(0.0)).abs() > 0.1,
+            _ => false,
+        })
+        .all(|w| w[1].reference.v_t < 1e-9);
+    println!(
+        "  planned ({} stops): peak error {:.1e} m; the steering jumps only at rest: {at_rest}",
+        planned_start.stops.len(),
+        t.envelope(0.0, 99.0, false)
+    );
 
     // With a steering rate of 1 rad/s the corner costs an error; the planned stop
     // (Table 4's manoeuvre) removes it. Start on the path, aligned with it.

@@ -1,13 +1,13 @@
 //! The three nested loops running: error decay at the poles (eq. 6), the on-axle
-//! heading loop, Table 4 as an analysis, planned stops, the forklift stability study
-//! (paper section V.C) and repeatable noisy runs.
+//! heading loop, planned stops, the forklift stability study (paper section V.C) and
+//! repeatable noisy runs. Table 4's rows: tests/table4.rs.
 
 mod common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use wmr::model::Model;
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
-use wmr_sim::analysis::{Break, Manoeuvre, Planned, analyse};
+use wmr_sim::analysis::{Planned, analyse};
 use wmr_sim::sim::{Actuators, Noise, Plant, Threshold, Trace, practical_pole_limit, run, sweep};
 
 fn simulate(
@@ -177,49 +177,6 @@ fn poles_must_respect_the_sample_time() {
 
 fn fig7() -> Polyline<Vec<[f64; 2]>> {
     Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 }
-}
-
-/// Table 4: the forklift (type 4 off axle) breaks chi C0 at the polyline's corner and
-/// nothing on a circle; a type 1 robot tracks the polyline with no event.
-#[test]
-fn table_4_finds_the_corner() {
-    let models = common::catalogue();
-    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
-    let fork = get("forklift");
-    let events = analyse(&&fork, &fig7(), 16.0, 0.0);
-    assert_eq!(events.len(), 1, "{events:?}");
-    assert!((events[0].t - 8.0).abs() < 2e-3, "{events:?}");
-    assert_eq!(events[0].what, Break::TangentAngle);
-    assert!((events[0].jump - FRAC_PI_2).abs() < 1e-9);
-    assert_eq!(events[0].manoeuvre, Manoeuvre::ReorientWheels);
-    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.5, phase: 0.0 };
-    assert!(analyse(&&fork, &circle, 40.0, 0.0).is_empty());
-    // A type 1 robot's condition is p_ref C0 with theta_ref = chi: the corner's quarter
-    // turn of theta_ref breaks it (turn on the spot), a circle does not.
-    let mecanum = analyse(&&get("mecanum"), &fig7(), 16.0, 0.0);
-    let got: Vec<(f64, Break, f64, Manoeuvre)> =
-        mecanum.iter().map(|e| (e.t, e.what, e.jump, e.manoeuvre)).collect();
-    assert_eq!(got.len(), 1, "{got:?}");
-    assert!((got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
-    assert_eq!((got[0].1, got[0].3), (Break::Heading, Manoeuvre::ReorientRobot));
-    assert!(analyse(&&get("mecanum"), &circle, 40.0, 0.0).is_empty());
-    // A differential drive on its axle must turn on the spot at the corner.
-    let diff = analyse(&&get("differential_drive"), &fig7(), 16.0, 0.0);
-    assert_eq!(diff.iter().map(|e| e.manoeuvre).collect::<Vec<_>>(), [Manoeuvre::ReorientRobot]);
-    // A swerve drive (p_ref C1) breaks where the derivative jumps: at the corner, by
-    // |(0, 0.5) - (0.5, 0)| = 0.5 sqrt 2 m/s, and at the end's sudden stop, by 0.5 m/s;
-    // at the corner theta_ref = chi itself jumps by a quarter turn (C0 fails too).
-    let swerve = analyse(&&get("swerve"), &fig7(), 16.0, 0.0);
-    let got: Vec<(f64, Break, f64)> = swerve.iter().map(|e| (e.t, e.what, e.jump)).collect();
-    assert_eq!(got.len(), 3, "{got:?}");
-    assert!(
-        (got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - 0.5 * 2f64.sqrt()).abs() < 1e-9,
-        "{got:?}"
-    );
-    assert!((got[1].0 - 8.0).abs() < 2e-3 && (got[1].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
-    assert!((got[2].0 - 16.0).abs() < 2e-3 && (got[2].2 - 0.5).abs() < 1e-9, "{got:?}");
-    let kinds: Vec<Break> = got.iter().map(|g| g.1).collect();
-    assert_eq!(kinds, [Break::Derivative, Break::Heading, Break::Derivative]);
 }
 
 /// With slow steering, the plain polyline leaves an error at the corner; with the

@@ -148,9 +148,16 @@ enum Command {
         /// Length of the analysis (s); default: the reference's own.
         #[arg(long)]
         duration: Option<f64>,
-        /// Initial heading of a restricted robot (rad).
+        /// Initial heading of a restricted robot (rad), starting on the reference.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         theta0: f64,
+        /// Start posture X,Y,THETA at rest, off the reference or on it: the start is
+        /// analysed too, and the path connecting it (eq. 6 with --poles).
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_posture)]
+        start: Option<Posture>,
+        /// Poles A[,A[,A]] (1/s) of the connection from --start.
+        #[arg(long, default_value = "1", value_parser = parse_poles)]
+        poles: Poles,
     },
     /// Import a robot description from another format (URDF).
     Import {
@@ -228,8 +235,8 @@ fn execute(command: Command) -> Result<String, String> {
         Command::Sweep { file, run, poles, window } => {
             simulate::sweep(&load(&file)?, &run, &poles, window)
         }
-        Command::References { file, reference, duration, theta0 } => {
-            simulate::references(&load(&file)?, &reference, duration, theta0)
+        Command::References { file, reference, duration, theta0, start, poles } => {
+            simulate::references(&load(&file)?, &reference, duration, theta0, start, poles)
         }
         Command::Import { from } => ros::import(from),
         Command::Export { to } => ros::export(&to, &load(to.file())?),

@@ -5,7 +5,7 @@ use crate::args::{PoleRange, Poles, RunArgs, actuators, hold_time};
 use crate::estimate::EstimatorArgs;
 use wmr::model::Model;
 use wmr::{Controller, Posture, Reference};
-use wmr_sim::analysis::{Break, Planned, analyse};
+use wmr_sim::analysis::{Break, Connected, Event, analyse, analyse_from, plan};
 use wmr_sim::sim::practical_pole_limit;
 use wmr_sim::spec::parse_reference;
 use wmr_sim::{Plant, Threshold, Trace, run};
@@ -23,12 +23,12 @@ pub fn simulate(
     let plain = parse_reference(&run.reference, run.duration.unwrap_or(60.0))
         .map_err(|e| format!("error: {e}"))?;
     let mut duration = duration_of(run, plain.as_ref())?;
-    let theta0 = run.start.map_or(0.0, |p| p.theta);
+    let start = run.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
     let (reference, stops): (Box<dyn Reference<f64>>, Vec<f64>) = if plan_stops {
-        let events = analyse(model, plain.as_ref(), duration, theta0);
+        // Connect the start and any position jump, then stop where Table 4 asks.
         let hold = hold_time(run);
-        let planned = Planned::new(plain, &events, hold);
-        duration += hold * planned.stops.len() as f64;
+        let (planned, _) = plan(model, plain, duration, start, poles.0, hold);
+        duration = duration - planned.reference.duration() + planned.duration();
         let stops = planned.stops.clone();
         (Box::new(planned), stops)
     } else {
@@ -142,12 +142,15 @@ pub fn sweep(
     Ok(out)
 }
 
-/// `wmr references`: where a reference breaks the robot's Table 4 condition.
+/// `wmr references`: where a reference breaks the robot's Table 4 condition; from
+/// `start`, also where the path connecting the start to it does.
 pub fn references(
     model: &Model,
     reference: &str,
     duration: Option<f64>,
     theta0: f64,
+    start: Option<Posture>,
+    poles: Poles,
 ) -> Result<String, String> {
     let r =
         parse_reference(reference, duration.unwrap_or(60.0)).map_err(|e| format!("error: {e}"))?;
@@ -155,7 +158,12 @@ pub fn references(
     if !(d.is_finite() && d > 0.0 && d <= 1.0e5) {
         return Err(format!("error: duration must be in (0, 1e5] s, found {d}"));
     }
-    let events = analyse(model, r.as_ref(), d, theta0);
+    // Validated as a run would (positive, within the sample time's rule).
+    Controller::new(model, &poles.0[..poles.1], 1e-3).map_err(|e| format!("error: {e}"))?;
+    let events = match start {
+        Some(p) => analyse_from(model, r.as_ref(), d, p),
+        None => analyse(model, r.as_ref(), d, theta0),
+    };
     use std::fmt::Write as _;
     let mut out = format!(
         "{} (type {}): Table 4 condition: {}\n",
@@ -166,21 +174,55 @@ pub fn references(
     if events.is_empty() {
         let _ = writeln!(out, "{reference}: no break over {d} s: tracked with no error");
     }
-    for e in &events {
+    describe(&mut out, model, &events);
+    let connects = events.iter().any(|e| matches!(e.what, Break::Posture | Break::Start { .. }));
+    if let (Some(p), true) = (start, connects) {
+        let full = model.class.robot_type.full_maneuverability();
+        let connected = Connected::new(r, p, &events, poles.0, full);
+        let after = analyse_from(model, &connected, d, p);
+        let a: Vec<String> = poles.0[..poles.1].iter().map(|a| format!("{a}")).collect();
+        let _ = writeln!(
+            out,
+            "connected along the path eq. (6) drives (poles {} 1/s) from ({}, {}, {}): {}",
+            a.join(", "),
+            p.x,
+            p.y,
+            p.theta,
+            if after.is_empty() { "no break" } else { "then" }
+        );
+        describe(&mut out, model, &after);
+    }
+    Ok(out)
+}
+
+/// One line per event: when, what breaks, and the manoeuvre.
+fn describe(out: &mut String, model: &Model, events: &[Event]) {
+    use std::fmt::Write as _;
+    let wheel = |i: usize| &model.description.wheels[i].name;
+    for e in events {
         let what = match e.what {
             Break::Posture => format!("the position reference jumps by {:.4} m", e.jump),
             Break::Heading => format!("theta_ref jumps by {:.4} rad", e.jump),
             Break::TangentAngle => format!("chi jumps by {:.4} rad", e.jump),
             Break::Curvature => format!("kappa jumps by {:.4} 1/m", e.jump),
             Break::Derivative => format!("the derivative jumps by {:.4}", e.jump),
-            Break::SteeringRange { wheel } => format!(
-                "wheel \"{}\" needs an angle outside its steering range",
-                model.description.wheels[wheel].name
+            Break::SteeringRange { wheel: i } if e.jump > 0.0 => format!(
+                "wheel \"{}\" must turn half a turn (its range leaves only the other branch)",
+                wheel(i)
             ),
+            Break::SteeringRange { wheel: i } => {
+                format!("wheel \"{}\" needs an angle outside its steering range", wheel(i))
+            }
+            Break::Start { heading } if heading != 0.0 => {
+                format!("the robot starts {:.4} m and {heading:.4} rad off the reference", e.jump)
+            }
+            Break::Start { .. } => format!("the robot starts {:.4} m off the reference", e.jump),
+            Break::StartAngle { wheel: i } => {
+                format!("wheel \"{}\" must turn by {:.4} rad before it starts", wheel(i), e.jump)
+            }
         };
         let _ = writeln!(out, "t = {:.3} s: {what}: {}", e.t, e.manoeuvre.as_str());
     }
-    Ok(out)
 }
 
 /// The plant's description, where its wheels are the controller's (names and kinds, in

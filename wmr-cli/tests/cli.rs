@@ -429,6 +429,50 @@ fn references_and_sweep_report_the_paper_results() {
     );
     let out = wmr(&["references", "robots/mecanum.yaml", "--reference", "circle:2,0.5"]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("no break"));
+    // The polyline of issue 11: its corner turns theta_ref by a quarter turn; planned,
+    // the robot stops there and turns on the spot, and the heading error is gone.
+    let corner = "polyline:0.5;0,0;4,0;4,3";
+    let text = String::from_utf8(
+        wmr(&["references", "robots/mecanum.yaml", "--reference", corner]).stdout,
+    )
+    .unwrap();
+    assert_eq!(
+        text,
+        "mecanum (type 1): Table 4 condition: p_ref C0\nt = 8.000 s: theta_ref jumps by 1.5708 rad: stop and reorient the robot\n"
+    );
+    let peak_theta = |plan: bool| {
+        let mut args = vec!["simulate", "robots/mecanum.yaml", "--reference", corner];
+        if plan {
+            args.push("--plan-stops");
+        }
+        let text = String::from_utf8(wmr(&args).stdout).unwrap();
+        let row = text.lines().find(|l| l.starts_with("theta ")).unwrap().to_string();
+        row.split_whitespace().nth(2).unwrap().parse::<f64>().unwrap()
+    };
+    assert!((peak_theta(false) - std::f64::consts::FRAC_PI_2).abs() < 1e-3);
+    assert!(peak_theta(true) < 1e-9, "{}", peak_theta(true));
+    // From the paper's null posture (Fig. 7), the start and the path connecting it.
+    let out = wmr(&[
+        "references",
+        "robots/forklift.yaml",
+        "--reference",
+        "polyline:0.5;0,-1;4,-1;4,3",
+        "--start",
+        "0,0,0",
+        "--poles",
+        "2",
+    ]);
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        "forklift (type 4): Table 4 condition: chi C0 (stop and reorient the orientable wheel at chi jumps)
+t = 0.000 s: the robot starts 1.0000 m off the reference: connect the two ends with a segment the robot can follow
+t = 8.000 s: chi jumps by 1.5708 rad: stop and reorient the orientable wheels
+connected along the path eq. (6) drives (poles 2 1/s) from (0, 0, 0): then
+t = 0.000 s: wheel \"steer\" must turn by 0.2123 rad before it starts: stop and reorient the orientable wheels
+t = 1.066 s: wheel \"steer\" must turn half a turn (its range leaves only the other branch): stop and reorient the orientable wheels
+t = 8.000 s: chi jumps by 1.5708 rad: stop and reorient the orientable wheels
+"
+    );
     // The forklift's stability study (paper V.C): the envelope's decay rate reaches zero
     // at the along-track loop's Routh-Hurwitz bound with the hold's delay,
     // 8 / (T_s + 4 T) = 8 / 3.504 = 2.283 1/s at T = 1 ms.

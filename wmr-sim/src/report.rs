@@ -466,9 +466,16 @@ fn draw<K: Kinematics<Float = f64>>(
             .caption("velocity errors, command - actual (Fig. 9(c))", ("sans-serif", 16))
             .margin(10)
             .x_label_area_size(30)
-            .y_label_area_size(55)
+            .y_label_area_size(65)
             .build_cartesian_2d(0.0..t_end, lo..hi)?;
-        ch.configure_mesh().x_desc("t [s]").y_desc("m/s, rad/s").draw()?;
+        let small = |v: &f64| format!("{v:.1e}");
+        let mut mesh = ch.configure_mesh();
+        mesh.x_desc("t [s]").y_desc("m/s, rad/s");
+        if hi - lo < 0.1 {
+            // Tiny errors (ideal loops): one decimal would print 0.0 on every tick.
+            mesh.y_label_formatter(&small);
+        }
+        mesh.draw()?;
         ch.draw_series(LineSeries::new(errors.iter().map(|e| (e.0, e.1)), &RED))?
             .label("v_cmd - v")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
