@@ -1,14 +1,14 @@
 //! The three nested loops running: error decay at the poles (eq. 6), the on-axle
-//! heading loop, Table 4 as an analysis, planned stops, the forklift stability study
-//! (paper section V.C) and repeatable noisy runs.
+//! heading loop, planned stops, the forklift stability study (paper section V.C) and
+//! repeatable noisy runs. Table 4's rows: tests/table4.rs.
 
 mod common;
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 use wmr::model::Model;
 use wmr::{Circle, Controller, Line, Polyline, Posture, Reference};
-use wmr_sim::analysis::{Break, Manoeuvre, Planned, analyse};
-use wmr_sim::sim::{Actuators, Noise, Plant, Trace, practical_pole_limit, run, sweep};
+use wmr_sim::analysis::{Planned, analyse};
+use wmr_sim::sim::{Actuators, Noise, Plant, Threshold, Trace, practical_pole_limit, run, sweep};
 
 fn simulate(
     m: &Model,
@@ -69,6 +69,84 @@ fn errors_decay_at_the_poles() {
     );
 }
 
+/// The heading error of an on-axle robot's trace: the angle from its rolling direction
+/// (forward or backward) to the control velocity pdot_ref + a (p_ref - p).
+fn heading_errors(m: &Model, t: &Trace, a: f64) -> Vec<(f64, f64)> {
+    let dir = m.rolling_direction().unwrap();
+    t.records
+        .iter()
+        .map(|r| {
+            let (wx, wy) = (r.reference.vx + a * r.errors[0], r.reference.vy + a * r.errors[1]);
+            let d = wmr::reference::wrap(wy.atan2(wx) - r.posture.theta - dir);
+            let d = if d > FRAC_PI_2 {
+                d - PI
+            } else if d < -FRAC_PI_2 {
+                d + PI
+            } else {
+                d
+            };
+            (r.t, d)
+        })
+        .collect()
+}
+
+/// Minus the log-slope of |d| over [from, until it falls below `fraction` of |d(from)|].
+fn decay_of(points: &[(f64, f64)], from: f64, fraction: f64) -> f64 {
+    let d0 = points.iter().find(|p| p.0 >= from).unwrap().1.abs();
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.0 >= from)
+        .take_while(|p| p.1.abs() > fraction * d0)
+        .map(|p| (p.0, p.1.abs().ln()))
+        .collect();
+    let n = pts.len() as f64;
+    let (mt, my) =
+        (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    -pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>()
+}
+
+/// On the fixed axle the origin moves only along the heading, so (6) cannot hold from
+/// any start: the heading loop makes the heading error delta to the control velocity
+/// decay at the heading pole a_h (2a by default), and every error obeys e' = -a e +
+/// sigma with |sigma| = |w| sin(delta): once aligned, it decays at its pole; started
+/// aligned, from the start. A differential drive on a circle, a = 1 1/s; a car (whose
+/// steering range bounds the curvature) from a small offset, a = 0.5 1/s.
+#[test]
+fn on_axle_errors_decay_at_the_poles_once_aligned() {
+    let models = common::catalogue();
+    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
+    let r = Circle { cx: 0.0, cy: 0.0, radius: 6.0, speed: 0.5, phase: 0.0 };
+    let s0 = r.sample(0.0);
+    for (name, a, offsets) in [
+        ("differential_drive", 1.0, [(0.1, -0.05, 0.05), (0.3, 0.0, 0.0), (0.0, 0.3, 0.5)]),
+        ("car", 0.5, [(0.1, -0.05, 0.05); 3]),
+    ] {
+        let m = get(name);
+        let dir = m.rolling_direction().unwrap();
+        let a_h = Controller::new(&m, &[a], 1e-3).unwrap().heading_pole();
+        assert_eq!(a_h, 2.0 * a);
+        for (dx, dy, dth) in offsets {
+            let start = Posture::new(s0.x + dx, s0.y + dy, s0.chi - dir + dth);
+            let t = simulate(&m, &r, &[a], start, Actuators::IDEAL, 12.0);
+            let delta = heading_errors(&m, &t, a);
+            let rate = decay_of(&delta, 0.2, 1e-3);
+            assert!((rate / a_h - 1.0).abs() < 0.01, "{name} {start:?}: delta decays at {rate}");
+            // Aligned within 1 % by 5 / a_h (a = 1: 2.5 s; fit from 3 s), then (6).
+            for k in 0..2 {
+                let e = t.decay_rate(k, 6.0 / a_h, 6.0 / a_h + 5.0, 1e-9).unwrap();
+                assert!((e / a - 1.0).abs() < 0.02, "{name} {start:?} e{k}: {e}");
+            }
+        }
+    }
+    // Started aligned (offset along the tangent, delta = 0): e_y at the pole from t = 0.
+    let dd = get("differential_drive");
+    let start = Posture::new(s0.x, s0.y + 0.3, s0.chi - dd.rolling_direction().unwrap());
+    let t = simulate(&dd, &r, &[1.0], start, Actuators::IDEAL, 12.0);
+    let e = t.fitted_decay(1, 1e-3).unwrap();
+    assert!((e - 1.0).abs() < 0.001, "aligned: e_y decays at {e}");
+}
+
 /// The derived forklift runs the same loop through the common interface.
 #[test]
 fn derived_forklift_closes_the_loop() {
@@ -101,49 +179,6 @@ fn fig7() -> Polyline<Vec<[f64; 2]>> {
     Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 }
 }
 
-/// Table 4: the forklift (type 4 off axle) breaks chi C0 at the polyline's corner and
-/// nothing on a circle; a type 1 robot tracks the polyline with no event.
-#[test]
-fn table_4_finds_the_corner() {
-    let models = common::catalogue();
-    let get = |n: &str| models.iter().find(|(_, m)| m.description.name == n).unwrap().1.clone();
-    let fork = get("forklift");
-    let events = analyse(&&fork, &fig7(), 16.0, 0.0);
-    assert_eq!(events.len(), 1, "{events:?}");
-    assert!((events[0].t - 8.0).abs() < 2e-3, "{events:?}");
-    assert_eq!(events[0].what, Break::TangentAngle);
-    assert!((events[0].jump - FRAC_PI_2).abs() < 1e-9);
-    assert_eq!(events[0].manoeuvre, Manoeuvre::ReorientWheels);
-    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.5, phase: 0.0 };
-    assert!(analyse(&&fork, &circle, 40.0, 0.0).is_empty());
-    // A type 1 robot's condition is p_ref C0 with theta_ref = chi: the corner's quarter
-    // turn of theta_ref breaks it (turn on the spot), a circle does not.
-    let mecanum = analyse(&&get("mecanum"), &fig7(), 16.0, 0.0);
-    let got: Vec<(f64, Break, f64, Manoeuvre)> =
-        mecanum.iter().map(|e| (e.t, e.what, e.jump, e.manoeuvre)).collect();
-    assert_eq!(got.len(), 1, "{got:?}");
-    assert!((got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
-    assert_eq!((got[0].1, got[0].3), (Break::Heading, Manoeuvre::ReorientRobot));
-    assert!(analyse(&&get("mecanum"), &circle, 40.0, 0.0).is_empty());
-    // A differential drive on its axle must turn on the spot at the corner.
-    let diff = analyse(&&get("differential_drive"), &fig7(), 16.0, 0.0);
-    assert_eq!(diff.iter().map(|e| e.manoeuvre).collect::<Vec<_>>(), [Manoeuvre::ReorientRobot]);
-    // A swerve drive (p_ref C1) breaks where the derivative jumps: at the corner, by
-    // |(0, 0.5) - (0.5, 0)| = 0.5 sqrt 2 m/s, and at the end's sudden stop, by 0.5 m/s;
-    // at the corner theta_ref = chi itself jumps by a quarter turn (C0 fails too).
-    let swerve = analyse(&&get("swerve"), &fig7(), 16.0, 0.0);
-    let got: Vec<(f64, Break, f64)> = swerve.iter().map(|e| (e.t, e.what, e.jump)).collect();
-    assert_eq!(got.len(), 3, "{got:?}");
-    assert!(
-        (got[0].0 - 8.0).abs() < 2e-3 && (got[0].2 - 0.5 * 2f64.sqrt()).abs() < 1e-9,
-        "{got:?}"
-    );
-    assert!((got[1].0 - 8.0).abs() < 2e-3 && (got[1].2 - FRAC_PI_2).abs() < 1e-9, "{got:?}");
-    assert!((got[2].0 - 16.0).abs() < 2e-3 && (got[2].2 - 0.5).abs() < 1e-9, "{got:?}");
-    let kinds: Vec<Break> = got.iter().map(|g| g.1).collect();
-    assert_eq!(kinds, [Break::Derivative, Break::Heading, Break::Derivative]);
-}
-
 /// With slow steering, the plain polyline leaves an error at the corner; with the
 /// planned stop (hold, reorient the wheel, continue) the forklift passes it without.
 #[test]
@@ -162,26 +197,74 @@ fn planned_stops_remove_the_corner_error() {
     assert!(s < 1e-3 && s < 0.005 * p, "with the stop {s} m, without {p} m");
 }
 
-fn stability_run(m: &Model, a: f64) -> Trace {
-    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
-    let act = Actuators::PAPER_FORKLIFT;
-    simulate(m, &r, &[a], Posture::new(0.3, 0.0, 0.0), act, 60.0)
+fn stability_run(m: &Model, a: f64, duration: f64, dt: f64) -> Trace {
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration };
+    let mut ctrl = Controller::new(m, &[a], dt).unwrap();
+    let mut plant = Plant::new(m, Actuators::PAPER_FORKLIFT, Posture::new(0.3, 0.0, 0.0));
+    let every = ((0.01 / dt).round() as usize).max(1);
+    run(&mut ctrl, &mut plant, &r, duration, every, |_| {}).unwrap()
 }
 
-/// Paper section V.C: with first-order steering (1.5 s) and second-order traction
-/// (3.5 s, 15 %) on a straight line at 0.5 m/s, the errors stop converging for
-/// a >= 2.2 1/s; the practical criterion is a <= 5 / (2 * 3.5) = 0.71 1/s.
+fn stability_sweep(m: &Model, poles: &[f64], duration: f64, window: f64, dt: f64) -> Threshold {
+    sweep(poles, window, false, |a| Some(stability_run(m, a, duration, dt))).1
+}
+
+/// Paper section V.C: first-order steering (1.5 s) and second-order traction (3.5 s,
+/// 15 %) on a straight line at 0.5 m/s. The paper's simulation found the errors stop
+/// converging at a = 2.2 1/s (the real forklift at about 1.2), and proposed the
+/// practical criterion a <= 5 / (2 * 3.5) = 0.71 1/s. Along the line the loop is
+/// e' = -a G(s) e with G the traction's second order, s^3 + 2 zeta wn s^2 + wn^2 s +
+/// a wn^2: stable for a < 2 zeta wn = 8 / T_s = 2.286 1/s (Routh-Hurwitz); the
+/// controller's zero-order hold, a delay of T / 2, lowers it to 8 / (T_s + 4 T) to first
+/// order in T. The sweep finds its threshold where the envelope's decay rate reaches
+/// zero at that closed form, the same for 60 s runs judged on 10 s windows and for
+/// 120 s runs on 20 s windows.
 #[test]
 fn forklift_stability_threshold() {
     let (_, fork) =
         common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
     let limit = practical_pole_limit(&[1.5, 3.5]);
     assert!((limit - 5.0 / 7.0).abs() < 1e-15);
-    assert!(stability_run(&fork, 0.71).converges(10.0, false));
-    let poles: Vec<f64> = (0..9).map(|k| 1.8 + 0.1 * k as f64).collect();
-    let (_, threshold) = sweep(&poles, 10.0, false, |a| Some(stability_run(&fork, a)));
-    let threshold = threshold.expect("some pole is unstable");
-    assert!((1.9..=2.6).contains(&threshold), "threshold {threshold}");
+    assert!(stability_run(&fork, 0.71, 60.0, 1e-3).converges(10.0, false));
+    let poles: Vec<f64> = (0..6).map(|k| 2.1 + 0.05 * k as f64).collect();
+    let closed_form = |dt: f64| 8.0 / (3.5 + 4.0 * dt);
+    let mut crossings = Vec::new();
+    for (duration, window, dt) in [(60.0, 10.0, 1e-3), (120.0, 20.0, 1e-3), (60.0, 10.0, 1e-2)] {
+        let Threshold::At { pole, below, crossing: Some(c) } =
+            stability_sweep(&fork, &poles, duration, window, dt)
+        else {
+            panic!("{duration} s, {window} s window, dt {dt}: no threshold in {poles:?}");
+        };
+        assert!(below < c && c <= pole, "{c} outside [{below}, {pole}]");
+        assert!((c - closed_form(dt)).abs() < 0.01, "dt {dt}: {c} vs {}", closed_form(dt));
+        crossings.push((pole, c));
+    }
+    // The verdict does not depend on how long one looks ...
+    let ((p60, c60), (p120, c120)) = (crossings[0], crossings[1]);
+    assert!((p60 - p120).abs() < 0.05 + 1e-9 && (c60 - c120).abs() < 0.05, "{crossings:?}");
+    // ... and a longer sample time lowers the threshold, as the hold's delay does.
+    assert!(crossings[2].1 < c60 - 0.015, "{crossings:?}");
+    // Every pole of a range converging, or none: the threshold is outside it.
+    let fast = stability_sweep(&fork, &[2.4, 2.5], 60.0, 10.0, 1e-2);
+    assert_eq!(fast, Threshold::BelowRange { first: 2.4 });
+    let slow = stability_sweep(&fork, &[1.0, 1.5], 60.0, 10.0, 1e-2);
+    assert_eq!(slow, Threshold::AboveRange { last: 1.5 });
+}
+
+/// Just above the threshold the error does not grow without bound: it settles into a
+/// sustained oscillation (about 0.24 m at a = 2.3 1/s), which is not convergence,
+/// however long the run: its envelope is no exponential, at 60 s as at 120 s.
+#[test]
+fn a_sustained_oscillation_does_not_converge() {
+    let (_, fork) =
+        common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap();
+    for (duration, window) in [(60.0, 10.0), (120.0, 20.0)] {
+        let v = stability_run(&fork, 2.3, duration, 1e-3).verdict(window, false);
+        assert!(!v.converges, "{duration} s: {v:?}");
+        assert!(v.late_peak > 0.2 && v.level > 0.5 && v.level < 1.0, "{duration} s: {v:?}");
+        let fit = v.fit.unwrap();
+        assert!(fit.rate.abs() < 1e-3 && fit.r_squared < 0.5, "{duration} s: {v:?}");
+    }
 }
 
 /// A seeded noisy run is bit-for-bit repeatable; another seed differs.

@@ -361,6 +361,10 @@ fn simulate_writes_a_csv_whose_errors_decay_at_the_pole() {
             "e_x",
             "e_y",
             "e_theta",
+            "v_cmd",
+            "v",
+            "omega_cmd",
+            "omega",
             "left_phi_dot_cmd",
             "left_phi_dot",
             "right_phi_dot_cmd",
@@ -391,6 +395,14 @@ fn simulate_writes_a_csv_whose_errors_decay_at_the_pole() {
             -slope
         );
     }
+    // Ideal low level: the robot moves at the velocity commanded (v, omega against
+    // v_cmd, omega_cmd), and v is the speed the posture's own differences show.
+    for w in rows.windows(2) {
+        let (r, next) = (&w[0], &w[1]);
+        assert!((r[10] - r[11]).abs() < 1e-9 && (r[12] - r[13]).abs() < 1e-9, "{r:?}");
+        let moved = (next[4] - r[4]).hypot(next[5] - r[5]) / (next[0] - r[0]);
+        assert!((moved - r[11]).abs() < 0.02 * r[11], "{moved} against v = {}", r[11]);
+    }
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -417,34 +429,99 @@ fn references_and_sweep_report_the_paper_results() {
     );
     let out = wmr(&["references", "robots/mecanum.yaml", "--reference", "circle:2,0.5"]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("no break"));
+    // The polyline of issue 11: its corner turns theta_ref by a quarter turn; planned,
+    // the robot stops there and turns on the spot, and the heading error is gone.
+    let corner = "polyline:0.5;0,0;4,0;4,3";
+    let text = String::from_utf8(
+        wmr(&["references", "robots/mecanum.yaml", "--reference", corner]).stdout,
+    )
+    .unwrap();
+    assert_eq!(
+        text,
+        "mecanum (type 1): Table 4 condition: p_ref C0\nt = 8.000 s: theta_ref jumps by 1.5708 rad: stop and reorient the robot\n"
+    );
+    let peak_theta = |plan: bool| {
+        let mut args = vec!["simulate", "robots/mecanum.yaml", "--reference", corner];
+        if plan {
+            args.push("--plan-stops");
+        }
+        let text = String::from_utf8(wmr(&args).stdout).unwrap();
+        let row = text.lines().find(|l| l.starts_with("theta ")).unwrap().to_string();
+        row.split_whitespace().nth(2).unwrap().parse::<f64>().unwrap()
+    };
+    assert!((peak_theta(false) - std::f64::consts::FRAC_PI_2).abs() < 1e-3);
+    assert!(peak_theta(true) < 1e-9, "{}", peak_theta(true));
+    // From the paper's null posture (Fig. 7), the start and the path connecting it.
     let out = wmr(&[
-        "sweep",
+        "references",
         "robots/forklift.yaml",
         "--reference",
-        "line:0.5,1.5707963267948966",
-        "--poles",
-        "2.0:2.5:0.1",
-        "--steer-settling",
-        "1.5",
-        "--drive-settling",
-        "3.5",
-        "--drive-overshoot",
-        "0.15",
+        "polyline:0.5;0,-1;4,-1;4,3",
         "--start",
-        "0.3,0,0",
+        "0,0,0",
+        "--poles",
+        "2",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).unwrap();
-    let threshold: f64 = text
-        .lines()
-        .find_map(|l| l.strip_prefix("threshold: the errors stop converging at a = "))
-        .and_then(|l| l.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("{text}"));
-    assert!((1.9..=2.6).contains(&threshold), "{text}");
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        "forklift (type 4): Table 4 condition: chi C0 (stop and reorient the orientable wheel at chi jumps)
+t = 0.000 s: the robot starts 1.0000 m off the reference: connect the two ends with a segment the robot can follow
+t = 8.000 s: chi jumps by 1.5708 rad: stop and reorient the orientable wheels
+connected along the path eq. (6) drives (poles 2 1/s) from (0, 0, 0): then
+t = 0.000 s: wheel \"steer\" must turn by 0.2123 rad before it starts: stop and reorient the orientable wheels
+t = 1.066 s: wheel \"steer\" must turn half a turn (its range leaves only the other branch): stop and reorient the orientable wheels
+t = 8.000 s: chi jumps by 1.5708 rad: stop and reorient the orientable wheels
+"
+    );
+    // The forklift's stability study (paper V.C): the envelope's decay rate reaches zero
+    // at the along-track loop's Routh-Hurwitz bound with the hold's delay,
+    // 8 / (T_s + 4 T) = 8 / 3.504 = 2.283 1/s at T = 1 ms.
+    let sweep = |poles: &str| {
+        let out = wmr(&[
+            "sweep",
+            "robots/forklift.yaml",
+            "--reference",
+            "line:0.5,1.5707963267948966",
+            "--poles",
+            poles,
+            "--steer-settling",
+            "1.5",
+            "--drive-settling",
+            "3.5",
+            "--drive-overshoot",
+            "0.15",
+            "--start",
+            "0.3,0,0",
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let text = sweep("2.1:2.4:0.05");
+    assert!(
+        text.starts_with(
+            "forklift: line:0.5,1.5707963267948966 over 60 s, dt 0.001 s; envelope judged in quarters of 10 s\n"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "threshold: the errors stop converging at a = 2.300 1/s (a = 2.250 converges); the envelope's decay rate reaches zero at a = 2.283 1/s (extrapolated)\n"
+        ),
+        "{text}"
+    );
+    let row = |pole: &str| text.lines().find(|l| l.trim_start().starts_with(pole)).unwrap();
+    assert!(row("2.250").contains(" yes "), "{text}");
+    assert!(row("2.300").contains(" no "), "{text}");
     assert!(
         text.contains("practical criterion (paper V.C): a <= 5 / (2 x 3.500 s) = 0.714 1/s"),
         "{text}"
+    );
+    assert!(sweep("2.4:2.5:0.1").contains(
+        "threshold: below the range: the first pole, a = 2.400 1/s, already does not converge\n"
+    ));
+    assert!(
+        sweep("1:1.5:0.5")
+            .contains("threshold: above the range: every pole up to a = 1.500 1/s converges\n")
     );
 }
 
