@@ -367,7 +367,7 @@ mod tests {
         let s = schema();
         assert_eq!(
             s["properties"]["limits"]["properties"]["timeout"]["description"],
-            "A reference older than this brakes the robot to a stop (s); omit for no limit."
+            "A reference or posture estimate older than this brakes the robot to a stop (s); omit for no limit."
         );
         assert_eq!(capitalized(""), "");
     }

@@ -27,7 +27,7 @@ pub struct Limits<F = f64> {
     pub linear_jerk: Option<F>,
     /// Largest change of the angular acceleration per second (rad/s^3).
     pub angular_jerk: Option<F>,
-    /// A reference older than this (s) brings the robot to a stop.
+    /// A reference or posture estimate older than this (s) brakes the robot to a stop.
     pub timeout: Option<F>,
 }
 
@@ -114,7 +114,9 @@ impl LimitKey {
                 "largest change of the acceleration along the path per second (soft)"
             }
             LimitKey::AngularJerk => "largest change of the angular acceleration per second (soft)",
-            LimitKey::Timeout => "a reference older than this brakes the robot to a stop",
+            LimitKey::Timeout => {
+                "a reference or posture estimate older than this brakes the robot to a stop"
+            }
         }
     }
 
