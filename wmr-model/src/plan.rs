@@ -9,7 +9,8 @@ use crate::description::{Description, KindParams, Wheel};
 use nalgebra::{DMatrix, SymmetricEigen};
 use wmr_runtime::plan::{
     ActuatorPlan, Branch, Condition, Equation, FkRow, Flip, Folded, ForwardPlan, Lin, MAX_ROWS,
-    Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
+    Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan, narrow,
+    two_quadrant,
 };
 use wmr_runtime::{AxleCase, Constraint, RobotType, WheelKind, WheelName, WheelSpec};
 
@@ -206,7 +207,7 @@ fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
             if two_quadrant((lo, hi)) {
                 return Motion::Orientable { a, b, inv_radius, branch: Branch::TwoQuadrant };
             }
-            if hi - lo < std::f64::consts::PI - 1e-9 {
+            if narrow((lo, hi)) {
                 // At most one branch is reachable, the one within a quarter turn of the
                 // range's middle: (a, b) rotated by -mid, once, here.
                 let mid = 0.5 * (lo + hi);
@@ -251,15 +252,6 @@ fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
             Motion::Castor { beta_dot, phi }
         }
     }
-}
-
-/// Whether a steering range makes the two-quadrant form (eq. 43) the whole answer: it
-/// is [-pi/2, pi/2], so `atan(A / B)` is always reachable and the branch choice adds
-/// nothing.
-pub fn two_quadrant((lo, hi): (f64, f64)) -> bool {
-    use std::f64::consts::FRAC_PI_2;
-    let eps = 1.0e-12;
-    (lo - -FRAC_PI_2).abs() <= eps && (hi - FRAC_PI_2).abs() <= eps
 }
 
 /// The paper's equations that give a wheel's motion (paper sections III.D and IV).

@@ -121,6 +121,9 @@ impl Kinematics for $t {
     fn limits(&self) -> wmr_runtime::Limits<f64> {
         self.plan.limits
     }
+    fn flip(&self) -> wmr_runtime::plan::Flip {
+        self.plan.flip
+    }
     fn wheel_count(&self) -> usize {
         self.plan.wheels().len()
     }

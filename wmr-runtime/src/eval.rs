@@ -3,8 +3,6 @@
 //! walking the same plan; the two are tested against each other and against the
 //! no-slip rows on every catalogue robot.
 
-use crate::MAX_WHEELS;
-use crate::command::OrientableCommand;
 use crate::command::{Acceleration, RobotAcceleration, WheelAcceleration};
 use crate::command::{CastorCommand, FixedCommand, Odometry, Rates, SwedishCommand, WheelCommand};
 use crate::error::{FkError, IkError, READINGS_TOO_LARGE, non_finite, non_finite_acceleration};
@@ -15,7 +13,7 @@ use crate::lsq::{least_squares_in, norm};
 use crate::math::Float;
 use crate::plan::Term;
 use crate::plan::{Flip, Folded, ForwardPlan, MAX_ROWS, Motion, MotionDerivative, Omega, Plan};
-use crate::steer::{flip_robot, steer, steer_acceleration};
+use crate::steer::{flip_wheels, steer, steer_acceleration};
 use crate::types::{Posture, Velocity, WheelKind, to_global, to_robot};
 
 /// Omega by the plan's rule (eqs. 11, 12), from the body velocity's (u, v).
@@ -130,29 +128,18 @@ fn velocity_level<F: Float>(
     Ok((Rates { vx: velocity.vx, vy: velocity.vy, omega: w }, Body { sin_cos, u, v, w }))
 }
 
-/// The robot-wide flip decision ([`flip_robot`]) over the wheels that may flip.
+/// The robot-wide flip decision ([`crate::steer::flip_robot`]) over the wheels that may
+/// flip.
 fn flip<F: Float>(plan: &Plan<F>, angles: &[F], out: &mut [WheelCommand<F>]) {
-    let rest = OrientableCommand { beta: F::ZERO, phi_dot: F::ZERO, reorient: false };
-    let mut commands = [rest; MAX_WHEELS];
-    let mut previous = [F::ZERO; MAX_WHEELS];
-    let mut ranges = [None; MAX_WHEELS];
-    let mut index = [0usize; MAX_WHEELS];
-    let mut k = 0;
-    for (i, ((wp, c), &angle)) in plan.wheels().iter().zip(out.iter()).zip(angles).enumerate() {
-        if let (Motion::Orientable { branch, .. }, WheelCommand::Orientable(c)) = (&wp.motion, c)
-            && branch.may_flip()
-            && k < MAX_WHEELS
-        {
-            (commands[k], previous[k], ranges[k], index[k]) = (*c, angle, branch.range(), i);
-            k += 1;
-        }
-    }
-    flip_robot(&mut commands[..k], &previous[..k], &ranges[..k]);
-    for (c, &i) in commands[..k].iter().zip(&index[..k]) {
-        if let Some(slot) = out.get_mut(i) {
-            *slot = WheelCommand::Orientable(*c);
-        }
-    }
+    let wheels = plan.wheels();
+    flip_wheels(
+        out,
+        |i| angles.get(i).copied().unwrap_or(F::ZERO),
+        |i| match wheels.get(i).map(|w| &w.motion) {
+            Some(Motion::Orientable { branch, .. }) if branch.may_flip() => Some(branch.range()),
+            _ => None,
+        },
+    );
 }
 
 /// Eq. (4) differentiated: the body acceleration (u_dot, v_dot), the time derivative of

@@ -1,7 +1,7 @@
 //! What a description says of a robot and its wheels, as constants of derived code.
 
 use crate::limits::Limits;
-use crate::plan::{ActuatorPlan, Equation, Tracking};
+use crate::plan::{ActuatorPlan, Equation, Flip, Tracking};
 use crate::types::{AxleCase, RobotType, WheelKind};
 
 /// What a description says of one wheel, as a constant.
@@ -48,6 +48,8 @@ pub struct RobotInfo {
     pub scale: f64,
     /// The description's limits.
     pub limits: Limits<f64>,
+    /// Who decides the flips of wheels that may take either branch.
+    pub flip: Flip,
 }
 
 impl RobotInfo {

@@ -8,7 +8,7 @@ use crate::command::{Commands, Motor, Odometry, Rates, WheelCommand};
 use crate::error::{FkError, IkError};
 use crate::limits::Limits;
 use crate::math::Float;
-use crate::plan::{ActuatorPlan, Plan, Tracking};
+use crate::plan::{ActuatorPlan, Flip, Plan, Tracking};
 use crate::robot::Robot;
 use crate::types::{AxleCase, Posture, RobotType, Velocity, WheelKind};
 
@@ -64,6 +64,8 @@ pub trait Kinematics {
     fn scale(&self) -> Self::Float;
     /// The description's limits.
     fn limits(&self) -> Limits<Self::Float>;
+    /// Who decides the flips of wheels that may take either branch (beta, beta +/- pi).
+    fn flip(&self) -> Flip;
     /// Number of wheels.
     fn wheel_count(&self) -> usize;
     /// Wheel `i` (file order); `i` must be below `wheel_count`.
@@ -178,6 +180,9 @@ impl<R: Robot> Kinematics for R {
     }
     fn limits(&self) -> Limits<R::Float> {
         R::INFO.limits.cast()
+    }
+    fn flip(&self) -> Flip {
+        R::INFO.flip
     }
     fn wheel_count(&self) -> usize {
         R::INFO.wheels.len()
@@ -316,6 +321,9 @@ impl<F: Float> Kinematics for $t {
     }
     fn limits(&self) -> Limits<F> {
         self.limits
+    }
+    fn flip(&self) -> Flip {
+        self.flip
     }
     fn wheel_count(&self) -> usize {
         self.wheels().len()

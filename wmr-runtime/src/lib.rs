@@ -48,7 +48,7 @@ pub use math::Float;
 pub use plan::{Equation, Equations, Plan, Tracking};
 pub use reference::{Circle, Lemniscate, Line, Polyline, Reference, Sample, WithHeading};
 pub use robot::Robot;
-pub use safety::{Safe, SafeOutput, Status};
+pub use safety::{Inputs, Safe, SafeOutput, Status, TimeError};
 pub use types::{AxleCase, Posture, RobotType, Velocity, WheelKind, to_global, to_robot};
 
 /// What generated code calls, and nothing else should: its items may change with the
@@ -61,7 +61,7 @@ pub mod __private {
     };
     pub use crate::eval::body_acceleration;
     pub use crate::lsq::{least_squares_in, norm};
-    pub use crate::plan::{ActuatorPlan, Condition, Equation, Manoeuvre, Tracking};
+    pub use crate::plan::{ActuatorPlan, Condition, Equation, Flip, Manoeuvre, Tracking};
     pub use crate::steer::{
         flip_robot, steer_acceleration, steer_free, steer_narrow, steer_rare, steer_two_quadrant,
         steer_wide,

@@ -509,6 +509,30 @@ impl<F: Float> MotionDerivative<F> {
     }
 }
 
+/// Whether a steering range makes the two-quadrant form (eq. 43) the whole answer: it
+/// is [-pi/2, pi/2], so `atan(A / B)` is always reachable and the branch choice adds
+/// nothing ([`Branch::TwoQuadrant`]).
+pub fn two_quadrant<F: Float>((lo, hi): (F, F)) -> bool {
+    let half = F::PI / F::from_f64(2.0);
+    // 1e-12 in f64; a few ulps where the float type cannot hold that.
+    let (fine, ulps) = (F::from_f64(1.0e-12), F::from_f64(4.0) * F::EPSILON);
+    let eps = if fine > ulps { fine } else { ulps };
+    (lo + half).abs() <= eps && (hi - half).abs() <= eps
+}
+
+/// Whether a steering range reaches at most one of the branches beta, beta +/- pi: it
+/// is narrower than a half turn ([`Branch::Narrow`]).
+pub fn narrow<F: Float>((lo, hi): (F, F)) -> bool {
+    hi - lo < F::PI - F::from_f64(1.0e-9)
+}
+
+/// Whether an orientable wheel steering within `range` may take either branch (no
+/// range, or one of a half turn or more other than [-pi/2, pi/2]):
+/// [`Branch::may_flip`] of the branch the plan gives it.
+pub fn may_flip_in<F: Float>(range: Option<(F, F)>) -> bool {
+    range.is_none_or(|r| !two_quadrant(r) && !narrow(r))
+}
+
 /// Who decides the branch (beta or beta +/- pi) of wheels that can take either.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Flip {

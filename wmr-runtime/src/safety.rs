@@ -20,6 +20,7 @@ use crate::control::{ControlError, Controller, body_velocity};
 use crate::kinematics::{Kinematics, MAX_WHEELS};
 use crate::limits::{LimitError, Limits};
 use crate::math::Float;
+use crate::plan::{Flip, may_flip_in};
 use crate::reference::Sample;
 use crate::steer;
 use crate::types::{Posture, Velocity, WheelKind, to_global};
@@ -314,6 +315,17 @@ impl<K: Kinematics> Safe<K> {
                 *c = nearest_branch(*c, range, from);
                 reorient |= c.reorient;
             }
+        }
+        // ... and where the robot decides the flips, it decides them about those angles
+        // too, so that no wheel is sent back the other way (allwpilib #5313).
+        let kin = self.controller.kinematics();
+        if !reorient && kin.flip() == Flip::Robot {
+            let was = &self.wheels;
+            steer::flip_wheels(
+                &mut wheels[..n],
+                |i| was[i].beta().unwrap_or(K::Float::ZERO),
+                |i| Some(kin.wheel(i).steering_range).filter(|&r| may_flip_in(r)),
+            );
         }
         if reorient {
             return Ok(self.reorient(estimate, sensed, dt, &wheels));

@@ -5,7 +5,8 @@
 //! beta = atan2(a, b) + k pi satisfies both no-slip rows, with phi_dot = -sqrt(a^2 + b^2)
 //! / r for even k and its opposite for odd k (eqs. 8, 10). The rules pick k.
 
-use crate::command::{OrientableCommand, WheelAcceleration};
+use crate::command::{OrientableCommand, WheelAcceleration, WheelCommand};
+use crate::kinematics::MAX_WHEELS;
 use crate::math::Float;
 use crate::plan::Branch;
 
@@ -276,6 +277,35 @@ fn undecided<F: Float>(c: &OrientableCommand<F>, previous: F, range: Option<(F, 
     let other = if d > F::ZERO { c.beta - F::PI } else { c.beta + F::PI };
     let reachable = range.is_none_or(|r| within(r, other));
     ((other - previous).abs() <= half + margin && reachable).then_some(other)
+}
+
+/// [`flip_robot`] over the orientable wheels among `wheels` that may flip: those for
+/// which `range_of(i)` is `Some(range)` (their steering range, if any), each about its
+/// previous angle `previous(i)`.
+#[inline]
+pub fn flip_wheels<F: Float>(
+    wheels: &mut [WheelCommand<F>],
+    previous: impl Fn(usize) -> F,
+    range_of: impl Fn(usize) -> Option<Option<(F, F)>>,
+) {
+    let rest = OrientableCommand { beta: F::ZERO, phi_dot: F::ZERO, reorient: false };
+    let mut commands = [rest; MAX_WHEELS];
+    let mut before = [F::ZERO; MAX_WHEELS];
+    let mut ranges = [None; MAX_WHEELS];
+    let mut index = [0usize; MAX_WHEELS];
+    let mut k = 0;
+    for (i, w) in wheels.iter().enumerate().take(MAX_WHEELS) {
+        if let (WheelCommand::Orientable(c), Some(range)) = (w, range_of(i)) {
+            (commands[k], before[k], ranges[k], index[k]) = (*c, previous(i), range, i);
+            k += 1;
+        }
+    }
+    flip_robot(&mut commands[..k], &before[..k], &ranges[..k]);
+    for (c, &i) in commands[..k].iter().zip(&index[..k]) {
+        if let Some(slot) = wheels.get_mut(i) {
+            *slot = WheelCommand::Orientable(*c);
+        }
+    }
 }
 
 /// The robot-wide choice of [`flip_robot`], out of line (rare).

@@ -594,6 +594,10 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
     let rolling = g.option(plan.rolling_direction.map(Gen::lit64));
     let scale = Gen::lit64(plan.scale);
     let limits = limits_tokens(g, plan);
+    let flip_tokens = match plan.flip {
+        Flip::PerWheel => quote!(#rt::Flip::PerWheel),
+        Flip::Robot => quote!(#rt::Flip::Robot),
+    };
     let inverse = inverse_body(g, plan, n);
     let inverse_doc = inverse_doc(plan);
     let acceleration = acceleration_body(g, plan, n);
@@ -622,6 +626,7 @@ fn robot_impl(g: &Gen, model: &Model, n: &Names) -> TokenStream {
                 rolling_direction: #rolling,
                 scale: #scale,
                 limits: #limits,
+                flip: #flip_tokens,
             };
 
             #[doc = #inverse_doc]
@@ -1391,6 +1396,7 @@ pub fn skeleton(
                     rolling_direction: #rt::core::option::Option::None,
                     scale: 1.0,
                     limits: #rt::Limits::NONE,
+                    flip: #rt::Flip::PerWheel,
                 };
                 fn inverse(
                     _: &#rt::Posture<#f>,
