@@ -673,3 +673,41 @@ fn a_posture_dropout_times_out_and_a_huge_posture_is_a_fault() {
     let out = safe.step(Inputs::new(Some(&near), &p)).unwrap();
     assert!(!matches!(out.status, Status::Fault(_)), "{:?}", out.status);
 }
+
+/// allwpilib #5313 behind the safety layer: modules standing 88 degrees anticlockwise
+/// of their command (three) and 92 degrees (the fourth), commanded to roll along +x.
+/// Each alone would take its nearest branch (three clockwise, one anticlockwise, so
+/// the robot twists while they turn); the robot decides for all four, and `Safe` keeps
+/// that decision about the angles it sent: every module turns clockwise to 90 degrees
+/// and rolls forward.
+#[test]
+fn safe_keeps_the_robot_wide_flip_decision() {
+    let text = std::fs::read_to_string("robots/swerve.yaml").unwrap();
+    let mut betas = ["beta: 178", "beta: 178", "beta: 178", "beta: 182"].into_iter();
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.trim() == "beta: 90" {
+                l.replace("beta: 90", betas.next().unwrap())
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(betas.next().is_none(), "four modules");
+    let m = wmr::model::Model::parse("swerve_5313.yaml", &text).unwrap();
+    assert_eq!(m.plan.flip, wmr::plan::Flip::Robot);
+    let l = Limits { steering_rate: None, ..limits() };
+    let mut safe = Safe::new(Controller::new(&m, &[1.0], DT).unwrap(), Some(l)).unwrap();
+    let line = wmr::Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: 0.3, duration: 10.0 };
+    let sample = line.sample(0.0);
+    let posture = Posture::new(0.0, 0.0, 0.0);
+    let out = safe.step(Inputs::new(Some(&sample), &posture)).unwrap();
+    let start = [178f64, 178.0, 178.0, 182.0].map(f64::to_radians);
+    let changes: Vec<f64> =
+        out.wheels.iter().zip(start).map(|(w, s)| (w.beta().unwrap() - s).to_degrees()).collect();
+    assert!(changes[..3].iter().all(|d| (d + 88.0).abs() < 1e-9), "{changes:?}");
+    assert!((changes[3] + 92.0).abs() < 1e-9, "{changes:?}");
+    assert!(out.wheels.iter().all(|w| w.phi_dot() > 0.0), "{:?}", out.wheels);
+}
