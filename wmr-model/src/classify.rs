@@ -3,7 +3,7 @@
 //! it for each wheel is the plan's ([`crate::plan`]).
 
 use crate::constraints::{Row, SkidAxle, rolling, sliding};
-use crate::description::{Description, KindParams, diagnostic, parallel_axles};
+use crate::description::{Description, KindParams, parallel_axles};
 use crate::error::Errors;
 use nalgebra::{DMatrix, SVD};
 use wmr_runtime::{AxleCase, RobotType, WheelKind};
@@ -115,13 +115,13 @@ pub fn classify(d: &Description) -> Result<Classification, Errors> {
     let scale = length_scale(d);
     let robot_error = |message: String| {
         let (line, column) = d.wheels_at;
-        Errors(vec![diagnostic(&d.file, &d.text, line, column, None, message)])
+        Errors(vec![crate::error::Diagnostic::new(&d.file, &d.text, line, column, None, message)])
     };
     // A rejection in a sentence or two, and why in a note.
     let wheel_error = |i: usize, message: String, note: &str| -> Errors {
         let w = &d.wheels[i];
         Errors(vec![
-            diagnostic(
+            crate::error::Diagnostic::new(
                 &d.file,
                 &d.text,
                 w.at.0,

@@ -173,7 +173,7 @@ pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
         Err(err) => {
             let (line, column) = err.location().map_or((1, 1), |l| (l.line(), l.column()));
             let message = yaml_message(&err);
-            return Err(Errors(vec![diagnostic(file, text, line, column, None, message)]));
+            return Err(Errors(vec![Diagnostic::new(file, text, line, column, None, message)]));
         }
     };
     let mut cx = Checker { file, text, degrees: false, problems: Vec::new() };
@@ -191,17 +191,6 @@ fn yaml_message(err: &serde_yaml::Error) -> String {
     let text = err.to_string();
     let cut = text.find(" at line ").map_or(text.as_str(), |i| &text[..i]);
     format!("invalid YAML: {cut}")
-}
-
-pub(crate) fn diagnostic(
-    file: &str,
-    text: &str,
-    line: usize,
-    column: usize,
-    subject: Option<String>,
-    message: String,
-) -> Diagnostic {
-    Diagnostic::new(file, text, line, column, subject, message)
 }
 
 struct Problem {
@@ -237,7 +226,7 @@ impl<'a> Checker<'a> {
                         locate(self.text, &p.path[..p.path.len().saturating_sub(1)], Target::Value)
                     })
                     .unwrap_or((1, 1));
-                diagnostic(self.file, self.text, line, column, p.subject, p.message)
+                Diagnostic::new(self.file, self.text, line, column, p.subject, p.message)
             })
             .collect();
         out.sort_by_key(|d| (d.line, d.column));

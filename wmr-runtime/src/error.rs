@@ -330,15 +330,9 @@ pub fn check_alpha<F: Float>(
         if !g.is_finite() {
             return Err(IkError::NonFinite("acceleration alpha"));
         }
-        let big = if required.abs() > g.abs() { required.abs() } else { g.abs() };
-        let tol = F::TOLERANCE * (big + linear);
-        if (g - required).abs() > tol {
-            return Err(IkError::AlphaContradicts {
-                constraint,
-                given: g.to_f64(),
-                required: required.to_f64(),
-                tolerance: tol.to_f64(),
-            });
+        if let Some(tolerance) = beyond(g - required, larger(required.abs(), g.abs()) + linear) {
+            let (given, required) = (g.to_f64(), required.to_f64());
+            return Err(IkError::AlphaContradicts { constraint, given, required, tolerance });
         }
     }
     Ok(required)
@@ -353,15 +347,12 @@ pub fn check_lateral_acceleration<F: Float>(
     lateral: F,
     size: F,
 ) -> Result<(), IkError> {
-    let tol = F::TOLERANCE * size;
-    if lateral.abs() > tol {
-        return Err(IkError::LateralAcceleration {
-            constraint,
-            lateral: lateral.to_f64(),
-            tolerance: tol.to_f64(),
-        });
+    match beyond(lateral, size) {
+        Some(tolerance) => {
+            Err(IkError::LateralAcceleration { constraint, lateral: lateral.to_f64(), tolerance })
+        }
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Message of an odometry that overflows although every reading is finite.
@@ -395,6 +386,20 @@ fn name_non_finite<F: Float>(p: &Posture<F>, v: &Velocity<F>) -> Option<&'static
     checks.iter().find(|(x, _)| !x.is_finite()).map(|(_, what)| *what)
 }
 
+/// The larger of two numbers (NaN-free inputs).
+#[inline]
+fn larger<F: Float>(a: F, b: F) -> F {
+    if a > b { a } else { b }
+}
+
+/// The tolerance, where `difference` exceeds the type's [`Float::TOLERANCE`] times
+/// `size` (the checks of eqs. 11 and 12, at the velocity and the acceleration level).
+#[inline]
+fn beyond<F: Float>(difference: F, size: F) -> Option<f64> {
+    let tol = F::TOLERANCE * size;
+    (difference.abs() > tol).then(|| tol.to_f64())
+}
+
 /// Checks a given omega against the one the fixed wheels require (eq. 12); returns the
 /// required one. `linear` is |u| + |v| divided by the robot's length scale: omega and
 /// it are compared to the type's [`Float::TOLERANCE`].
@@ -409,15 +414,9 @@ pub fn check_omega<F: Float>(
         if !g.is_finite() {
             return Err(IkError::NonFinite("velocity omega"));
         }
-        let big = if required.abs() > g.abs() { required.abs() } else { g.abs() };
-        let tol = F::TOLERANCE * (big + linear);
-        if (g - required).abs() > tol {
-            return Err(IkError::OmegaContradicts {
-                constraint,
-                given: g.to_f64(),
-                required: required.to_f64(),
-                tolerance: tol.to_f64(),
-            });
+        if let Some(tolerance) = beyond(g - required, larger(required.abs(), g.abs()) + linear) {
+            let (given, required) = (g.to_f64(), required.to_f64());
+            return Err(IkError::OmegaContradicts { constraint, given, required, tolerance });
         }
     }
     Ok(required)
@@ -431,15 +430,12 @@ pub fn check_lateral<F: Float>(
     lateral: F,
     speed: F,
 ) -> Result<(), IkError> {
-    let tol = F::TOLERANCE * speed;
-    if lateral.abs() > tol {
-        return Err(IkError::LateralVelocity {
-            constraint,
-            lateral: lateral.to_f64(),
-            tolerance: tol.to_f64(),
-        });
+    match beyond(lateral, speed) {
+        Some(tolerance) => {
+            Err(IkError::LateralVelocity { constraint, lateral: lateral.to_f64(), tolerance })
+        }
+        None => Ok(()),
     }
-    Ok(())
 }
 
 #[cfg(test)]
