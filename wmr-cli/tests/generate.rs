@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use wmr::eval;
 use wmr::model::Model;
-use wmr::plan::{Branch, Motion, Omega, Plan};
+use wmr::plan::{Branch, Flip, Motion, Omega, Plan};
 use wmr::{
     FkError, Float, IkError, Posture, Rates, Velocity, WheelCommand, WheelKind,
     missing_omega_message,
@@ -207,6 +207,7 @@ struct Helpers {
     wide: bool,
     least_squares: bool,
     norm: bool,
+    flip: bool,
 }
 
 impl Helpers {
@@ -219,6 +220,7 @@ impl Helpers {
             wide: has("steer_wide"),
             least_squares: has("least_squares_in"),
             norm: header.contains(&format!(" {p}_norm(const")),
+            flip: has("flip_robot"),
         }
     }
 }
@@ -385,6 +387,12 @@ int main(void)
         let _ = write!(
             s,
             "        else if (strcmp(tag, \"norm\") == 0) {{\n            real xs[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                xs[i] = get();\n            }}\n            printf(\"0\");\n            put({p}_norm(xs, n));\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    if h.flip {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"flip\") == 0) {{\n            {p}_orientable_command c[8];\n            real prev[8], lo[8], hi[8];\n            bool ranged[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                c[i].beta = get();\n                c[i].phi_dot = get();\n                c[i].reorient = get() != 0;\n                prev[i] = get();\n                ranged[i] = get() != 0;\n                lo[i] = get();\n                hi[i] = get();\n            }}\n            {p}_flip_robot(c, prev, ranged, lo, hi, n);\n            printf(\"0\");\n            for (i = 0; i < n; ++i) {{\n                put(c[i].beta);\n                put(c[i].phi_dot);\n                flag(c[i].reorient);\n            }}\n            printf(\"\\n\");\n        }}\n"
         );
     }
     s.push_str("        else {\n            return 4;\n        }\n    }\n    return 0;\n}\n");
@@ -902,6 +910,9 @@ struct HelperCase<F> {
     layout: Vec<bool>,
     rust: RustHelper<F>,
     inputs: Vec<F>,
+    /// The call reaches the rare path it was built for (the robot-wide flip decision
+    /// turning some wheel), by the Rust original.
+    rare: bool,
 }
 
 fn orientable_answer<F: Scalar>(c: wmr::OrientableCommand<F>) -> Answer {
@@ -926,6 +937,9 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
     let mut out = Vec::new();
     let steer_layout = vec![false, false, true];
     for _ in 0..HELPER_CASES {
+        if h.flip {
+            out.push(flip_case(rng));
+        }
         let (a, b) = (f(component(rng)), f(component(rng)));
         let inv = f(uniform(rng, 1.0, 25.0));
         let prev = f(uniform(rng, -10.0, 10.0));
@@ -941,6 +955,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_free(x[0], x[1], x[2], x[3]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.two_quadrant {
@@ -952,6 +967,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_two_quadrant(x[0], x[1], x[2], x[3]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.narrow {
@@ -974,6 +990,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     ))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.wide {
@@ -985,6 +1002,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_wide(x[0], x[1], x[2], (x[3], x[4]), x[5]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.least_squares {
@@ -1023,6 +1041,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     }
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.norm {
@@ -1050,10 +1069,80 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     untouched: false,
                 }),
                 inputs,
+                rare: false,
             });
         }
     }
     out
+}
+
+/// The Rust robot-wide flip decision on a flattened call: per wheel (beta, phi_dot,
+/// reorient, previous, ranged, lo, hi), the flags as 0 or 1.
+fn flip_rust<F: Scalar>(x: &[F]) -> Vec<wmr::OrientableCommand<F>> {
+    let wheels: Vec<&[F]> = x.chunks(7).collect();
+    let mut commands: Vec<wmr::OrientableCommand<F>> = wheels
+        .iter()
+        .map(|w| wmr::OrientableCommand { beta: w[0], phi_dot: w[1], reorient: w[2] != F::ZERO })
+        .collect();
+    let previous: Vec<F> = wheels.iter().map(|w| w[3]).collect();
+    let ranges: Vec<Option<(F, F)>> =
+        wheels.iter().map(|w| (w[4] != F::ZERO).then_some((w[5], w[6]))).collect();
+    wmr::steer::flip_robot(&mut commands, &previous, &ranges);
+    commands
+}
+
+/// A direct call of the robot-wide flip decision: 1 to 6 wheels, most of them turned by
+/// about a quarter turn either way from their previous angles (inside and around the
+/// margin, and exactly at its ends), some at standstill or flagged, some with a wide
+/// steering range that may not reach the other branch.
+fn flip_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
+    use std::f64::consts::FRAC_PI_2;
+    let f = F::from_f64;
+    let n = 1 + (rng.uniform() * 6.0) as usize % 6;
+    let mut inputs: Vec<F> = Vec::new();
+    for _ in 0..n {
+        let prev = uniform(rng, -4.0, 4.0);
+        let sign = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+        let d = match (rng.uniform() * 10.0) as usize {
+            0 => uniform(rng, -1.2, 1.2),
+            1 => uniform(rng, -3.3, 3.3),
+            2 => {
+                let end = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+                sign * (FRAC_PI_2 + end * wmr::steer::FLIP_MARGIN)
+            }
+            _ => sign * (FRAC_PI_2 + uniform(rng, -0.35, 0.35)),
+        };
+        let phi_dot = if rng.uniform() < 0.1 { 0.0 } else { uniform(rng, -30.0, 30.0) };
+        let reorient = if rng.uniform() < 0.08 { 1.0 } else { 0.0 };
+        let (ranged, lo, hi) = if rng.uniform() < 0.4 {
+            let lo = prev - uniform(rng, 0.0, 3.5);
+            (1.0, lo, lo + uniform(rng, 3.2, 7.0))
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        inputs.extend([prev + d, phi_dot, reorient, prev, ranged, lo, hi].map(f));
+    }
+    let mut rec = format!("flip {n}");
+    for x in &inputs {
+        let _ = write!(rec, " {}", x.hex());
+    }
+    let before: Vec<F> = inputs.chunks(7).map(|w| w[0]).collect();
+    let rare = flip_rust(&inputs).iter().zip(&before).any(|(c, b)| c.beta != *b);
+    HelperCase {
+        record: rec,
+        layout: [false, false, true].repeat(n),
+        rust: Box::new(|x: &[F]| Answer {
+            status: 0,
+            values: flip_rust(x)
+                .iter()
+                .flat_map(|c| flatten(&WheelCommand::Orientable(*c)))
+                .map(Float::to_f64)
+                .collect(),
+            untouched: false,
+        }),
+        inputs,
+        rare,
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1066,6 +1155,11 @@ struct Tally {
     ik: BTreeMap<i32, usize>,
     fk: BTreeMap<i32, usize>,
     helpers: usize,
+    /// Helper calls that reach the rare path they were built for.
+    rare_helpers: usize,
+    /// Admissible inverse cases whose commands the robot-wide flip decision changed (the
+    /// Rust model with and without it).
+    flipped: usize,
     /// Inverse and forward cases excluded as ulp-level branch flips.
     excluded: usize,
     /// Helper calls excluded likewise (their inputs crowd the thresholds on purpose:
@@ -1187,6 +1281,13 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         ik_cases(model, F::MAX_EXP, &mut rng).into_iter().take(cases).collect();
     let ik: Vec<Ik<F>> = ik64.iter().map(cast_ik).collect();
     let ik_rust: Vec<(Answer, Option<IkError>)> = ik.iter().map(|c| ik_answer(&plan, c)).collect();
+    // Where the robot decides the flips, how many answers that decision changed.
+    let flipped = if plan.flip == Flip::Robot {
+        let per_wheel = Plan { flip: Flip::PerWheel, ..plan.clone() };
+        ik.iter().zip(&ik_rust).filter(|(c, (a, _))| ik_answer(&per_wheel, c).0 != *a).count()
+    } else {
+        0
+    };
     // Forward cases from the (f64) solutions.
     let solutions: Vec<(f64, Vec<WheelCommand<f64>>)> = ik64
         .iter()
@@ -1247,7 +1348,7 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
 
     check_info(r, &mut lines);
 
-    let mut tally = Tally::default();
+    let mut tally = Tally { flipped, ..Tally::default() };
     let scale = model.plan.scale;
     let mut ik_layout = vec![false; 3];
     for k in r.kinds() {
@@ -1334,6 +1435,7 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
             tally.excluded_helpers += 1;
         }
         tally.helpers += 1;
+        tally.rare_helpers += usize::from(c.rare);
     }
     assert_eq!(lines.next(), None, "{prefix}: more answers than cases");
     tally
@@ -1409,6 +1511,11 @@ fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
     if singular {
         assert!(fk(5) > 0, "{name}: SINGULAR {:?}", t.fk);
     }
+    if plan.flip == Flip::Robot {
+        // The cases reach the robot-wide flip decision, through the inverse and directly.
+        assert!(t.flipped > 0, "{name}: no inverse case flipped by the robot");
+        assert!(t.rare_helpers * 20 >= HELPER_CASES, "{name}: {} flip calls", t.rare_helpers);
+    }
     // Ulp-level branch flips are rare.
     assert!(t.excluded * 1000 <= 2 * CASES, "{name}: {} cases excluded", t.excluded);
     assert!(t.excluded_helpers * 50 <= t.helpers, "{name}: {} calls excluded", t.excluded_helpers);
@@ -1450,13 +1557,17 @@ fn c_controllers_agree_with_the_rust_model() {
             }
         }
         eprintln!(
-            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; excluded {} + {} cases, {} + {} calls",
+            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls",
             r.stem,
             t.ik,
             t.fk,
             t32.ik,
             t32.fk,
             t.helpers + t32.helpers,
+            t.flipped,
+            t32.flipped,
+            t.rare_helpers,
+            t32.rare_helpers,
             t.excluded,
             t32.excluded,
             t.excluded_helpers,

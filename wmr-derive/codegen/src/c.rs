@@ -17,8 +17,9 @@ use std::collections::BTreeSet;
 use std::fmt::Write;
 use wmr_model::Model;
 use wmr_runtime::plan::{
-    Branch, Equations, Folded, ForwardPlan, Lin, Motion, Omega, Plan, Term, Trig, TrigLin,
+    Branch, Equations, Flip, Folded, ForwardPlan, Lin, Motion, Omega, Plan, Term, Trig, TrigLin,
 };
+use wmr_runtime::steer::FLIP_MARGIN;
 use wmr_runtime::{AxleCase, Float, LimitKey, WheelKind, missing_omega_message};
 
 /// What `wmr generate --lang c` prints.
@@ -309,7 +310,8 @@ impl<'a> Printer<'a> {
             FloatType::F64 => "",
             FloatType::F32 => "f",
         };
-        text.replace("$sqrt(", &format!("{}(", self.m("sqrt")))
+        text.replace("$FLIP_MARGIN", &self.mag(FLIP_MARGIN))
+            .replace("$sqrt(", &format!("{}(", self.m("sqrt")))
             .replace("$fabs(", &format!("{}(", self.m("fabs")))
             .replace("$atan2(", &format!("{}(", self.m("atan2")))
             .replace("$atan(", &format!("{}(", self.m("atan")))
@@ -832,7 +834,8 @@ static inline const char *{p}_strerror({p}_status status)
         let output = format!(
             "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->command = command;\n    return {up}_OK;\n"
         );
-        let rest = format!("{omega}{wheels}{check}{output}");
+        let flip = self.flip_code(&mut used);
+        let rest = format!("{omega}{wheels}{check}{flip}{output}");
         let (sin, cos) = (self.m("sin"), self.m("cos"));
         let mut head = format!(
             "    /* Eq. (4): the velocity in R. */\n    const {ty} st = {sin}(posture->theta);\n    const {ty} ct = {cos}(posture->theta);\n    const {ty} u = velocity->vx * ct + velocity->vy * st;\n"
@@ -856,6 +859,9 @@ static inline const char *{p}_strerror({p}_status status)
             let _ = write!(doc, " `{}` {};", w.name, Equations(w.equations));
         }
         doc.pop();
+        if plan.flip == Flip::Robot {
+            doc.push_str("; then one flip decision for the robot's unlimited and wide-ranged wheels (allwpilib #5313)");
+        }
         doc.push_str(". Returns OK and writes *out, or an error class and leaves *out as it was.");
         let doc = comment_safe(&doc);
         let text = format!(
@@ -863,6 +869,50 @@ static inline const char *{p}_strerror({p}_status status)
             wrap_comment(&doc)
         );
         (text, used)
+    }
+
+    /// The robot's flip decision over the wheels that may flip (the plan's
+    /// `Flip::Robot`), on `command` after the finiteness test, or nothing: the
+    /// evaluator's `flip` and the derive's `flip_code`.
+    fn flip_code(&self, used: &mut BTreeSet<&'static str>) -> String {
+        let (p, ty) = (&self.p, self.ty);
+        if self.plan.flip != Flip::Robot {
+            return String::new();
+        }
+        let mut fields = Vec::new();
+        let (mut ranged, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+        for (w, f) in self.plan.wheels().iter().zip(&self.fields) {
+            if let Motion::Orientable { branch, .. } = w.motion
+                && branch.may_flip()
+            {
+                fields.push(f.as_str());
+                let range = branch.range();
+                ranged.push(range.is_some().to_string());
+                let (l, h) = range.unwrap_or((0.0, 0.0));
+                lo.push(self.lit(l));
+                hi.push(self.lit(h));
+            }
+        }
+        let k = fields.len();
+        if k == 0 {
+            return String::new();
+        }
+        used.insert("flip_robot");
+        let list = |xs: Vec<String>| wrap_list(&xs, 44, 12);
+        let of = |prefix: &str| list(fields.iter().map(|f| format!("{prefix}{f}")).collect());
+        let mut s = format!(
+            "    /* One flip decision for the robot (allwpilib #5313): undecided wheels near a\n     * quarter turn all turn the same way. */\n    {{\n        {p}_orientable_command steered[{k}] = {{{}}};\n        const {ty} previous[{k}] = {{{}}};\n        const bool ranged[{k}] = {{{}}};\n        const {ty} lo[{k}] = {{{}}};\n        const {ty} hi[{k}] = {{{}}};\n        {p}_flip_robot(steered, previous, ranged, lo, hi, {k});\n",
+            of("command."),
+            of("sensed->"),
+            list(ranged),
+            list(lo),
+            list(hi)
+        );
+        for (j, f) in fields.iter().enumerate() {
+            let _ = writeln!(s, "        command.{f} = steered[{j}];");
+        }
+        s.push_str("    }\n");
+        s
     }
 
     /// One wheel's command, into `command.<field>`.
@@ -1185,6 +1235,30 @@ fn wrap(expr: &str, first: usize, indent: usize) -> String {
     out
 }
 
+/// The items of an initializer list joined by `, `, broken after a comma so that lines
+/// stay under about 96 columns, `first` of them taken on the first line, continued
+/// with `indent` spaces.
+fn wrap_list(items: &[String], first: usize, indent: usize) -> String {
+    const WIDTH: usize = 96;
+    let mut out = String::new();
+    let mut line = first;
+    for (k, item) in items.iter().enumerate() {
+        if k > 0 {
+            if line + 2 + item.len() > WIDTH {
+                out.push_str(",\n");
+                out.push_str(&" ".repeat(indent));
+                line = indent;
+            } else {
+                out.push_str(", ");
+                line += 2;
+            }
+        }
+        out.push_str(item);
+        line += item.len();
+    }
+    out
+}
+
 /// Splits before each ` + `, ` - ` and ` || `, keeping the separators with the pieces.
 fn split_keep(expr: &str) -> Vec<String> {
     let mut out = Vec::new();
@@ -1350,7 +1424,7 @@ mod tests {
         for h in ["steer_free", "steer_two_quadrant", "steer_narrow", "steer_wide"] {
             assert!(helpers::exists(h), "{h}");
         }
-        for h in ["check_omega", "check_lateral", "norm", "least_squares_in"] {
+        for h in ["check_omega", "check_lateral", "norm", "least_squares_in", "flip_robot"] {
             assert!(helpers::exists(h), "{h}");
         }
     }

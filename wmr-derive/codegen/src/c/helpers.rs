@@ -1,13 +1,15 @@
 //! The C translations of the runtime helpers that generated code calls: the steering
-//! rules (`wmr_runtime::steer`), the omega and axle checks (`wmr_runtime::error`), the
-//! least squares and its norm (`wmr_runtime::lsq`). Each is a line-by-line translation
-//! of its Rust original (same operations in the same order, so the same rounding), the
-//! one second form of those functions that a second language makes unavoidable; the
-//! compile-and-compare tests run each against its Rust original on random inputs.
+//! rules and the robot-wide flip decision (`wmr_runtime::steer`), the omega and axle
+//! checks (`wmr_runtime::error`), the least squares and its norm (`wmr_runtime::lsq`).
+//! Each is a line-by-line translation of its Rust original (same operations in the same
+//! order, so the same rounding), the one second form of those functions that a second
+//! language makes unavoidable; the compile-and-compare tests run each against its Rust
+//! original on random inputs.
 //!
 //! The texts are templates: `$P` is the prefix, `$U` the upper-case prefix, `$T` the
-//! float type, `$f` the literal suffix (`f` for `float`), and `$sqrt(`, `$fabs(`,
-//! `$atan2(`, `$atan(` the math functions of that type.
+//! float type, `$f` the literal suffix (`f` for `float`), `$FLIP_MARGIN` the flip
+//! decision's margin as a literal of that type, and `$sqrt(`, `$fabs(`, `$atan2(`,
+//! `$atan(` the math functions of that type.
 
 use std::collections::BTreeSet;
 
@@ -258,6 +260,119 @@ static inline $P_orientable_command $P_steer_narrow(
     c.phi_dot = k.phi_dot;
     c.reorient = !$P_within(lo, hi, k.beta);
     return c;
+}
+"#,
+    },
+    Helper {
+        name: "undecided",
+        needs: &["within"],
+        text: r#"/** The margin of the robot-wide flip decision, 15 degrees (wmr's steer::FLIP_MARGIN). */
+#define $U_FLIP_MARGIN $FLIP_MARGIN
+
+/* Of the robot-wide flip decision: whether a moving wheel (phi_dot not zero, not
+ * flagged reorient) is undecided, its steering change d = beta - previous and the
+ * other branch's, d -/+ pi (reachable in its range), both within the margin of a
+ * quarter turn; if so, the other branch's angle into *other. */
+static inline bool $P_undecided(
+    $P_orientable_command c, $T previous, bool ranged, $T lo, $T hi, $T *other)
+{
+    const $T half = $U_PI / 2.0$f;
+    const $T margin = $U_FLIP_MARGIN;
+    const $T d = c.beta - previous;
+    $T x;
+    if (c.phi_dot == 0.0$f || c.reorient || $fabs(d) < half - margin) {
+        return false;
+    }
+    x = (d > 0.0$f) ? c.beta - $U_PI : c.beta + $U_PI;
+    if (!($fabs(x - previous) <= half + margin && (!ranged || $P_within(lo, hi, x)))) {
+        return false;
+    }
+    *other = x;
+    return true;
+}
+"#,
+    },
+    Helper {
+        name: "decide_flips",
+        needs: &["undecided"],
+        text: r#"/* The robot-wide choice, out of line (rare): of the two senses, the one whose largest
+ * steering change over the wheels is smaller (then the smaller total; largest changes
+ * equal to the angle tolerance tie), each undecided wheel taking its branch in that
+ * sense (beta -/+ pi, phi_dot flipped: the same no-slip rows, eqs. 8, 10). */
+$U_RARE void $P_decide_flips(
+    $P_orientable_command *commands, const $T *previous, const bool *ranged,
+    const $T *lo, const $T *hi, int n)
+{
+    $T la = 0.0$f;
+    $T ta = 0.0$f;
+    $T lc = 0.0$f;
+    $T tc = 0.0$f;
+    $T other = 0.0$f;
+    bool anticlockwise;
+    int i;
+    /* (largest change, total change) when every undecided wheel turns anticlockwise
+     * (a) or clockwise (c), in one pass. */
+    for (i = 0; i < n; ++i) {
+        const $P_orientable_command c = commands[i];
+        const $T p = previous[i];
+        const $T d = $fabs(c.beta - p);
+        $T da = d;
+        $T dc = d;
+        if ($P_undecided(c, p, ranged[i], lo[i], hi[i], &other)) {
+            if (c.beta > p) {
+                dc = $fabs(other - p);
+            } else {
+                da = $fabs(other - p);
+            }
+        }
+        la = (da > la) ? da : la;
+        lc = (dc > lc) ? dc : lc;
+        ta = ta + da;
+        tc = tc + dc;
+    }
+    anticlockwise = ($fabs(la - lc) <= $U_ANGLE_TOLERANCE) ? ta <= tc : la < lc;
+    for (i = 0; i < n; ++i) {
+        const $P_orientable_command c = commands[i];
+        if ((c.beta > previous[i]) != anticlockwise
+            && $P_undecided(c, previous[i], ranged[i], lo[i], hi[i], &other)) {
+            commands[i].beta = other;
+            commands[i].phi_dot = -c.phi_dot;
+            commands[i].reorient = false;
+        }
+    }
+}
+"#,
+    },
+    Helper {
+        name: "flip_robot",
+        needs: &["undecided", "decide_flips"],
+        text: r#"/* One flip decision for the whole robot (allwpilib issue #5313): near a quarter turn
+ * from their commands, wheels choosing their branch one by one can turn opposite ways,
+ * twisting the robot while they turn. commands are the n wheels' commands as their own
+ * rules chose them (no range, or one of a half turn or more), previous their previous
+ * angles, ranged, lo, hi their steering ranges. Where undecided wheels would turn both
+ * ways, the robot turns them all one way; decided wheels keep their own branch. */
+static inline void $P_flip_robot(
+    $P_orientable_command *commands, const $T *previous, const bool *ranged,
+    const $T *lo, const $T *hi, int n)
+{
+    bool anticlockwise = false;
+    bool clockwise = false;
+    $T other = 0.0$f;
+    int i;
+    /* The common case: no two undecided wheels turn opposite ways. */
+    for (i = 0; i < n; ++i) {
+        if ($P_undecided(commands[i], previous[i], ranged[i], lo[i], hi[i], &other)) {
+            if (commands[i].beta > previous[i]) {
+                anticlockwise = true;
+            } else {
+                clockwise = true;
+            }
+        }
+    }
+    if (anticlockwise && clockwise) {
+        $P_decide_flips(commands, previous, ranged, lo, hi, n);
+    }
 }
 "#,
     },
