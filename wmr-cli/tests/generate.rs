@@ -145,6 +145,22 @@ impl Robot {
         self.model.plan.wheels().iter().map(|w| w.spec.kind).collect()
     }
 
+    /// Indices of the wheels with a motor or an encoder, the fields of NAME_motors in
+    /// order: by the description, the driven wheels and every wheel with a steering
+    /// axis (orientable, castor: a castor's angle is always sensed).
+    fn motorized(&self) -> Vec<usize> {
+        self.model
+            .plan
+            .wheels()
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| {
+                w.spec.driven || matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor)
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+
     /// Indices of the wheels with a sensed angle (orientable, castor), the sensed
     /// struct's fields in order.
     fn steerable(&self) -> Vec<usize> {
@@ -355,6 +371,49 @@ int main(void)
         s,
         "            memset(&o, 0x5A, sizeof o);\n            before = o;\n            st = {p}_forward(theta, &c, &o);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(o.velocity.vx);\n                put(o.velocity.vy);\n                put(o.velocity.omega);\n                put(o.residual);\n            }} else {{\n                printf(\" %d\", memcmp(&o, &before, sizeof o) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
     );
+    // Motors: every field of a command and the steering rates, to NAME_to_motors.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"m\") == 0) {{\n            {p}_command c;\n            {p}_sensed rates = {p}_sensed_initial();\n            {p}_motors m;\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let get = if *is_flag { "get() != 0" } else { "get()" };
+            let _ = writeln!(s, "            c.{f}.{part} = {get};");
+        }
+    }
+    for i in r.steerable() {
+        let _ = writeln!(s, "            rates.{} = get();", r.fields[i]);
+    }
+    s.push_str("            memset(&m, 0xA5, sizeof m);\n");
+    let _ = writeln!(s, "            {p}_to_motors(&c, &rates, &m);\n            printf(\"0\");");
+    for i in r.motorized() {
+        for part in ["drive", "steer", "steer_rate"] {
+            let _ = writeln!(s, "            put(m.{}.{part});", r.fields[i]);
+        }
+    }
+    s.push_str("            printf(\"\\n\");\n        }\n");
+    // Encoders: every motorized wheel's three values, to NAME_from_encoders.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"e\") == 0) {{\n            {p}_motors m;\n            {p}_command c;\n            memset(&m, 0, sizeof m);\n"
+    );
+    for i in r.motorized() {
+        for part in ["drive", "steer", "steer_rate"] {
+            let _ = writeln!(s, "            m.{}.{part} = get();", r.fields[i]);
+        }
+    }
+    let _ = writeln!(
+        s,
+        "            memset(&c, 0xA5, sizeof c);\n            {p}_from_encoders(&m, &c);\n            printf(\"0\");"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let call = if *is_flag { "flag" } else { "put" };
+            let _ = writeln!(s, "            {call}(c.{f}.{part});");
+        }
+    }
+    s.push_str("            printf(\"\\n\");\n        }\n");
     // The helpers, called directly.
     let steer = |name: &str, args: &str, call: &str| {
         format!(
@@ -1146,6 +1205,224 @@ fn flip_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
 }
 
 // ---------------------------------------------------------------------------------------
+// Motors and encoders.
+
+/// Cases of each of NAME_to_motors and NAME_from_encoders per robot and scalar type.
+const MOTOR_CASES: usize = 5_000;
+
+/// A NAME_to_motors case: every wheel's command and every steerable wheel's steering
+/// rate (per wheel, file order; others ignored).
+#[derive(Clone, Debug)]
+struct ToMotors<F> {
+    wheels: Vec<WheelCommand<F>>,
+    rates: Vec<F>,
+}
+
+/// The motor set-points by the Rust model (`eval::motor`, the plan's conversions
+/// unfolded), flattened as the driver prints them: per motorized wheel drive, steer,
+/// steer_rate; with each value the size of its terms, |k_d phi_dot| + |k_d coupling
+/// beta_dot|, |k_s beta| + |k_s zero|, |k_s beta_dot|, from the plan's f64 numbers.
+fn motors_rust<F: Scalar>(r: &Robot, plan: &Plan<F>, c: &ToMotors<F>) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for i in r.motorized() {
+        let m = eval::motor(&plan.wheels()[i].actuator, &c.wheels[i], c.rates[i]);
+        let a = &r.model.plan.wheels()[i].actuator;
+        let cmd = &c.wheels[i];
+        let phi = cmd.phi_dot().to_f64();
+        let rate = cmd.beta_dot().unwrap_or(c.rates[i]).to_f64();
+        let beta = cmd.beta().map_or(0.0, Float::to_f64);
+        let sizes = [
+            (a.drive * phi).abs() + (a.drive * a.coupling * rate).abs(),
+            (a.steer * beta).abs() + (a.steer * a.zero).abs(),
+            (a.steer * rate).abs(),
+        ];
+        out.extend([m.drive, m.steer, m.steer_rate].iter().map(|x| x.to_f64()).zip(sizes));
+    }
+    out
+}
+
+/// The readings by the Rust model (`eval::reading_of_motor`, each wheel like its rest
+/// command at the description's angle; a wheel without motors reads zero encoders),
+/// flattened as the driver prints them, with the size of each value's terms:
+/// |zero| + |steer / k_s|, |steer_rate / k_s|, |drive / k_d| + |coupling steer_rate / k_s|.
+fn readings_rust<F: Scalar>(r: &Robot, plan: &Plan<F>, e: &[wmr::Motor<F>]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for (i, w) in plan.wheels().iter().enumerate() {
+        let like = WheelCommand::rest(w.spec.kind, w.spec.initial_angle);
+        let reading = eval::reading_of_motor(&w.actuator, &e[i], like);
+        let a = &r.model.plan.wheels()[i].actuator;
+        let (drive, steer, rate) =
+            (e[i].drive.to_f64(), e[i].steer.to_f64(), e[i].steer_rate.to_f64());
+        let (beta_size, rate_size) = if a.steer != 0.0 {
+            (a.zero.abs() + (steer / a.steer).abs(), (rate / a.steer).abs())
+        } else {
+            (0.0, 0.0)
+        };
+        let phi_size = if a.drive != 0.0 {
+            (drive / a.drive).abs()
+                + if a.steer != 0.0 { (a.coupling * rate / a.steer).abs() } else { 0.0 }
+        } else {
+            0.0
+        };
+        let sizes: &[f64] = match w.spec.kind {
+            WheelKind::Fixed => &[phi_size],
+            WheelKind::Orientable => &[beta_size, phi_size, 0.0],
+            WheelKind::Castor => &[beta_size, rate_size, phi_size],
+            WheelKind::Swedish => &[phi_size, 0.0],
+        };
+        out.extend(flatten(&reading).iter().map(|x| x.to_f64()).zip(sizes.iter().copied()));
+    }
+    out
+}
+
+/// The driver's record of a NAME_to_motors case.
+fn motors_record<F: Scalar>(r: &Robot, c: &ToMotors<F>) -> String {
+    let mut xs: Vec<F> = c.wheels.iter().flat_map(flatten).collect();
+    xs.extend(r.steerable().iter().map(|&i| c.rates[i]));
+    record("m", &xs)
+}
+
+/// The driver's record of a NAME_from_encoders case: the motorized wheels' encoders.
+fn encoders_record<F: Scalar>(r: &Robot, e: &[wmr::Motor<F>]) -> String {
+    let xs: Vec<F> =
+        r.motorized().iter().flat_map(|&i| [e[i].drive, e[i].steer, e[i].steer_rate]).collect();
+    record("e", &xs)
+}
+
+/// The to_motors cases, in f64: the inverse solutions with random steering rates,
+/// random commands, huge ones, and standstill at the encoders' zero (every rate zero,
+/// every angle the zero's: set-points exactly zero). No non-finite values: the
+/// conversions test nothing, and a term with a zero coefficient (no coupling, no
+/// motor), which the derive and the C drop, the evaluator multiplies by zero, the same
+/// on finite inputs only.
+fn motor_cases(
+    r: &Robot,
+    solutions: &[(f64, Vec<WheelCommand<f64>>)],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<ToMotors<f64>> {
+    let n = r.model.plan.wheels().len();
+    assert!(!solutions.is_empty());
+    (0..MOTOR_CASES)
+        .map(|case| {
+            let mut wheels = solutions[case % solutions.len()].1.clone();
+            let mut rates: Vec<f64> = (0..n).map(|_| uniform(rng, -3.0, 3.0)).collect();
+            match case % 10 {
+                0..=5 => {}
+                6 | 7 => {
+                    for c in &mut wheels {
+                        let mut x: Vec<f64> =
+                            flatten(c).iter().map(|_| uniform(rng, -30.0, 30.0)).collect();
+                        if c.kind() == WheelKind::Orientable {
+                            x[2] = 0.0;
+                        }
+                        *c = unflatten(c.kind(), &x);
+                    }
+                }
+                8 => {
+                    let k = 10f64.powf(max_exp - 8.0);
+                    for c in &mut wheels {
+                        let mut x = flatten(c);
+                        let flag = usize::from(c.kind() == WheelKind::Orientable);
+                        let last = x.len() - flag;
+                        for v in &mut x[..last] {
+                            *v = magnitude(rng, -3.0, 0.0) * k;
+                        }
+                        *c = unflatten(c.kind(), &x);
+                    }
+                    rates.iter_mut().for_each(|v| *v = magnitude(rng, -3.0, 0.0) * k);
+                }
+                _ => {
+                    for (c, w) in wheels.iter_mut().zip(r.model.plan.wheels()) {
+                        *c = WheelCommand::rest(c.kind(), w.actuator.zero);
+                    }
+                    rates.iter_mut().for_each(|v| *v = 0.0);
+                }
+            }
+            ToMotors { wheels, rates }
+        })
+        .collect()
+}
+
+/// The from_encoders cases, in f64: the set-points of the to_motors cases (consistent
+/// encoders), random encoder values of a few thousand counts, huge ones, zeros. Wheels
+/// without motors read zero.
+fn encoder_cases(
+    r: &Robot,
+    motors: &[ToMotors<f64>],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<Vec<wmr::Motor<f64>>> {
+    let plan = &r.model.plan;
+    let n = plan.wheels().len();
+    let motorized = r.motorized();
+    (0..MOTOR_CASES)
+        .map(|case| {
+            let c = &motors[case % motors.len()];
+            let mut e: Vec<wmr::Motor<f64>> = (0..n)
+                .map(|i| eval::motor(&plan.wheels()[i].actuator, &c.wheels[i], c.rates[i]))
+                .collect();
+            let mut each = |f: &mut dyn FnMut(&mut Rng) -> f64| {
+                for &i in &motorized {
+                    e[i] = wmr::Motor { drive: f(rng), steer: f(rng), steer_rate: f(rng) };
+                }
+            };
+            match case % 10 {
+                0..=5 => {}
+                6 | 7 => each(&mut |rng| uniform(rng, -5000.0, 5000.0)),
+                8 => {
+                    let k = 10f64.powf(max_exp - 8.0);
+                    each(&mut |rng| magnitude(rng, -3.0, 0.0) * k);
+                }
+                _ => each(&mut |_| 0.0),
+            }
+            for (i, m) in e.iter_mut().enumerate() {
+                if !motorized.contains(&i) {
+                    *m = wmr::Motor::default();
+                }
+            }
+            e
+        })
+        .collect()
+}
+
+fn cast_motors<F: Scalar>(c: &ToMotors<f64>) -> ToMotors<F> {
+    let wheels = c
+        .wheels
+        .iter()
+        .map(|w| {
+            unflatten(w.kind(), &flatten(w).iter().map(|&x| F::from_f64(x)).collect::<Vec<F>>())
+        })
+        .collect();
+    ToMotors { wheels, rates: c.rates.iter().map(|&x| F::from_f64(x)).collect() }
+}
+
+fn cast_encoders<F: Scalar>(e: &[wmr::Motor<f64>]) -> Vec<wmr::Motor<F>> {
+    let f = F::from_f64;
+    e.iter()
+        .map(|m| wmr::Motor { drive: f(m.drive), steer: f(m.steer), steer_rate: f(m.steer_rate) })
+        .collect()
+}
+
+/// The driver's values against the Rust model's: each equal (NaN to NaN), or within
+/// the tolerance of its own size, |c - r| <= TOL (|r| + size). Returns the largest
+/// |c - r| / (|r| + size) of the finite ones.
+fn motor_agree<F: Scalar>(what: &str, c: &Answer, rust: &[(f64, f64)]) -> f64 {
+    assert_eq!(c.status, 0, "{what}");
+    assert_eq!(c.values.len(), rust.len(), "{what}: the number of values");
+    let mut worst = 0f64;
+    for (k, (a, &(b, size))) in c.values.iter().zip(rust).enumerate() {
+        if *a == b || (a.is_nan() && b.is_nan()) {
+            continue;
+        }
+        let rel = (a - b).abs() / (b.abs() + size);
+        assert!(rel <= F::TOL, "{what}, value {k}: C {a:e}, Rust {b:e} (size {size:e}): {c:?}");
+        worst = worst.max(rel);
+    }
+    worst
+}
+
+// ---------------------------------------------------------------------------------------
 // The run.
 
 /// What one robot's run found.
@@ -1155,6 +1432,11 @@ struct Tally {
     ik: BTreeMap<i32, usize>,
     fk: BTreeMap<i32, usize>,
     helpers: usize,
+    /// NAME_to_motors and NAME_from_encoders cases, and the largest relative difference
+    /// of each.
+    motor_cases: usize,
+    worst_motors: f64,
+    worst_encoders: f64,
     /// Helper calls that reach the rare path they were built for.
     rare_helpers: usize,
     /// Admissible inverse cases whose commands the robot-wide flip decision changed (the
@@ -1305,6 +1587,10 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         fk_cases(model, &solutions, F::MAX_EXP, &mut rng).iter().take(cases).map(cast_fk).collect();
     let fk_rust: Vec<(Answer, Option<FkError>)> = fk.iter().map(|c| fk_answer(&plan, c)).collect();
     let hc = helper_cases::<F>(helpers, &mut rng);
+    let mc64 = motor_cases(r, &solutions, F::MAX_EXP, &mut rng);
+    let ec: Vec<Vec<wmr::Motor<F>>> =
+        encoder_cases(r, &mc64, F::MAX_EXP, &mut rng).iter().map(|e| cast_encoders(e)).collect();
+    let mc: Vec<ToMotors<F>> = mc64.iter().map(cast_motors).collect();
 
     let mut input = String::new();
     for c in &ik {
@@ -1317,6 +1603,14 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     }
     for c in &hc {
         input.push_str(&c.record);
+        input.push('\n');
+    }
+    for c in &mc {
+        input.push_str(&motors_record(r, c));
+        input.push('\n');
+    }
+    for e in &ec {
+        input.push_str(&encoders_record(r, e));
         input.push('\n');
     }
     let input_path = dir.join(format!("{prefix}_input.txt"));
@@ -1436,6 +1730,27 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         }
         tally.helpers += 1;
         tally.rare_helpers += usize::from(c.rare);
+    }
+    let motor_layout = vec![false; 3 * r.motorized().len()];
+    for (i, c) in mc.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("a motors answer"), &motor_layout);
+        let worst = motor_agree::<F>(
+            &format!("{prefix} to_motors case {i}"),
+            &answer,
+            &motors_rust(r, &plan, c),
+        );
+        tally.worst_motors = tally.worst_motors.max(worst);
+        tally.motor_cases += 1;
+    }
+    let mut reading_layout = Vec::new();
+    for k in r.kinds() {
+        reading_layout.extend(parts(k).iter().map(|(_, f)| *f));
+    }
+    for (i, e) in ec.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("an encoders answer"), &reading_layout);
+        let rust = readings_rust(r, &plan, e);
+        let worst = motor_agree::<F>(&format!("{prefix} from_encoders case {i}"), &answer, &rust);
+        tally.worst_encoders = tally.worst_encoders.max(worst);
     }
     assert_eq!(lines.next(), None, "{prefix}: more answers than cases");
     tally
@@ -1557,7 +1872,7 @@ fn c_controllers_agree_with_the_rust_model() {
             }
         }
         eprintln!(
-            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls",
+            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls; motors {} + {} cases each way, worst relative {:.1e} {:.1e} (to), {:.1e} {:.1e} (from)",
             r.stem,
             t.ik,
             t.fk,
@@ -1571,7 +1886,13 @@ fn c_controllers_agree_with_the_rust_model() {
             t.excluded,
             t32.excluded,
             t.excluded_helpers,
-            t32.excluded_helpers
+            t32.excluded_helpers,
+            t.motor_cases,
+            t32.motor_cases,
+            t.worst_motors,
+            t32.worst_motors,
+            t.worst_encoders,
+            t32.worst_encoders
         );
     }
     eprintln!(
@@ -1590,6 +1911,109 @@ fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
     for r in robots(&dir) {
         run::<f64>(&r, &dir, true, 2_000);
         run::<f32>(&r, &dir, true, 1_000);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// NAME_to_motors and NAME_from_encoders in the motors' units, against values computed
+/// here from the descriptions' gear ratios and units: the swerve's MK4i modules (drive
+/// 6.75:1 and steering 150/7:1 in Falcon counts, 2048 per motor revolution, zero at
+/// beta = 90 degrees, coupling (50/14) / 6.75 wheel revolutions per steering
+/// revolution) and the car (rear hub motors 10:1 in rpm, steering column 16:1 in
+/// degrees from straight ahead).
+#[test]
+fn c_motor_conversions_in_the_motors_units() {
+    use std::f64::consts::{FRAC_PI_2, PI, TAU};
+    let dir = scratch("motors");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // (robot, C statements setting the inputs, the outputs printed, their values here)
+    let counts = 2048.0;
+    let (ratio_d, ratio_s, coupling) = (6.75, 150.0 / 7.0, (50.0 / 14.0) / 6.75);
+    let (k_d, k_s) = (ratio_d * counts / TAU, ratio_s * counts / TAU);
+    let swerve_beta = FRAC_PI_2 + 0.5;
+    let swerve = (
+        "swerve",
+        format!(
+            "c.front_left.beta = {swerve_beta:?};\n    c.front_left.phi_dot = 10.0;\n    rates.front_left = 2.0;\n    e.front_left.drive = {:?};\n    e.front_left.steer = {:?};\n    e.front_left.steer_rate = {:?};\n",
+            ratio_d * counts,
+            ratio_s * counts / 4.0,
+            ratio_s * counts
+        ),
+        [
+            "m.front_left.drive",
+            "m.front_left.steer",
+            "m.front_left.steer_rate",
+            "r.front_left.phi_dot",
+            "r.front_left.beta",
+        ],
+        [
+            // 10 rad/s of the wheel less the coupling's share of 2 rad/s of steering.
+            k_d * (10.0 - coupling * 2.0),
+            // Half a radian past the zero, in counts.
+            k_s * 0.5,
+            k_s * 2.0,
+            // One wheel revolution a second from the drive, and one steering revolution
+            // a second, which turns the wheel by the coupling too.
+            TAU * (1.0 + coupling),
+            // A quarter turn of the wheel past the zero at 90 degrees.
+            PI,
+        ],
+    );
+    let rpm = 60.0 / TAU;
+    let deg = 180.0 / PI;
+    let car = (
+        "car",
+        format!(
+            "c.rear_left.phi_dot = 10.0;\n    c.front_left.beta = {:?};\n    rates.front_left = 0.1;\n    e.rear_left.drive = 1000.0;\n    e.front_left.steer = -320.0;\n",
+            FRAC_PI_2 + 10.0 / deg
+        ),
+        [
+            "m.rear_left.drive",
+            "m.front_left.steer",
+            "m.front_left.steer_rate",
+            "r.rear_left.phi_dot",
+            "r.front_left.beta",
+        ],
+        [
+            10.0 * 10.0 * rpm,
+            // 10 degrees left of straight ahead on a 16:1 column.
+            160.0,
+            16.0 * 0.1 * deg,
+            1000.0 / rpm / 10.0,
+            // 320 degrees of the column to the right: 20 degrees of the wheel.
+            FRAC_PI_2 - 20.0 / deg,
+        ],
+    );
+    for (stem, inputs, outputs, expected) in [swerve, car] {
+        let model = Model::load(root.join(format!("robots/{stem}.yaml"))).unwrap();
+        let path = root.join(format!("robots/{stem}.yaml"));
+        let fields = model.plan.wheels().iter().map(|w| w.name.as_str().to_string()).collect();
+        let r = Robot { stem: stem.to_string(), path, model, fields };
+        generate(&r, "double", stem, &dir);
+        let prints: String =
+            outputs.iter().map(|o| format!("    printf(\"%.17g\\n\", {o});\n")).collect();
+        let src = format!(
+            "#include \"{stem}.h\"\n#include <stdio.h>\n#include <string.h>\n\nint main(void)\n{{\n    {stem}_command c, r;\n    {stem}_sensed rates;\n    {stem}_motors m, e;\n    memset(&c, 0, sizeof c);\n    memset(&rates, 0, sizeof rates);\n    memset(&e, 0, sizeof e);\n    {inputs}    {stem}_to_motors(&c, &rates, &m);\n    {stem}_from_encoders(&e, &r);\n{prints}    return 0;\n}}\n"
+        );
+        let (src_path, bin) =
+            (dir.join(format!("{stem}_units.c")), dir.join(format!("{stem}_units")));
+        std::fs::write(&src_path, src).unwrap();
+        let (src_s, bin_s) =
+            (src_path.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
+        let mut args: Vec<&str> = C_FLAGS.to_vec();
+        args.extend(["-O2", "-o", &bin_s, &src_s, "-lm"]);
+        compile(false, &args);
+        let out = Command::new(&bin).output().expect("the program runs");
+        assert!(out.status.success());
+        let got: Vec<f64> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| l.parse().expect("a number"))
+            .collect();
+        assert_eq!(got.len(), expected.len(), "{stem}");
+        for ((o, g), x) in outputs.iter().zip(&got).zip(&expected) {
+            assert!((g - x).abs() <= 1e-12 * x.abs(), "{stem} {o}: C {g}, expected {x}");
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -344,6 +344,7 @@ impl<'a> Printer<'a> {
         s.push_str(&self.sensed_fns());
         s.push_str(&inverse);
         s.push_str(&forward);
+        s.push_str(&self.motor_fns());
         let _ = writeln!(s, "#endif /* {up}_H */");
         s
     }
@@ -555,12 +556,182 @@ typedef struct {p}_rates {{
         s
     }
 
-    /// Where the actuator structs (the description's `actuator` blocks, converted from
-    /// the wheel commands) go, once the plan carries their conversions: after the
-    /// command types, as `NAME_actuators` with one field per wheel and a
-    /// `NAME_to_actuators`. The plan has none yet, so nothing is printed.
+    /// The wheels with a motor or an encoder (a drive, or a steering axis): (index,
+    /// field), in file order, the fields of `NAME_motors` (the derive's `motorized`).
+    fn motorized(&self) -> Vec<(usize, &str)> {
+        self.plan
+            .wheels()
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| w.actuator.has_motor())
+            .map(|(i, _)| (i, self.fields[i].as_str()))
+            .collect()
+    }
+
+    /// `NAME_motor` (wmr's `Motor`) and `NAME_motors`, one field per wheel with a motor
+    /// or an encoder, each documented with its conversion. Printed for every robot, as
+    /// the derive prints `<Name>Motors`: without an `actuator` block a driven wheel's
+    /// drive reads rad/s and a steering axis radians, and the conversions are identities.
     fn actuators(&self) -> String {
-        String::new()
+        let (p, ty) = (&self.p, self.ty);
+        let mut s = format!(
+            r#"/** A wheel's motor set-points, or its encoder readings, in the motors' own units (the
+ *  description's `actuator`; wmr's Motor). A wheel uses what it has: a fixed or Swedish
+ *  wheel only drive; a steered wheel or a castor steer and steer_rate (and drive where
+ *  driven). */
+typedef struct {p}_motor {{
+    /** Drive motor rate (the drive's unit: rad/s, rpm or counts/s). */
+    {ty} drive;
+    /** Steering motor position (rad, deg or counts). */
+    {ty} steer;
+    /** Steering motor rate (the steering unit per second). */
+    {ty} steer_rate;
+}} {p}_motor;
+
+/** Motor set-points or encoder readings of `{}`, in the motors' units: one field per
+ *  wheel with a motor or an encoder, named as in the description. */
+typedef struct {p}_motors {{
+"#,
+            self.model.description.name
+        );
+        let motorized = self.motorized();
+        if motorized.is_empty() {
+            s.push_str(
+                "    /** No motor or encoder (C has no empty struct). */\n    char unused;\n",
+            );
+        }
+        for (i, f) in motorized {
+            let w = &self.plan.wheels()[i];
+            let a = &w.actuator;
+            let mut parts = Vec::new();
+            if a.drive != 0.0 && a.coupling != 0.0 {
+                parts.push(format!("drive = {} (phi_dot - {} beta_dot)", a.drive, a.coupling));
+            } else if a.drive != 0.0 {
+                parts.push(format!("drive = {} phi_dot", a.drive));
+            }
+            if a.steer != 0.0 {
+                let position = if a.zero != 0.0 {
+                    format!("{} (beta - {} rad)", a.steer, a.zero)
+                } else {
+                    format!("{} beta", a.steer)
+                };
+                parts.push(format!("steer = {position}, steer_rate = {} beta_dot", a.steer));
+            }
+            let doc = format!("Wheel `{}`: {}.", w.name, parts.join("; "));
+            let _ = writeln!(s, "{}\n    {p}_motor {f};", field_doc(&doc));
+        }
+        let _ = write!(s, "}} {p}_motors;\n\n");
+        s
+    }
+
+    /// `NAME_to_motors` and `NAME_from_encoders`: the conversions with their constants
+    /// folded, term for term as the derive's `to_motors` and `from_encoders`.
+    fn motor_fns(&self) -> String {
+        let p = &self.p;
+        let zero = self.mag(0.0);
+        let motorized = self.motorized();
+        let mut to = String::new();
+        for &(i, f) in &motorized {
+            let w = &self.plan.wheels()[i];
+            let a = &w.actuator;
+            // A castor's command carries its steering rate; others take the given one.
+            let rate = match w.spec.kind {
+                WheelKind::Castor => format!("command->{f}.beta_dot"),
+                _ => format!("steering_rates->{f}"),
+            };
+            let drive = if a.drive != 0.0 {
+                self.sum(&[
+                    (a.drive, Some(format!("command->{f}.phi_dot"))),
+                    (-a.drive * a.coupling, Some(rate.clone())),
+                ])
+            } else {
+                zero.clone()
+            };
+            let (steer, steer_rate) = if a.steer != 0.0 {
+                let beta = format!("command->{f}.beta");
+                (
+                    self.sum(&[(a.steer, Some(beta)), (-a.steer * a.zero, None)]),
+                    self.sum(&[(a.steer, Some(rate))]),
+                )
+            } else {
+                (zero.clone(), zero.clone())
+            };
+            let _ = write!(
+                to,
+                "    motors->{f}.drive = {};\n    motors->{f}.steer = {};\n    motors->{f}.steer_rate = {};\n",
+                wrap(&drive, 22 + f.len(), 8),
+                wrap(&steer, 22 + f.len(), 8),
+                wrap(&steer_rate, 27 + f.len(), 8)
+            );
+        }
+        if motorized.is_empty() {
+            to.push_str("    (void)command;\n    motors->unused = 0;\n");
+        }
+        let unused_rates =
+            if uses(&to, "steering_rates") { "" } else { "    (void)steering_rates;\n" };
+        let mut from = String::new();
+        for (w, f) in self.plan.wheels().iter().zip(&self.fields) {
+            let a = &w.actuator;
+            let e = format!("encoders->{f}");
+            let (beta, rate) = if a.steer != 0.0 {
+                (
+                    self.sum(&[(a.zero, None), (1.0 / a.steer, Some(format!("{e}.steer")))]),
+                    self.sum(&[(1.0 / a.steer, Some(format!("{e}.steer_rate")))]),
+                )
+            } else {
+                (self.lit(w.spec.initial_angle), zero.clone())
+            };
+            let phi = if a.drive != 0.0 {
+                let mut terms = vec![(1.0 / a.drive, Some(format!("{e}.drive")))];
+                if a.steer != 0.0 {
+                    terms.push((a.coupling / a.steer, Some(format!("{e}.steer_rate"))));
+                }
+                self.sum(&terms)
+            } else {
+                zero.clone()
+            };
+            let values: Vec<(&str, String)> = match w.spec.kind {
+                WheelKind::Fixed => vec![("phi_dot", phi)],
+                WheelKind::Swedish => vec![("phi_dot", phi), ("roller_phi_dot", zero.clone())],
+                WheelKind::Orientable => {
+                    vec![("beta", beta), ("phi_dot", phi), ("reorient", "false".into())]
+                }
+                WheelKind::Castor => vec![("beta", beta), ("beta_dot", rate), ("phi_dot", phi)],
+            };
+            for (name, value) in values {
+                let first = f.len() + name.len() + 19;
+                let _ = writeln!(from, "    readings->{f}.{name} = {};", wrap(&value, first, 8));
+            }
+        }
+        if !uses(&from, "encoders") {
+            from.insert_str(0, "    (void)encoders;\n");
+        }
+        format!(
+            r#"/** The motor set-points of a command (the description's `actuator` conversions,
+ *  constants folded), in the motors' units: drive = k_d (phi_dot - coupling beta_dot),
+ *  steer = k_s (beta - zero), steer_rate = k_s beta_dot (NAME_motors documents each
+ *  wheel's numbers). steering_rates holds per steerable wheel its steering rate beta_dot
+ *  (rad/s), for the steering rate and the coupling of coaxial modules; a castor's
+ *  command carries its own. No finiteness test (NAME_inverse's commands are finite). */
+static inline void {p}_to_motors(
+    const {p}_command *command,
+    const {p}_sensed *steering_rates,
+    {p}_motors *motors)
+{{
+{unused_rates}{to}}}
+
+/** The wheel readings (the input of NAME_forward) of encoder values in the motors'
+ *  units, the inverse of NAME_to_motors: phi_dot = drive / k_d + coupling beta_dot,
+ *  beta = zero + steer / k_s, beta_dot = steer_rate / k_s. A wheel without a drive
+ *  reads phi_dot = 0, one without a steering axis its description's angle. NAME_forward
+ *  tests the readings' finiteness. */
+static inline void {p}_from_encoders(
+    const {p}_motors *encoders, {p}_command *readings)
+{{
+{from}}}
+
+"#
+        )
     }
 
     /// The robot info as constants, the wheel indices and the wheel table.
@@ -1343,6 +1514,24 @@ fn block_comment(indent: usize, text: &str) -> String {
         len += 1 + word.len();
     }
     out.push_str(" */\n");
+    out
+}
+
+/// A struct field's `/** ... */` documentation comment, indented by 4 spaces and
+/// wrapped at about 90 columns.
+fn field_doc(text: &str) -> String {
+    let mut out = String::from("    /**");
+    let mut len = 7;
+    for word in comment_safe(text).split_whitespace() {
+        if len + 1 + word.len() > 88 && len > 7 {
+            out.push_str("\n     *");
+            len = 6;
+        }
+        out.push(' ');
+        out.push_str(word);
+        len += 1 + word.len();
+    }
+    out.push_str(" */");
     out
 }
 
