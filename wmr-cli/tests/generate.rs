@@ -1,15 +1,17 @@
 //! `wmr generate --lang c` against the Rust generic model. For every catalogue and test
 //! robot and both scalar types, the header compiles as C99 and as C++17 with every
 //! warning an error, and a C driver generated here runs seeded cases through it:
-//! 10 000 inverse and 10 000 forward kinematics cases (admissible ones and every error
-//! class), and direct calls of each runtime helper the header translates. Every answer
-//! must be the Rust model's on the same inputs (`wmr::eval` on the robot's plan, in f64 or
-//! cast to f32): the same status, values within 1e-12 (double) or 1e-5 (float) of the
-//! size of the problem, the output left as it was on an error, the angles NAME_remember
-//! keeps, the robot info. A case whose branch differs (libm and the C library's math.h an
-//! ulp apart at a threshold) is excluded only where nudging one input by a few ulps (or,
-//! for a steering rule called directly, turning its contact direction by a few ulps)
-//! gives the Rust model the C answer, and counted.
+//! 10 000 inverse, 10 000 acceleration-level and 10 000 forward kinematics cases
+//! (admissible ones and every error class), 5 000 motor and 5 000 encoder conversions,
+//! and direct calls of each runtime helper the header translates. Every answer must be
+//! the Rust model's on the same inputs (`wmr::eval` on the robot's plan, in f64 or cast
+//! to f32): the same status, values within 1e-12 (double) or 1e-5 (float) of the size of
+//! the problem, the output left as it was on an error, the angles NAME_remember keeps,
+//! the robot info. A case whose answer differs (libm and the C library's math.h an ulp
+//! apart at a branch's threshold, or, in float, an ulp of sin(theta) that an
+//! ill-conditioned chain amplifies past the tolerance) is excluded only where nudging
+//! one input by a few ulps (or, for a steering rule called directly, turning its contact
+//! direction by a few ulps) gives the Rust model the C answer, and counted.
 //! The drivers also run once under `-fsanitize=address,undefined`. `--lang rust` and the
 //! command line's errors are at the end.
 
@@ -224,6 +226,7 @@ struct Helpers {
     least_squares: bool,
     norm: bool,
     flip: bool,
+    steer_acceleration: bool,
 }
 
 impl Helpers {
@@ -237,6 +240,7 @@ impl Helpers {
             least_squares: has("least_squares_in"),
             norm: header.contains(&format!(" {p}_norm(const")),
             flip: has("flip_robot"),
+            steer_acceleration: has("steer_acceleration"),
         }
     }
 }
@@ -295,7 +299,7 @@ int main(void)
     char tag[8];
     int s;
     (void)flag; /* not every robot prints a flag */
-    for (s = 0; s <= 6; ++s) {{
+    for (s = 0; s <= 9; ++s) {{
         printf("E %d %s\n", s, {p}_strerror(({p}_status)s));
     }}
     /* The robot info: its constants, then each wheel's, and one index past them. */
@@ -414,6 +418,33 @@ int main(void)
         }
     }
     s.push_str("            printf(\"\\n\");\n        }\n");
+    // Acceleration level: an inverse case's inputs, then the acceleration.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"a\") == 0) {{\n            {p}_posture p;\n            {p}_velocity v;\n            {p}_acceleration a;\n            {p}_sensed z = {p}_sensed_initial();\n            {p}_acceleration_solution out, before;\n            {p}_status st;\n            p.x = get();\n            p.y = get();\n            p.theta = get();\n            v.vx = get();\n            v.vy = get();\n            v.omega = get();\n            v.has_omega = get() != 0;\n            a.ax = get();\n            a.ay = get();\n            a.alpha = get();\n            a.has_alpha = get() != 0;\n"
+    );
+    for i in r.steerable() {
+        let _ = writeln!(s, "            z.{} = get();", r.fields[i]);
+    }
+    let _ = write!(
+        s,
+        "            memset(&out, 0xA5, sizeof out);\n            before = out;\n            st = {p}_inverse_acceleration(&p, &v, &a, &z, &out);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(out.velocity.vx);\n                put(out.velocity.vy);\n                put(out.velocity.omega);\n                put(out.acceleration.ax);\n                put(out.acceleration.ay);\n                put(out.acceleration.alpha);\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let call = if *is_flag { "flag" } else { "put" };
+            let _ = writeln!(s, "                {call}(out.command.{f}.{part});");
+        }
+    }
+    for f in &r.fields {
+        for part in ACCELERATION_PARTS {
+            let _ = writeln!(s, "                put(out.accelerations.{f}.{part});");
+        }
+    }
+    let _ = write!(
+        s,
+        "            }} else {{\n                printf(\" %d\", memcmp(&out, &before, sizeof out) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
+    );
     // The helpers, called directly.
     let steer = |name: &str, args: &str, call: &str| {
         format!(
@@ -446,6 +477,12 @@ int main(void)
         let _ = write!(
             s,
             "        else if (strcmp(tag, \"norm\") == 0) {{\n            real xs[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                xs[i] = get();\n            }}\n            printf(\"0\");\n            put({p}_norm(xs, n));\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    if h.steer_acceleration {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"sacc\") == 0) {{\n            real a = get(), b = get(), ad = get(), bd = get(), inv = get(), mid = get();\n            {p}_orientable_command c;\n            {p}_wheel_acceleration x;\n            c.beta = get();\n            c.phi_dot = get();\n            c.reorient = false;\n            x = {p}_steer_acceleration(a, b, ad, bd, inv, mid, c);\n            printf(\"0\");\n            put(x.phi_ddot);\n            put(x.beta_dot);\n            put(x.beta_ddot);\n            put(x.roller_phi_ddot);\n            printf(\"\\n\");\n        }}\n"
         );
     }
     if h.flip {
@@ -492,6 +529,9 @@ fn ik_status(e: &IkError) -> i32 {
         IkError::MissingOmega(_) => 2,
         IkError::OmegaContradicts { .. } => 3,
         IkError::LateralVelocity { .. } => 4,
+        IkError::MissingAlpha(_) => 6,
+        IkError::AlphaContradicts { .. } => 7,
+        IkError::LateralAcceleration { .. } => 8,
         other => panic!("unexpected error class {other:?}"),
     }
 }
@@ -970,7 +1010,8 @@ struct HelperCase<F> {
     rust: RustHelper<F>,
     inputs: Vec<F>,
     /// The call reaches the rare path it was built for (the robot-wide flip decision
-    /// turning some wheel), by the Rust original.
+    /// turning some wheel, an orientable wheel's held acceleration), by the Rust
+    /// original.
     rare: bool,
 }
 
@@ -998,6 +1039,9 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
     for _ in 0..HELPER_CASES {
         if h.flip {
             out.push(flip_case(rng));
+        }
+        if h.steer_acceleration {
+            out.push(steer_acceleration_case(rng));
         }
         let (a, b) = (f(component(rng)), f(component(rng)));
         let inv = f(uniform(rng, 1.0, 25.0));
@@ -1202,6 +1246,255 @@ fn flip_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
         inputs,
         rare,
     }
+}
+
+/// A direct call of the orientable wheel's acceleration rule: a contact velocity (a, b)
+/// (zero, at rounding level, near the standstill threshold, ordinary), its rate, and the
+/// velocity level's command for it (`steer_free` from a random previous angle:
+/// phi_dot zero exactly at standstill, the held rule's case).
+fn steer_acceleration_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
+    let f = F::from_f64;
+    let (a, b) = (f(component(rng)), f(component(rng)));
+    let (ad, bd) = (f(uniform(rng, -5.0, 5.0)), f(uniform(rng, -5.0, 5.0)));
+    let inv = f(uniform(rng, 1.0, 25.0));
+    let mid = f(if rng.uniform() < 0.5 { 0.0 } else { uniform(rng, -3.0, 3.0) });
+    let c = wmr::steer::steer_free(a, b, inv, f(uniform(rng, -10.0, 10.0)));
+    let inputs = vec![a, b, ad, bd, inv, mid, c.beta, c.phi_dot];
+    HelperCase {
+        record: record("sacc", &inputs),
+        layout: vec![false; 4],
+        rust: Box::new(|x: &[F]| {
+            let c = wmr::OrientableCommand { beta: x[6], phi_dot: x[7], reorient: false };
+            let r = wmr::steer::steer_acceleration((x[0], x[1]), (x[2], x[3]), x[4], x[5], &c);
+            Answer {
+                status: 0,
+                values: acceleration_values(&r).iter().map(|v| v.to_f64()).collect(),
+                untouched: false,
+            }
+        }),
+        // The held rule (out of line) is the rare path.
+        rare: c.phi_dot == F::ZERO,
+        inputs,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The acceleration level.
+
+/// The fields of a wheel's accelerations, in the order the driver prints them.
+const ACCELERATION_PARTS: [&str; 4] = ["phi_ddot", "beta_dot", "beta_ddot", "roller_phi_ddot"];
+
+fn acceleration_values<F: Scalar>(a: &wmr::WheelAcceleration<F>) -> [F; 4] {
+    [a.phi_ddot, a.beta_dot, a.beta_ddot, a.roller_phi_ddot]
+}
+
+/// An acceleration-level case: an inverse case and the robot's acceleration.
+#[derive(Clone, Debug)]
+struct AccelerationCase<F> {
+    ik: Ik<F>,
+    acceleration: wmr::Acceleration<F>,
+}
+
+/// An admissible acceleration from three free numbers, for a velocity in G at heading
+/// theta: the full acceleration for full maneuverability, (ax, ay) with alpha left to
+/// complete off the fixed axle, and on it a body acceleration (u_dot, v_dot) along the
+/// direction eq. (11) leaves free (with eq. 4 differentiated, the acceleration in R is
+/// (u_dot - w v, v_dot + w u)), with a free alpha.
+fn admissible_acceleration(
+    m: &Model,
+    theta: f64,
+    velocity: &Velocity,
+    (a, b, alpha): (f64, f64, f64),
+) -> wmr::Acceleration {
+    match m.plan.omega {
+        Omega::Given => wmr::Acceleration::new(a, b, alpha),
+        Omega::Completed { .. } => wmr::Acceleration::linear(a, b),
+        Omega::OnAxle { lateral, .. } => {
+            let n = lateral.u.hypot(lateral.v);
+            let (ud, vd) = (-a * lateral.v / n, a * lateral.u / n);
+            let (s, c) = theta.sin_cos();
+            let (u, v) = (velocity.vx * c + velocity.vy * s, velocity.vy * c - velocity.vx * s);
+            let w = velocity.omega.unwrap_or(0.0);
+            let (au, av) = (ud - w * v, vd + w * u);
+            wmr::Acceleration::new(au * c - av * s, au * s + av * c, alpha)
+        }
+    }
+}
+
+/// The acceleration-level cases: each inverse case (every class of the velocity level)
+/// with, drawn at random, an admissible acceleration, alpha left out, alpha given as
+/// the completed one, a full acceleration whatever the robot (contradicts eq. 12
+/// differentiated off the axle, eq. 11 differentiated on it), a non-finite component,
+/// huge, zero and tiny accelerations.
+fn acceleration_cases(
+    m: &Model,
+    ik: &[Ik<f64>],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<AccelerationCase<f64>> {
+    ik.iter()
+        .map(|c| {
+            let theta = c.posture.theta;
+            let (a, b, alpha) =
+                (uniform(rng, -3.0, 3.0), uniform(rng, -3.0, 3.0), uniform(rng, -2.0, 2.0));
+            let admissible =
+                |k: f64| admissible_acceleration(m, theta, &c.velocity, (k * a, k * b, k * alpha));
+            let acceleration = match (rng.uniform() * 20.0) as usize {
+                11 => wmr::Acceleration { alpha: None, ..admissible(1.0) },
+                12 => {
+                    let mut x = admissible(1.0);
+                    if let Omega::Completed { .. } = m.plan.omega {
+                        let case = AccelerationCase { ik: c.clone(), acceleration: x };
+                        let (answer, _) = acceleration_answer(&m.plan, &case);
+                        if answer.status == 0 {
+                            x.alpha =
+                                Some(answer.values[5] * (1.0 + 1e-12 * uniform(rng, -1.0, 1.0)));
+                        }
+                    }
+                    x
+                }
+                13 => wmr::Acceleration::new(a, b, alpha),
+                14 => {
+                    let mut x = admissible(1.0);
+                    match (rng.uniform() * 3.0) as usize {
+                        0 => x.ax = bad(rng),
+                        1 => x.ay = bad(rng),
+                        _ => x.alpha = Some(bad(rng)),
+                    }
+                    x
+                }
+                15 => {
+                    // Huge, as the inverse cases' (1e300 or 1.7e308 in double, 1e30 or
+                    // 3.3e38 in float): every output finite, or the body acceleration
+                    // already overflowing. Not in between, where a sum of finite wheel
+                    // accelerations overflows or not by how the finiteness test groups
+                    // it (the evaluator wheel by wheel, the derive and the C field by
+                    // field).
+                    let k = 10f64.powf(max_exp - if rng.uniform() < 0.5 { 8.0 } else { 0.0 });
+                    let signs = (a.signum(), b.signum(), alpha.signum());
+                    admissible_acceleration(
+                        m,
+                        theta,
+                        &c.velocity,
+                        (k * signs.0, k * signs.1, k * signs.2),
+                    )
+                }
+                16 => admissible(0.0),
+                17 => admissible(magnitude(rng, -14.0, -8.0)),
+                _ => admissible(1.0),
+            };
+            AccelerationCase { ik: c.clone(), acceleration }
+        })
+        .collect()
+}
+
+/// The Rust model's acceleration level (`eval::inverse_acceleration_into`): the
+/// completed velocity and acceleration, the commands, every wheel's accelerations.
+fn acceleration_answer<F: Scalar>(
+    plan: &Plan<F>,
+    case: &AccelerationCase<F>,
+) -> (Answer, Option<IkError>) {
+    let n = plan.wheels().len();
+    let mut out: Vec<WheelCommand<F>> =
+        plan.wheels().iter().map(|w| WheelCommand::rest(w.spec.kind, F::ZERO)).collect();
+    let mut accelerations = vec![wmr::WheelAcceleration::<F>::ZERO; n];
+    let c = &case.ik;
+    match eval::inverse_acceleration_into(
+        plan,
+        &c.posture,
+        &c.velocity,
+        &case.acceleration,
+        &c.angles,
+        &mut out[..n],
+        &mut accelerations,
+    ) {
+        Ok((Rates { vx, vy, omega }, a)) => {
+            let mut values: Vec<f64> =
+                [vx, vy, omega, a.ax, a.ay, a.alpha].iter().map(|x| x.to_f64()).collect();
+            values.extend(out.iter().flat_map(flatten).map(Float::to_f64));
+            values.extend(accelerations.iter().flat_map(acceleration_values).map(Float::to_f64));
+            (Answer { status: 0, values, untouched: false }, None)
+        }
+        Err(e) => (Answer { status: ik_status(&e), values: vec![], untouched: true }, Some(e)),
+    }
+}
+
+fn cast_acceleration_case<F: Scalar>(c: &AccelerationCase<f64>) -> AccelerationCase<F> {
+    let f = F::from_f64;
+    let a = &c.acceleration;
+    AccelerationCase {
+        ik: cast_ik(&c.ik),
+        acceleration: wmr::Acceleration { ax: f(a.ax), ay: f(a.ay), alpha: a.alpha.map(f) },
+    }
+}
+
+/// The driver's record of an acceleration-level case.
+fn acceleration_record<F: Scalar>(r: &Robot, c: &AccelerationCase<F>) -> String {
+    let (p, v, a) = (&c.ik.posture, &c.ik.velocity, &c.acceleration);
+    let flag = |x: bool| if x { F::ONE } else { F::ZERO };
+    let mut xs = vec![p.x, p.y, p.theta, v.vx, v.vy, v.omega.unwrap_or(F::ZERO)];
+    xs.push(flag(v.omega.is_some()));
+    xs.extend([a.ax, a.ay, a.alpha.unwrap_or(F::ZERO), flag(a.alpha.is_some())]);
+    xs.extend(r.steerable().iter().map(|&i| c.ik.angles[i]));
+    record("a", &xs)
+}
+
+/// The size of the castors' swing terms in an acceleration-level answer: eqs. (17),
+/// (18) differentiated multiply a castor's own steering rate beta_dot (the velocity
+/// level's) by the beta-derivatives of its forms at (u, v, w), products that can cancel
+/// to a small beta_ddot or phi_ddot. Per castor, |beta_dot| times the forms' terms
+/// bounded by their coefficients' magnitudes at |u|, |v|, |w| (from the plan's f64
+/// numbers); zero on an error.
+fn swing_size<F: Scalar>(r: &Robot, c: &AccelerationCase<F>, rust: &Answer) -> f64 {
+    if rust.status != 0 {
+        return 0.0;
+    }
+    let (s, co) = c.ik.posture.theta.to_f64().sin_cos();
+    let (vx, vy) = (c.ik.velocity.vx.to_f64(), c.ik.velocity.vy.to_f64());
+    let (u, v, w) = ((vx * co + vy * s).abs(), (vy * co - vx * s).abs(), rust.values[2].abs());
+    let bound = |l: &wmr::plan::TrigLin| {
+        let t = |t: &wmr::plan::Trig| t.k.abs() + t.s.abs() + t.c.abs();
+        t(&l.u) * u + t(&l.v) * v + t(&l.w) * w
+    };
+    let commands: usize = r.kinds().iter().map(|&k| parts(k).len()).sum();
+    let mut size = 0.0;
+    for (i, wp) in r.model.plan.wheels().iter().enumerate() {
+        if let wmr::plan::MotionDerivative::Castor { beta_dot_beta, phi_beta, .. } = &wp.derivative
+        {
+            let rate = rust.values[6 + commands + 4 * i + 1].abs();
+            size += rate * (bound(beta_dot_beta) + bound(phi_beta));
+        }
+    }
+    size
+}
+
+/// Whether some input of an acceleration case, moved by 1 to 4 ulps, gives the Rust
+/// model the C answer.
+fn acceleration_explained<F: Scalar>(
+    plan: &Plan<F>,
+    c: &AccelerationCase<F>,
+    answer: &Answer,
+    size: f64,
+) -> bool {
+    let slots = 8 + c.ik.angles.len();
+    (0..slots).any(|s| {
+        [-4, -3, -2, -1, 1, 2, 3, 4].iter().any(|&k| {
+            let mut n = c.clone();
+            let (ik, a) = (&mut n.ik, &mut n.acceleration);
+            match s {
+                0 => ik.posture.theta = ik.posture.theta.nudge(k),
+                1 => ik.velocity.vx = ik.velocity.vx.nudge(k),
+                2 => ik.velocity.vy = ik.velocity.vy.nudge(k),
+                3 => ik.velocity.omega = ik.velocity.omega.map(|w| w.nudge(k)),
+                4 => ik.posture.x = ik.posture.x.nudge(k),
+                5 => a.ax = a.ax.nudge(k),
+                6 => a.ay = a.ay.nudge(k),
+                7 => a.alpha = a.alpha.map(|x| x.nudge(k)),
+                i => ik.angles[i - 8] = ik.angles[i - 8].nudge(k),
+            }
+            agree::<F>(answer, &acceleration_answer(plan, &n).0, size)
+        })
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1432,15 +1725,21 @@ struct Tally {
     ik: BTreeMap<i32, usize>,
     fk: BTreeMap<i32, usize>,
     helpers: usize,
+    /// Per status, acceleration-level answers seen.
+    acc: BTreeMap<i32, usize>,
+    /// The largest |C - Rust| / (1 + |Rust| + size) of the agreeing acceleration-level
+    /// answers (the tolerance is 1e-12 or 1e-5 of it).
+    worst_acc: f64,
     /// NAME_to_motors and NAME_from_encoders cases, and the largest relative difference
     /// of each.
     motor_cases: usize,
     worst_motors: f64,
     worst_encoders: f64,
-    /// Helper calls that reach the rare path they were built for.
-    rare_helpers: usize,
-    /// Admissible inverse cases whose commands the robot-wide flip decision changed (the
-    /// Rust model with and without it).
+    /// Per helper, the calls that reach the rare path they were built for (the
+    /// robot-wide flip turning a wheel, the held rule of the acceleration level).
+    rare: BTreeMap<String, usize>,
+    /// Inverse cases whose answer the robot-wide flip decision changed (the Rust model
+    /// with and without it).
     flipped: usize,
     /// Inverse and forward cases excluded as ulp-level branch flips.
     excluded: usize,
@@ -1591,6 +1890,10 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     let ec: Vec<Vec<wmr::Motor<F>>> =
         encoder_cases(r, &mc64, F::MAX_EXP, &mut rng).iter().map(|e| cast_encoders(e)).collect();
     let mc: Vec<ToMotors<F>> = mc64.iter().map(cast_motors).collect();
+    let ac: Vec<AccelerationCase<F>> = acceleration_cases(model, &ik64, F::MAX_EXP, &mut rng)
+        .iter()
+        .map(cast_acceleration_case)
+        .collect();
 
     let mut input = String::new();
     for c in &ik {
@@ -1613,6 +1916,10 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         input.push_str(&encoders_record(r, e));
         input.push('\n');
     }
+    for c in &ac {
+        input.push_str(&acceleration_record(r, c));
+        input.push('\n');
+    }
     let input_path = dir.join(format!("{prefix}_input.txt"));
     std::fs::write(&input_path, input).unwrap();
     let out = Command::new(&bin)
@@ -1630,15 +1937,15 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
 
     // strerror: every class has its message; MISSING_OMEGA's is the Rust one.
     let mut messages = BTreeMap::new();
-    for s in 0..=6 {
+    for s in 0..=9 {
         let line = lines.next().expect("strerror line");
         let rest = line.strip_prefix(&format!("E {s} ")).expect("strerror record");
         messages.insert(s, rest.to_string());
     }
     assert_eq!(messages[&0], "no error");
-    assert_eq!(messages[&6], "unknown status");
+    assert_eq!(messages[&9], "unknown status");
     let distinct: std::collections::BTreeSet<&String> = messages.values().collect();
-    assert_eq!(distinct.len(), 7, "{messages:?}");
+    assert_eq!(distinct.len(), 10, "{messages:?}");
 
     check_info(r, &mut lines);
 
@@ -1729,7 +2036,10 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
             tally.excluded_helpers += 1;
         }
         tally.helpers += 1;
-        tally.rare_helpers += usize::from(c.rare);
+        if c.rare {
+            *tally.rare.entry(c.record.split(' ').next().unwrap_or("").to_string()).or_default() +=
+                1;
+        }
     }
     let motor_layout = vec![false; 3 * r.motorized().len()];
     for (i, c) in mc.iter().enumerate() {
@@ -1751,6 +2061,57 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         let rust = readings_rust(r, &plan, e);
         let worst = motor_agree::<F>(&format!("{prefix} from_encoders case {i}"), &answer, &rust);
         tally.worst_encoders = tally.worst_encoders.max(worst);
+    }
+    let mut acc_layout = vec![false; 6];
+    for k in r.kinds() {
+        acc_layout.extend(parts(k).iter().map(|(_, f)| *f));
+    }
+    acc_layout.extend(std::iter::repeat_n(false, 4 * r.kinds().len()));
+    for (i, c) in ac.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("an acceleration answer"), &acc_layout);
+        let (rust, err) = acceleration_answer(&plan, c);
+        let (v, a) = (&c.ik.velocity, &c.acceleration);
+        let omega = rust.values.get(2).map_or(0.0, |w| w.abs());
+        let linear = v.vx.to_f64().abs() + v.vy.to_f64().abs();
+        // The velocity's size, the acceleration's, the centripetal part omega |v|, and
+        // the castors' swing terms.
+        let size = linear
+            + omega * scale
+            + a.ax.to_f64().abs()
+            + a.ay.to_f64().abs()
+            + rust.values.get(5).map_or(0.0, |x| x.abs()) * scale
+            + omega * linear
+            + swing_size(r, c, &rust);
+        if agree::<F>(&answer, &rust, size) {
+            for (x, y) in answer.values.iter().zip(&rust.values) {
+                if x.is_finite() && y.is_finite() {
+                    tally.worst_acc = tally.worst_acc.max((x - y).abs() / (1.0 + y.abs() + size));
+                }
+            }
+        } else {
+            assert!(
+                acceleration_explained(&plan, c, &answer, size),
+                "{prefix} acceleration case {i}: C {answer:?}\nRust {rust:?} ({err:?})\ninputs {c:?}"
+            );
+            eprintln!("{prefix}: acceleration case {i} excluded: C {answer:?}, Rust {rust:?}");
+            tally.excluded += 1;
+        }
+        if let Some(IkError::MissingAlpha(m)) = err {
+            assert_eq!(&messages[&6], m, "{prefix}: the missing alpha message");
+        }
+        if let Some(e @ IkError::AlphaContradicts { constraint, .. }) = err {
+            let phrase = format!(
+                "contradicts the sliding constraint of {constraint} (eq. 12 differentiated)"
+            );
+            assert!(e.to_string().contains(&phrase) && messages[&7].contains(&phrase));
+        }
+        if let Some(e @ IkError::LateralAcceleration { constraint, .. }) = err {
+            let phrase = format!(
+                "the origin of R is on the axle of {constraint}, so its velocity stays along the rolling direction (eq. 11 differentiated): across it the acceleration must be omega times the speed"
+            );
+            assert!(e.to_string().contains(&phrase) && messages[&8].contains(&phrase));
+        }
+        *tally.acc.entry(answer.status).or_default() += 1;
     }
     assert_eq!(lines.next(), None, "{prefix}: more answers than cases");
     tally
@@ -1826,10 +2187,30 @@ fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
     if singular {
         assert!(fk(5) > 0, "{name}: SINGULAR {:?}", t.fk);
     }
+    // The acceleration level: mostly answered, every class its plan can return.
+    let acc = |s: i32| t.acc.get(&s).copied().unwrap_or(0);
+    assert!(acc(0) > CASES / 2 && acc(1) > 0, "{name}: acceleration {:?}", t.acc);
+    match plan.omega {
+        Omega::Completed { .. } => {
+            assert!(acc(7) > 0, "{name}: ALPHA_CONTRADICTS {:?}", t.acc);
+            assert_eq!(acc(6) + acc(8), 0, "{name}: {:?}", t.acc);
+        }
+        Omega::OnAxle { .. } => assert!(acc(6) > 0 && acc(8) > 0, "{name}: {:?}", t.acc),
+        Omega::Given => {
+            assert!(acc(6) > 0, "{name}: MISSING_ALPHA {:?}", t.acc);
+            assert_eq!(acc(7) + acc(8), 0, "{name}: {:?}", t.acc);
+        }
+    }
     if plan.flip == Flip::Robot {
         // The cases reach the robot-wide flip decision, through the inverse and directly.
         assert!(t.flipped > 0, "{name}: no inverse case flipped by the robot");
-        assert!(t.rare_helpers * 20 >= HELPER_CASES, "{name}: {} flip calls", t.rare_helpers);
+        let flips = t.rare.get("flip").copied().unwrap_or(0);
+        assert!(flips * 20 >= HELPER_CASES, "{name}: {flips} flip calls");
+    }
+    if plan.wheels().iter().any(|w| w.spec.kind == WheelKind::Orientable) {
+        // The held rule of the acceleration level, called directly.
+        let held = t.rare.get("sacc").copied().unwrap_or(0);
+        assert!(held * 50 >= HELPER_CASES, "{name}: {held} held calls");
     }
     // Ulp-level branch flips are rare.
     assert!(t.excluded * 1000 <= 2 * CASES, "{name}: {} cases excluded", t.excluded);
@@ -1840,6 +2221,7 @@ fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
 fn c_controllers_agree_with_the_rust_model() {
     let dir = scratch("agree");
     let (mut excluded, mut excluded_helpers, mut calls) = (0, 0, 0);
+    let (mut worst_acc, mut worst_acc32) = (0f64, 0f64);
     let mut classes: BTreeMap<i32, usize> = BTreeMap::new();
     let mut kinds_of_branch = std::collections::BTreeSet::new();
     let all = robots(&dir);
@@ -1863,26 +2245,30 @@ fn c_controllers_agree_with_the_rust_model() {
         check_classes(r, "double", &t, singular);
         let t32 = run::<f32>(r, &dir, false, CASES);
         check_classes(r, "float", &t32, singular);
+        worst_acc = worst_acc.max(t.worst_acc);
+        worst_acc32 = worst_acc32.max(t32.worst_acc);
         for t in [&t, &t32] {
             excluded += t.excluded;
             excluded_helpers += t.excluded_helpers;
             calls += t.helpers;
-            for (s, n) in t.ik.iter().chain(&t.fk) {
+            for (s, n) in t.ik.iter().chain(&t.fk).chain(&t.acc) {
                 *classes.entry(*s).or_default() += n;
             }
         }
         eprintln!(
-            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls; motors {} + {} cases each way, worst relative {:.1e} {:.1e} (to), {:.1e} {:.1e} (from)",
+            "{}: inverse {:?}, forward {:?}, acceleration {:?}; float inverse {:?}, forward {:?}, acceleration {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls; motors {} + {} cases each way, worst relative {:.1e} {:.1e} (to), {:.1e} {:.1e} (from)",
             r.stem,
             t.ik,
             t.fk,
+            t.acc,
             t32.ik,
             t32.fk,
+            t32.acc,
             t.helpers + t32.helpers,
             t.flipped,
             t32.flipped,
-            t.rare_helpers,
-            t32.rare_helpers,
+            t.rare.get("flip").copied().unwrap_or(0),
+            t32.rare.get("flip").copied().unwrap_or(0),
             t.excluded,
             t32.excluded,
             t.excluded_helpers,
@@ -1896,10 +2282,10 @@ fn c_controllers_agree_with_the_rust_model() {
         );
     }
     eprintln!(
-        "every robot: statuses {classes:?}; excluded as ulp-level branch flips: {excluded} cases, {excluded_helpers} of {calls} helper calls"
+        "every robot: statuses {classes:?}; excluded as ulp-level differences: {excluded} cases, {excluded_helpers} of {calls} helper calls; acceleration level, worst relative difference {worst_acc:.1e} (double), {worst_acc32:.1e} (float)"
     );
     assert_eq!(kinds_of_branch.len(), 4, "every steering rule is exercised: {kinds_of_branch:?}");
-    for s in 0..=5 {
+    for s in 0..=8 {
         assert!(classes.get(&s).is_some_and(|&n| n > 0), "status {s} never returned: {classes:?}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -1925,7 +2311,6 @@ fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
 fn c_motor_conversions_in_the_motors_units() {
     use std::f64::consts::{FRAC_PI_2, PI, TAU};
     let dir = scratch("motors");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     // (robot, C statements setting the inputs, the outputs printed, their values here)
     let counts = 2048.0;
     let (ratio_d, ratio_s, coupling) = (6.75, 150.0 / 7.0, (50.0 / 14.0) / 6.75);
@@ -1985,34 +2370,89 @@ fn c_motor_conversions_in_the_motors_units() {
         ],
     );
     for (stem, inputs, outputs, expected) in [swerve, car] {
-        let model = Model::load(root.join(format!("robots/{stem}.yaml"))).unwrap();
-        let path = root.join(format!("robots/{stem}.yaml"));
-        let fields = model.plan.wheels().iter().map(|w| w.name.as_str().to_string()).collect();
-        let r = Robot { stem: stem.to_string(), path, model, fields };
-        generate(&r, "double", stem, &dir);
         let prints: String =
             outputs.iter().map(|o| format!("    printf(\"%.17g\\n\", {o});\n")).collect();
-        let src = format!(
-            "#include \"{stem}.h\"\n#include <stdio.h>\n#include <string.h>\n\nint main(void)\n{{\n    {stem}_command c, r;\n    {stem}_sensed rates;\n    {stem}_motors m, e;\n    memset(&c, 0, sizeof c);\n    memset(&rates, 0, sizeof rates);\n    memset(&e, 0, sizeof e);\n    {inputs}    {stem}_to_motors(&c, &rates, &m);\n    {stem}_from_encoders(&e, &r);\n{prints}    return 0;\n}}\n"
+        let body = format!(
+            "    {stem}_command c, r;\n    {stem}_sensed rates;\n    {stem}_motors m, e;\n    memset(&c, 0, sizeof c);\n    memset(&rates, 0, sizeof rates);\n    memset(&e, 0, sizeof e);\n    {inputs}    {stem}_to_motors(&c, &rates, &m);\n    {stem}_from_encoders(&e, &r);\n{prints}"
         );
-        let (src_path, bin) =
-            (dir.join(format!("{stem}_units.c")), dir.join(format!("{stem}_units")));
-        std::fs::write(&src_path, src).unwrap();
-        let (src_s, bin_s) =
-            (src_path.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
-        let mut args: Vec<&str> = C_FLAGS.to_vec();
-        args.extend(["-O2", "-o", &bin_s, &src_s, "-lm"]);
-        compile(false, &args);
-        let out = Command::new(&bin).output().expect("the program runs");
-        assert!(out.status.success());
-        let got: Vec<f64> = String::from_utf8(out.stdout)
-            .unwrap()
-            .lines()
-            .map(|l| l.parse().expect("a number"))
-            .collect();
+        let got = run_c(&dir, stem, &body);
         assert_eq!(got.len(), expected.len(), "{stem}");
         for ((o, g), x) in outputs.iter().zip(&got).zip(&expected) {
             assert!((g - x).abs() <= 1e-12 * x.abs(), "{stem} {o}: C {g}, expected {x}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Compiles a C program using the header of robots/STEM.yaml (double, prefix STEM),
+/// whose `main` runs `body`, and returns the numbers it prints, one a line.
+fn run_c(dir: &Path, stem: &str, body: &str) -> Vec<f64> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let path = root.join(format!("robots/{stem}.yaml"));
+    let model = Model::load(&path).unwrap();
+    let fields = model.plan.wheels().iter().map(|w| w.name.as_str().to_string()).collect();
+    let r = Robot { stem: stem.to_string(), path, model, fields };
+    generate(&r, "double", stem, dir);
+    let src = format!(
+        "#include \"{stem}.h\"\n#include <stdio.h>\n#include <string.h>\n\nint main(void)\n{{\n{body}    return 0;\n}}\n"
+    );
+    let (src_path, bin) = (dir.join(format!("{stem}_main.c")), dir.join(format!("{stem}_main")));
+    std::fs::write(&src_path, src).unwrap();
+    let (src_s, bin_s) =
+        (src_path.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
+    let mut args: Vec<&str> = C_FLAGS.to_vec();
+    args.extend(["-O2", "-o", &bin_s, &src_s, "-lm"]);
+    compile(false, &args);
+    let out = Command::new(&bin).output().expect("the program runs");
+    assert!(out.status.success(), "{stem}: {:?}", out.status);
+    String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().expect("a number")).collect()
+}
+
+/// NAME_inverse_acceleration against what the motions imply, derived here: a swerve
+/// translating without turning has every module's contact point moving at the robot's
+/// velocity v, so each module's angle turns at the rate the velocity's direction does,
+/// (v x a) / |v|^2, and its wheel speeds up at phi_dot (v . a) / |v|^2; a differential
+/// drive speeding up straight ahead, or turning on the spot ever faster, speeds each
+/// wheel up at phi_dot a / v, or phi_dot alpha / omega.
+#[test]
+fn c_acceleration_level_by_hand() {
+    let dir = scratch("acceleration");
+    let (theta, vx, vy, ax, ay) = (0.3, 1.0, 0.5, 0.2, 0.7);
+    let body = format!(
+        "    swerve_posture p;\n    swerve_velocity v;\n    swerve_acceleration a;\n    swerve_sensed z = swerve_sensed_initial();\n    swerve_acceleration_solution out;\n    memset(&out, 0, sizeof out);\n    p.x = 1.0;\n    p.y = 2.0;\n    p.theta = {theta:?};\n    v.vx = {vx:?};\n    v.vy = {vy:?};\n    v.omega = 0.0;\n    v.has_omega = true;\n    a.ax = {ax:?};\n    a.ay = {ay:?};\n    a.alpha = 0.0;\n    a.has_alpha = true;\n    printf(\"%d\\n\", (int)swerve_inverse_acceleration(&p, &v, &a, &z, &out));\n{}",
+        ["front_left", "front_right", "rear_left", "rear_right"]
+            .iter()
+            .map(|f| format!("    printf(\"%.17g\\n%.17g\\n%.17g\\n\", out.command.{f}.phi_dot, out.accelerations.{f}.phi_ddot, out.accelerations.{f}.beta_dot);\n"))
+            .collect::<String>()
+    );
+    let got = run_c(&dir, "swerve", &body);
+    assert_eq!(got.len(), 13);
+    assert_eq!(got[0], 0.0, "status OK");
+    let v2 = vx * vx + vy * vy;
+    let (turn, speed_up) = ((vx * ay - vy * ax) / v2, (vx * ax + vy * ay) / v2);
+    for m in got[1..].chunks(3) {
+        let (phi_dot, phi_ddot, beta_dot) = (m[0], m[1], m[2]);
+        // |phi_dot| = |v| / r with r = 0.05 m.
+        assert!((phi_dot.abs() - v2.sqrt() / 0.05).abs() <= 1e-12 * phi_dot.abs(), "{m:?}");
+        assert!((phi_ddot - phi_dot * speed_up).abs() <= 1e-12 * phi_ddot.abs(), "{m:?}");
+        assert!((beta_dot - turn).abs() <= 1e-12 * turn.abs(), "{m:?}");
+    }
+    // The differential drive (origin on the axle: alpha given): straight ahead at 1 m/s
+    // speeding up at 0.5 m/s^2, then on the spot at 1 rad/s speeding up at 2 rad/s^2.
+    let body = [(1.0, 0.0, 0.5, 0.0), (0.0, 1.0, 0.0, 2.0)]
+        .iter()
+        .map(|(v, w, a, alpha)| {
+            format!(
+                "    {{\n        differential_drive_posture p;\n        differential_drive_velocity v;\n        differential_drive_acceleration a;\n        differential_drive_sensed z = differential_drive_sensed_initial();\n        differential_drive_acceleration_solution out;\n        memset(&out, 0, sizeof out);\n        p.x = 0.0;\n        p.y = 0.0;\n        p.theta = 0.0;\n        v.vx = {v:?};\n        v.vy = 0.0;\n        v.omega = {w:?};\n        v.has_omega = true;\n        a.ax = {a:?};\n        a.ay = 0.0;\n        a.alpha = {alpha:?};\n        a.has_alpha = true;\n        printf(\"%d\\n\", (int)differential_drive_inverse_acceleration(&p, &v, &a, &z, &out));\n        printf(\"%.17g\\n%.17g\\n\", out.command.left.phi_dot, out.accelerations.left.phi_ddot);\n        printf(\"%.17g\\n%.17g\\n\", out.command.right.phi_dot, out.accelerations.right.phi_ddot);\n    }}\n"
+            )
+        })
+        .collect::<String>();
+    let got = run_c(&dir, "differential_drive", &body);
+    assert_eq!(got.len(), 10);
+    for (case, ratio) in got.chunks(5).zip([0.5, 2.0]) {
+        assert_eq!(case[0], 0.0, "status OK");
+        for w in case[1..].chunks(2) {
+            assert!(w[0] != 0.0 && (w[1] - ratio * w[0]).abs() <= 1e-12 * w[1].abs(), "{case:?}");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -17,10 +17,13 @@ use std::collections::BTreeSet;
 use std::fmt::Write;
 use wmr_model::Model;
 use wmr_runtime::plan::{
-    Branch, Equations, Flip, Folded, ForwardPlan, Lin, Motion, Omega, Plan, Term, Trig, TrigLin,
+    Branch, Equations, Flip, Folded, ForwardPlan, Lin, Motion, MotionDerivative, Omega, Plan, Term,
+    Trig, TrigLin,
 };
 use wmr_runtime::steer::FLIP_MARGIN;
-use wmr_runtime::{AxleCase, Float, LimitKey, WheelKind, missing_omega_message};
+use wmr_runtime::{
+    AxleCase, Float, LimitKey, WheelKind, missing_alpha_message, missing_omega_message,
+};
 
 /// What `wmr generate --lang c` prints.
 #[derive(Clone, Debug)]
@@ -276,6 +279,12 @@ impl<'a> Printer<'a> {
         self.sum(&[(l.u, Some("u".into())), (l.v, Some("v".into())), (l.w, Some("w".into()))])
     }
 
+    /// A linear form at the body acceleration (u_dot, v_dot, w_dot), named `ud`, `vd`,
+    /// `wd`: the form's time derivative.
+    fn lin_dot(&self, l: &Lin) -> String {
+        self.sum(&[(l.u, Some("ud".into())), (l.v, Some("vd".into())), (l.w, Some("wd".into()))])
+    }
+
     /// A coefficient k + s sin(beta) + c cos(beta), with (sin, cos) named `s`, `c`.
     fn trig(&self, t: &Trig, s: &str, c: &str) -> String {
         self.sum(&[(t.k, None), (t.s, Some(s.to_string())), (t.c, Some(c.to_string()))])
@@ -284,8 +293,13 @@ impl<'a> Printer<'a> {
     /// A form of (u, v, w) with coefficients in an angle, the products distributed
     /// over the terms as the derive writes them.
     fn trig_lin(&self, l: &TrigLin, s: &str, c: &str) -> String {
+        self.trig_lin_at(l, s, c, ["u", "v", "w"])
+    }
+
+    /// The same form at other arguments (the body acceleration `ud`, `vd`, `wd`).
+    fn trig_lin_at(&self, l: &TrigLin, s: &str, c: &str, at: [&str; 3]) -> String {
         let mut terms: Vec<Term2> = Vec::new();
-        for (t, x) in [(&l.u, "u"), (&l.v, "v"), (&l.w, "w")] {
+        for (t, x) in [(&l.u, at[0]), (&l.v, at[1]), (&l.w, at[2])] {
             terms.push((t.k, Some(x.to_string())));
             terms.push((t.s, Some(format!("{s} * {x}"))));
             terms.push((t.c, Some(format!("{c} * {x}"))));
@@ -312,6 +326,8 @@ impl<'a> Printer<'a> {
         };
         text.replace("$FLIP_MARGIN", &self.mag(FLIP_MARGIN))
             .replace("$sqrt(", &format!("{}(", self.m("sqrt")))
+            .replace("$sin(", &format!("{}(", self.m("sin")))
+            .replace("$cos(", &format!("{}(", self.m("cos")))
             .replace("$fabs(", &format!("{}(", self.m("fabs")))
             .replace("$atan2(", &format!("{}(", self.m("atan2")))
             .replace("$atan(", &format!("{}(", self.m("atan")))
@@ -334,15 +350,17 @@ impl<'a> Printer<'a> {
         s.push_str(&self.info());
         s.push_str(&self.strerror());
         let (inverse, inverse_helpers) = self.inverse();
+        let (acceleration, acceleration_helpers) = self.inverse_acceleration();
         let (forward, forward_helpers) = self.forward();
         let used: BTreeSet<&'static str> =
-            inverse_helpers.union(&forward_helpers).copied().collect();
+            inverse_helpers.union(&forward_helpers).chain(&acceleration_helpers).copied().collect();
         s.push_str(
             "/* The runtime helpers generated code calls, translated from wmr's Rust. */\n\n",
         );
         s.push_str(&helpers::print(&used, &|t| self.fill(t)));
         s.push_str(&self.sensed_fns());
         s.push_str(&inverse);
+        s.push_str(&acceleration);
         s.push_str(&forward);
         s.push_str(&self.motor_fns());
         let _ = writeln!(s, "#endif /* {up}_H */");
@@ -450,8 +468,9 @@ typedef {ty} {p}_real;
     fn types(&self) -> String {
         let (p, up, ty) = (&self.p, &self.up, self.ty);
         let mut s = format!(
-            r#"/** What NAME_inverse and NAME_forward return: OK or the class of wmr's IkError or
- *  FkError that the Rust controller would return on the same inputs. */
+            r#"/** What NAME_inverse, NAME_inverse_acceleration and NAME_forward return: OK or the
+ *  class of wmr's IkError or FkError that the Rust controller would return on the same
+ *  inputs. */
 typedef enum {p}_status {{
     /** Success: the output is written. */
     {up}_OK = 0,
@@ -466,7 +485,15 @@ typedef enum {p}_status {{
      *  (IkError::LateralVelocity). */
     {up}_ERR_LATERAL_VELOCITY = 4,
     /** The readings do not determine the velocity (FkError::Singular). */
-    {up}_ERR_SINGULAR = 5
+    {up}_ERR_SINGULAR = 5,
+    /** Alpha must be given (IkError::MissingAlpha). */
+    {up}_ERR_MISSING_ALPHA = 6,
+    /** The given alpha breaks the fixed wheels' sliding constraint, eq. (12)
+     *  differentiated (IkError::AlphaContradicts). */
+    {up}_ERR_ALPHA_CONTRADICTS = 7,
+    /** Origin on the fixed axle and an acceleration that would move it along the axle,
+     *  eq. (11) differentiated (IkError::LateralAcceleration). */
+    {up}_ERR_LATERAL_ACCELERATION = 8
 }} {p}_status;
 
 /** Posture p = (x, y, theta) of frame R in the global frame G (m, m, rad). */
@@ -552,7 +579,68 @@ typedef struct {p}_rates {{
             s,
             "/** The inverse kinematics' answer: the completed velocity and the wheel commands. */\ntypedef struct {p}_solution {{\n    {p}_rates velocity;\n    {p}_command command;\n}} {p}_solution;\n\n/** The odometry's answer: the velocity in G and the norm of the no-slip residual\n *  (zero for consistent readings). */\ntypedef struct {p}_odometry {{\n    {p}_rates velocity;\n    {ty} residual;\n}} {p}_odometry;\n\n"
         );
+        s.push_str(&self.acceleration_types());
         s.push_str(&self.actuators());
+        s
+    }
+
+    /// The acceleration level's types (wmr's Acceleration, RobotAcceleration,
+    /// WheelAcceleration, the derive's `<Name>Accelerations`, AccelerationSolution).
+    fn acceleration_types(&self) -> String {
+        let (p, ty) = (&self.p, self.ty);
+        let mut s = format!(
+            r#"/** Robot acceleration in G (m/s^2, m/s^2, rad/s^2), the time derivative of a velocity;
+ *  alpha is read only where has_alpha (types 2 and 4 off the fixed axle complete it by
+ *  eq. 12 differentiated otherwise). */
+typedef struct {p}_acceleration {{
+    {ty} ax;
+    {ty} ay;
+    {ty} alpha;
+    bool has_alpha;
+}} {p}_acceleration;
+
+/** A completed robot acceleration in G (m/s^2, m/s^2, rad/s^2). */
+typedef struct {p}_robot_acceleration {{
+    {ty} ax;
+    {ty} ay;
+    {ty} alpha;
+}} {p}_robot_acceleration;
+
+/** One wheel's accelerations (the time derivative of its command), the same type for
+ *  every kind; a field a kind does not have is zero. */
+typedef struct {p}_wheel_acceleration {{
+    /** Rotation acceleration (rad/s^2). */
+    {ty} phi_ddot;
+    /** Steering rate (rad/s): an orientable wheel's (eq. 8 differentiated), a castor's
+     *  eq. (17), its command's own. */
+    {ty} beta_dot;
+    /** Steering acceleration of a castor (rad/s^2, eq. 17 differentiated). */
+    {ty} beta_ddot;
+    /** Roller acceleration of a Swedish wheel (rad/s^2, eq. 20 differentiated). */
+    {ty} roller_phi_ddot;
+}} {p}_wheel_acceleration;
+
+{} */
+typedef struct {p}_accelerations {{
+"#,
+            wrap_comment(&format!(
+                "Wheel accelerations of `{}`, one field per wheel, named as in the description.",
+                self.model.description.name
+            ))
+        );
+        for (w, f) in self.plan.wheels().iter().zip(&self.fields) {
+            let _ = writeln!(
+                s,
+                "    /** Wheel `{}` ({}): eqs. {} differentiated. */\n    {p}_wheel_acceleration {f};",
+                w.name,
+                w.spec.kind.as_str(),
+                Equations(w.equations)
+            );
+        }
+        let _ = write!(
+            s,
+            "}} {p}_accelerations;\n\n/** The acceleration-level inverse kinematics' answer: NAME_inverse's (the completed\n *  velocity and the commands), the completed acceleration and the wheel accelerations. */\ntypedef struct {p}_acceleration_solution {{\n    {p}_rates velocity;\n    {p}_robot_acceleration acceleration;\n    {p}_command command;\n    {p}_accelerations accelerations;\n}} {p}_acceleration_solution;\n\n"
+        );
         s
     }
 
@@ -588,11 +676,13 @@ typedef struct {p}_motor {{
     {ty} steer_rate;
 }} {p}_motor;
 
-/** Motor set-points or encoder readings of `{}`, in the motors' units: one field per
- *  wheel with a motor or an encoder, named as in the description. */
+{} */
 typedef struct {p}_motors {{
 "#,
-            self.model.description.name
+            wrap_comment(&format!(
+                "Motor set-points or encoder readings of `{}`, in the motors' units: one field per wheel with a motor or an encoder, named as in the description.",
+                self.model.description.name
+            ))
         );
         let motorized = self.motorized();
         if motorized.is_empty() {
@@ -868,6 +958,23 @@ static inline bool {p}_wheel_info_of(int index, {p}_wheel_info *info)
             ),
             _ => "the origin of R is on the fixed wheels' axle, so it cannot move along that axle (eq. 11); give a velocity along the rolling direction".to_string(),
         };
+        // The acceleration level's, likewise.
+        let missing_alpha = match plan.omega {
+            Omega::Completed { .. } => "alpha must be given",
+            _ => missing_alpha_message(plan.robot_type, plan.axle),
+        };
+        let alpha_contradicts = match plan.omega {
+            Omega::Completed { constraint, .. } => format!(
+                "the given alpha contradicts the sliding constraint of {constraint} (eq. 12 differentiated); omit alpha to have it completed"
+            ),
+            _ => "the given alpha contradicts the fixed wheels' sliding constraint (eq. 12 differentiated); omit alpha to have it completed".to_string(),
+        };
+        let lateral_acceleration = match plan.omega {
+            Omega::OnAxle { constraint, .. } => format!(
+                "the origin of R is on the axle of {constraint}, so its velocity stays along the rolling direction (eq. 11 differentiated): across it the acceleration must be omega times the speed"
+            ),
+            _ => "the origin of R is on the fixed wheels' axle, so its velocity stays along the rolling direction (eq. 11 differentiated): across it the acceleration must be omega times the speed".to_string(),
+        };
         format!(
             r#"/** A message for a status, in the words of wmr's errors. */
 static inline const char *{p}_strerror({p}_status status)
@@ -885,6 +992,12 @@ static inline const char *{p}_strerror({p}_status status)
         return {};
     case {up}_ERR_SINGULAR:
         return {};
+    case {up}_ERR_MISSING_ALPHA:
+        return {};
+    case {up}_ERR_ALPHA_CONTRADICTS:
+        return {};
+    case {up}_ERR_LATERAL_ACCELERATION:
+        return {};
     }}
     return "unknown status";
 }}
@@ -897,6 +1010,9 @@ static inline const char *{p}_strerror({p}_status status)
             c_literal(&contradicts),
             c_literal(&lateral),
             c_literal("the readings do not determine the velocity at this steering configuration"),
+            c_literal(missing_alpha),
+            c_literal(&alpha_contradicts),
+            c_literal(&lateral_acceleration),
         )
     }
 
@@ -933,11 +1049,14 @@ static inline const char *{p}_strerror({p}_status status)
         s
     }
 
-    /// `NAME_inverse`, and the helpers it calls.
-    fn inverse(&self) -> (String, BTreeSet<&'static str>) {
+    /// The velocity level's statements, shared by `NAME_inverse` and
+    /// `NAME_inverse_acceleration` (the derive's `velocity_code`): they bind `st`, `ct`,
+    /// `u`, `v` (eq. 4; `v` only where used, or where `need_v`), `w` (eqs. 11, 12, or
+    /// given) and `command` (each wheel's equation, the finiteness test, then the
+    /// robot's flip decision where the plan makes one).
+    fn velocity_level(&self, used: &mut BTreeSet<&'static str>, need_v: bool) -> String {
         let (p, up, ty) = (&self.p, &self.up, self.ty);
         let plan = self.plan;
-        let mut used = BTreeSet::new();
         let abs_uv = format!("({fabs}(u) + {fabs}(v))", fabs = self.m("fabs"));
         let given = format!(
             "    if (!velocity->has_omega) {{\n        return {up}_ERR_MISSING_OMEGA;\n    }}\n    const {ty} w = velocity->omega;\n"
@@ -979,7 +1098,7 @@ static inline const char *{p}_strerror({p}_status status)
         });
         let mut wheels = format!("    {p}_command command;\n");
         for &i in &order {
-            wheels.push_str(&self.motion_code(i, &mut used));
+            wheels.push_str(&self.motion_code(i, used));
         }
         // One finiteness test for every input and output: NaN and infinities propagate
         // through the sum (the derive's, term for term).
@@ -1002,19 +1121,43 @@ static inline const char *{p}_strerror({p}_status status)
             "    /* One finiteness test for every input and output (NaN and infinities propagate\n     * through the sum; u covers theta, vx and vy). */\n    if (!isfinite({})) {{\n        return {up}_ERR_NON_FINITE;\n    }}\n",
             wrap(&all.join(" + "), 18, 16)
         );
-        let output = format!(
-            "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->command = command;\n    return {up}_OK;\n"
-        );
-        let flip = self.flip_code(&mut used);
-        let rest = format!("{omega}{wheels}{check}{flip}{output}");
+        let flip = self.flip_code(used);
+        let rest = format!("{omega}{wheels}{check}{flip}");
         let (sin, cos) = (self.m("sin"), self.m("cos"));
         let mut head = format!(
             "    /* Eq. (4): the velocity in R. */\n    const {ty} st = {sin}(posture->theta);\n    const {ty} ct = {cos}(posture->theta);\n    const {ty} u = velocity->vx * ct + velocity->vy * st;\n"
         );
-        if uses(&rest, "v") {
+        if need_v || uses(&rest, "v") {
             let _ = writeln!(head, "    const {ty} v = velocity->vy * ct - velocity->vx * st;");
         }
         let unused_sensed = if steerable.is_empty() { "    (void)sensed;\n" } else { "" };
+        format!("{unused_sensed}{head}{rest}")
+    }
+
+    /// The per-wheel part of the inverse's documentation: "`name` (8), (10); ...", and
+    /// the robot's flip decision where the plan makes one.
+    fn wheels_doc(&self, differentiated: bool) -> String {
+        let mut doc = String::new();
+        for w in self.plan.wheels() {
+            let d = if differentiated { " differentiated" } else { "" };
+            let _ = write!(doc, " `{}` {}{d};", w.name, Equations(w.equations));
+        }
+        doc.pop();
+        if self.plan.flip == Flip::Robot {
+            doc.push_str("; then one flip decision for the robot's unlimited and wide-ranged wheels (allwpilib #5313)");
+        }
+        doc
+    }
+
+    /// `NAME_inverse`, and the helpers it calls.
+    fn inverse(&self) -> (String, BTreeSet<&'static str>) {
+        let (p, up) = (&self.p, &self.up);
+        let plan = self.plan;
+        let mut used = BTreeSet::new();
+        let body = self.velocity_level(&mut used, false);
+        let output = format!(
+            "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->command = command;\n    return {up}_OK;\n"
+        );
         let mut doc = String::from("Inverse kinematics: the velocity in R (eq. 4)");
         match plan.omega {
             Omega::Completed { constraint, .. } => {
@@ -1026,20 +1169,197 @@ static inline const char *{p}_strerror({p}_status status)
             Omega::Given => {}
         }
         doc.push_str(", then per wheel:");
-        for w in plan.wheels() {
-            let _ = write!(doc, " `{}` {};", w.name, Equations(w.equations));
-        }
-        doc.pop();
-        if plan.flip == Flip::Robot {
-            doc.push_str("; then one flip decision for the robot's unlimited and wide-ranged wheels (allwpilib #5313)");
-        }
+        doc.push_str(&self.wheels_doc(false));
         doc.push_str(". Returns OK and writes *out, or an error class and leaves *out as it was.");
         let doc = comment_safe(&doc);
         let text = format!(
-            "{}\n */\nstatic inline {p}_status {p}_inverse(\n    const {p}_posture *posture,\n    const {p}_velocity *velocity,\n    const {p}_sensed *sensed,\n    {p}_solution *out)\n{{\n{unused_sensed}{head}{rest}}}\n\n",
+            "{}\n */\nstatic inline {p}_status {p}_inverse(\n    const {p}_posture *posture,\n    const {p}_velocity *velocity,\n    const {p}_sensed *sensed,\n    {p}_solution *out)\n{{\n{body}{output}}}\n\n",
             wrap_comment(&doc)
         );
         (text, used)
+    }
+
+    /// `NAME_inverse_acceleration` (the derive's `inverse_acceleration`, the evaluator's
+    /// `inverse_acceleration_into`), and the helpers it calls.
+    fn inverse_acceleration(&self) -> (String, BTreeSet<&'static str>) {
+        let (p, up, ty) = (&self.p, &self.up, self.ty);
+        let plan = self.plan;
+        let mut used = BTreeSet::new();
+        let velocity = self.velocity_level(&mut used, true);
+        let fabs = self.m("fabs");
+        // The size of (u_dot, v_dot)'s parts, for the tolerances (as the evaluator's).
+        let size = format!("({fabs}(ud) + {fabs}(vd) + {fabs}(w) * ({fabs}(u) + {fabs}(v)))");
+        let given = format!(
+            "    if (!acceleration->has_alpha) {{\n        return {up}_ERR_MISSING_ALPHA;\n    }}\n    const {ty} wd = acceleration->alpha;\n"
+        );
+        let alpha = match plan.omega {
+            Omega::Completed { constraint, form, inv_scale } => {
+                used.insert("check_alpha");
+                format!(
+                    "{}    const {ty} wd = {};\n    if (acceleration->has_alpha) {{\n        const {p}_status status = {p}_check_alpha(\n            {});\n        if (status != {up}_OK) {{\n            return status;\n        }}\n    }}\n",
+                    block_comment(
+                        4,
+                        &format!(
+                            "Eq. (12) differentiated: the sliding constraint of {constraint} fixes alpha; a given one must agree."
+                        )
+                    ),
+                    wrap(&self.lin_dot(&form), 20, 8),
+                    wrap(
+                        &format!("acceleration->alpha, wd, {size} * {}", self.lit(inv_scale)),
+                        12,
+                        16
+                    )
+                )
+            }
+            Omega::OnAxle { constraint, lateral } => {
+                used.insert("check_lateral_acceleration");
+                format!(
+                    "{}    {{\n        const {p}_status status = {p}_check_lateral_acceleration(\n            {});\n        if (status != {up}_OK) {{\n            return status;\n        }}\n    }}\n{given}",
+                    block_comment(
+                        4,
+                        &format!(
+                            "Eq. (11) differentiated: the velocity stays along the rolling direction, across the axle of {constraint}."
+                        )
+                    ),
+                    wrap(&format!("{}, {size}", self.lin_dot(&lateral)), 12, 16)
+                )
+            }
+            Omega::Given => given,
+        };
+        let mut wheels = format!("    {p}_accelerations accelerations;\n");
+        for i in 0..plan.wheels().len() {
+            wheels.push_str(&self.acceleration_code(i, &mut used));
+        }
+        // One finiteness test: u_dot and v_dot carry ax and ay (and the velocity level's
+        // numbers, already finite), w_dot a given alpha.
+        let mut all: Vec<String> = vec!["ud".into(), "vd".into()];
+        if !matches!(plan.omega, Omega::Completed { .. }) {
+            all.push("wd".into());
+        }
+        for (w, f) in plan.wheels().iter().zip(&self.fields) {
+            let parts: &[&str] = match w.spec.kind {
+                WheelKind::Fixed => &["phi_ddot"],
+                WheelKind::Orientable => &["phi_ddot", "beta_dot"],
+                WheelKind::Castor => &["phi_ddot", "beta_ddot"],
+                WheelKind::Swedish => &["phi_ddot", "roller_phi_ddot"],
+            };
+            all.extend(parts.iter().map(|x| format!("accelerations.{f}.{x}")));
+        }
+        let check = format!(
+            "    /* One finiteness test for the acceleration and every wheel acceleration. */\n    if (!isfinite({})) {{\n        return {up}_ERR_NON_FINITE;\n    }}\n",
+            wrap(&all.join(" + "), 18, 16)
+        );
+        let output = format!(
+            "    out->velocity.vx = velocity->vx;\n    out->velocity.vy = velocity->vy;\n    out->velocity.omega = w;\n    out->acceleration.ax = acceleration->ax;\n    out->acceleration.ay = acceleration->ay;\n    out->acceleration.alpha = wd;\n    out->command = command;\n    out->accelerations = accelerations;\n    return {up}_OK;\n"
+        );
+        let body = format!(
+            "    /* Eq. (4) differentiated: the body acceleration (u_dot, v_dot), the time\n     * derivative of (u, v): the acceleration in R plus omega times (v, -u). */\n    const {ty} au = acceleration->ax * ct + acceleration->ay * st;\n    const {ty} av = acceleration->ay * ct - acceleration->ax * st;\n    const {ty} ud = au + w * v;\n    const {ty} vd = av - w * u;\n{alpha}{wheels}{check}{output}"
+        );
+        let mut doc = String::from(
+            "Acceleration-level inverse kinematics: NAME_inverse's commands (the same velocity level), and the time derivative of each: eq. (4) differentiated for the body acceleration",
+        );
+        match plan.omega {
+            Omega::Completed { constraint, .. } => {
+                let _ = write!(
+                    doc,
+                    ", alpha from the sliding constraint of {constraint} (eq. 12 differentiated)"
+                );
+            }
+            Omega::OnAxle { constraint, .. } => {
+                let _ = write!(
+                    doc,
+                    ", the velocity kept along the axle of {constraint} (eq. 11 differentiated)"
+                );
+            }
+            Omega::Given => {}
+        }
+        doc.push_str(", then per wheel:");
+        doc.push_str(&self.wheels_doc(true));
+        doc.push_str(". Returns OK and writes *out, or an error class and leaves *out as it was.");
+        let text = format!(
+            "{}\n */\nstatic inline {p}_status {p}_inverse_acceleration(\n    const {p}_posture *posture,\n    const {p}_velocity *velocity,\n    const {p}_acceleration *acceleration,\n    const {p}_sensed *sensed,\n    {p}_acceleration_solution *out)\n{{\n{velocity}{body}}}\n\n",
+            wrap_comment(&comment_safe(&doc))
+        );
+        (text, used)
+    }
+
+    /// One wheel's accelerations (the plan's `MotionDerivative`), into
+    /// `accelerations.<field>`.
+    fn acceleration_code(&self, i: usize, used: &mut BTreeSet<&'static str>) -> String {
+        let (p, ty) = (&self.p, self.ty);
+        let w = &self.plan.wheels()[i];
+        let f = &self.fields[i];
+        let z = self.mag(0.0);
+        let head = block_comment(
+            4,
+            &format!(
+                "`{}` ({}): eqs. {} differentiated.",
+                w.name,
+                w.spec.kind.as_str(),
+                Equations(w.equations)
+            ),
+        );
+        let set = |field: &str, value: &str| {
+            let first = 24 + f.len() + field.len();
+            format!("    accelerations.{f}.{field} = {};\n", wrap(value, first, 8))
+        };
+        let body = match &w.derivative {
+            MotionDerivative::Fixed { phi } => [
+                set("phi_ddot", &self.lin_dot(phi)),
+                set("beta_dot", &z),
+                set("beta_ddot", &z),
+                set("roller_phi_ddot", &z),
+            ]
+            .concat(),
+            MotionDerivative::Swedish { phi, roller } => [
+                set("phi_ddot", &self.lin_dot(phi)),
+                set("beta_dot", &z),
+                set("beta_ddot", &z),
+                set("roller_phi_ddot", &self.lin_dot(roller)),
+            ]
+            .concat(),
+            MotionDerivative::Orientable { a, b, inv_radius, mid } => {
+                used.insert("steer_acceleration");
+                format!(
+                    "    {{\n        /* Eq. (7) and its derivative: the contact point moves at (-a, b) in R,\n         * at the rate (-a_dot, b_dot). */\n        const {ty} a = {};\n        const {ty} b = {};\n        const {ty} a_dot = {};\n        const {ty} b_dot = {};\n        accelerations.{f} = {p}_steer_acceleration(\n            a, b, a_dot, b_dot, {}, {}, command.{f});\n    }}\n",
+                    wrap(&self.lin(a), 24, 12),
+                    wrap(&self.lin(b), 24, 12),
+                    wrap(&self.lin_dot(a), 28, 12),
+                    wrap(&self.lin_dot(b), 28, 12),
+                    self.lit(*inv_radius),
+                    self.lit(*mid)
+                )
+            }
+            MotionDerivative::Castor { beta_dot, beta_dot_beta, phi, phi_beta } => {
+                let at = ["ud", "vd", "wd"];
+                let (bb, b1) = (
+                    self.trig_lin(beta_dot_beta, "sb", "cb"),
+                    self.trig_lin_at(beta_dot, "sb", "cb", at),
+                );
+                let (pb, p1) =
+                    (self.trig_lin(phi_beta, "sb", "cb"), self.trig_lin_at(phi, "sb", "cb", at));
+                let exprs = format!("{bb} {b1} {pb} {p1}");
+                let mut s = String::from("    {\n");
+                if uses(&exprs, "sb") {
+                    let _ =
+                        writeln!(s, "        const {ty} sb = {}(command.{f}.beta);", self.m("sin"));
+                }
+                if uses(&exprs, "cb") {
+                    let _ =
+                        writeln!(s, "        const {ty} cb = {}(command.{f}.beta);", self.m("cos"));
+                }
+                // The castor's own swing: d/dt of eq. (17)'s and (18)'s forms is their
+                // beta-derivative times beta_dot plus the forms at the body acceleration.
+                let _ = write!(
+                    s,
+                    "        const {ty} rate = command.{f}.beta_dot;\n        /* Eqs. (17), (18) differentiated along the castor's own swing. */\n        accelerations.{f}.phi_ddot = {};\n        accelerations.{f}.beta_dot = rate;\n        accelerations.{f}.beta_ddot = {};\n        accelerations.{f}.roller_phi_ddot = {z};\n    }}\n",
+                    wrap(&format!("({pb}) * rate + {p1}"), 36 + f.len(), 12),
+                    wrap(&format!("({bb}) * rate + {b1}"), 37 + f.len(), 12)
+                );
+                s
+            }
+        };
+        format!("{head}{body}")
     }
 
     /// The robot's flip decision over the wheels that may flip (the plan's

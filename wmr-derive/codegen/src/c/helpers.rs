@@ -1,6 +1,7 @@
 //! The C translations of the runtime helpers that generated code calls: the steering
-//! rules and the robot-wide flip decision (`wmr_runtime::steer`), the omega and axle
-//! checks (`wmr_runtime::error`), the least squares and its norm (`wmr_runtime::lsq`).
+//! rules, the robot-wide flip decision and the orientable wheel's acceleration
+//! (`wmr_runtime::steer`), the omega, alpha and axle checks (`wmr_runtime::error`), the
+//! least squares and its norm (`wmr_runtime::lsq`).
 //! Each is a line-by-line translation of its Rust original (same operations in the same
 //! order, so the same rounding), the one second form of those functions that a second
 //! language makes unavoidable; the compile-and-compare tests run each against its Rust
@@ -8,8 +9,8 @@
 //!
 //! The texts are templates: `$P` is the prefix, `$U` the upper-case prefix, `$T` the
 //! float type, `$f` the literal suffix (`f` for `float`), `$FLIP_MARGIN` the flip
-//! decision's margin as a literal of that type, and `$sqrt(`, `$fabs(`, `$atan2(`,
-//! `$atan(` the math functions of that type.
+//! decision's margin as a literal of that type, and `$sqrt(`, `$sin(`, `$cos(`,
+//! `$fabs(`, `$atan2(`, `$atan(` the math functions of that type.
 
 use std::collections::BTreeSet;
 
@@ -373,6 +374,88 @@ static inline void $P_flip_robot(
     if (anticlockwise && clockwise) {
         $P_decide_flips(commands, previous, ranged, lo, hi, n);
     }
+}
+"#,
+    },
+    Helper {
+        name: "held_acceleration",
+        needs: &[],
+        text: r#"/* An orientable wheel's accelerations at standstill, out of line: the angle stays
+ * held (beta_dot = 0) and phi_ddot = -(a_dot sin(angle) + b_dot cos(angle)) / r, the
+ * rate at which the rolling speed grows along the held direction. */
+$U_RARE $P_wheel_acceleration $P_held_acceleration(
+    $T a_dot, $T b_dot, $T inv_radius, $T angle)
+{
+    const $T s = $sin(angle);
+    const $T c = $cos(angle);
+    $P_wheel_acceleration out;
+    out.phi_ddot = -(a_dot * s + b_dot * c) * inv_radius;
+    out.beta_dot = 0.0$f;
+    out.beta_ddot = 0.0$f;
+    out.roller_phi_ddot = 0.0$f;
+    return out;
+}
+"#,
+    },
+    Helper {
+        name: "steer_acceleration",
+        needs: &["held_acceleration"],
+        text: r#"/* An orientable wheel's steering rate and rotation acceleration (eqs. 8 and 10
+ * differentiated), its contact point at (-a, b) moving at (-a_dot, b_dot) and command
+ * its velocity-level command (its branch: phi_dot's sign). With n^2 = a^2 + b^2:
+ * beta_dot = (a_dot b - a b_dot) / n^2, the same on every branch, and phi_ddot =
+ * phi_dot (a a_dot + b b_dot) / n^2. Where the velocity level held the angle (phi_dot
+ * zero exactly), the held rule, the angle measured from mid (the angle the plan rotated
+ * the forms by). */
+static inline $P_wheel_acceleration $P_steer_acceleration(
+    $T a, $T b, $T a_dot, $T b_dot, $T inv_radius, $T mid,
+    $P_orientable_command command)
+{
+    $P_wheel_acceleration out;
+    $T inv;
+    if (command.phi_dot == 0.0$f) {
+        return $P_held_acceleration(a_dot, b_dot, inv_radius, command.beta - mid);
+    }
+    inv = 1.0$f / (a * a + b * b);
+    out.phi_ddot = command.phi_dot * (a * a_dot + b * b_dot) * inv;
+    out.beta_dot = (a_dot * b - a * b_dot) * inv;
+    out.beta_ddot = 0.0$f;
+    out.roller_phi_ddot = 0.0$f;
+    return out;
+}
+"#,
+    },
+    Helper {
+        name: "check_alpha",
+        needs: &[],
+        text: r#"/* Eq. (12) differentiated: a given alpha must agree with the one the fixed wheels
+ * require, to the tolerance relative to both and to the body acceleration's size over
+ * the length scale (linear). */
+static inline $P_status $P_check_alpha($T given, $T required, $T linear)
+{
+    $T big;
+    if (!isfinite(given)) {
+        return $U_ERR_NON_FINITE;
+    }
+    big = ($fabs(required) > $fabs(given)) ? $fabs(required) : $fabs(given);
+    if ($fabs(given - required) > $U_TOLERANCE * (big + linear)) {
+        return $U_ERR_ALPHA_CONTRADICTS;
+    }
+    return $U_OK;
+}
+"#,
+    },
+    Helper {
+        name: "check_lateral_acceleration",
+        needs: &[],
+        text: r#"/* Eq. (11) differentiated: the rate of the velocity along the fixed axle within the
+ * tolerance of the body acceleration's size |a_u| + |a_v| + |omega| (|u| + |v|). */
+static inline $P_status $P_check_lateral_acceleration($T lateral, $T size)
+{
+    if ($fabs(lateral) > $U_TOLERANCE * size) {
+        return $U_ERR_LATERAL_ACCELERATION;
+    }
+    return $U_OK;
 }
 "#,
     },
