@@ -1,15 +1,17 @@
 //! `wmr generate --lang c` against the Rust generic model. For every catalogue and test
 //! robot and both scalar types, the header compiles as C99 and as C++17 with every
 //! warning an error, and a C driver generated here runs seeded cases through it:
-//! 10 000 inverse and 10 000 forward kinematics cases (admissible ones and every error
-//! class), and direct calls of each runtime helper the header translates. Every answer
-//! must be the Rust model's on the same inputs (`wmr::eval` on the robot's plan, in f64 or
-//! cast to f32): the same status, values within 1e-12 (double) or 1e-5 (float) of the
-//! size of the problem, the output left as it was on an error, the angles NAME_remember
-//! keeps, the robot info. A case whose branch differs (libm and the C library's math.h an
-//! ulp apart at a threshold) is excluded only where nudging one input by a few ulps (or,
-//! for a steering rule called directly, turning its contact direction by a few ulps)
-//! gives the Rust model the C answer, and counted.
+//! 10 000 inverse, 10 000 acceleration-level and 10 000 forward kinematics cases
+//! (admissible ones and every error class), 5 000 motor and 5 000 encoder conversions,
+//! and direct calls of each runtime helper the header translates. Every answer must be
+//! the Rust model's on the same inputs (`wmr::eval` on the robot's plan, in f64 or cast
+//! to f32): the same status, values within 1e-12 (double) or 1e-5 (float) of the size of
+//! the problem, the output left as it was on an error, the angles NAME_remember keeps,
+//! the robot info. A case whose answer differs (libm and the C library's math.h an ulp
+//! apart at a branch's threshold, or, in float, an ulp of sin(theta) that an
+//! ill-conditioned chain amplifies past the tolerance) is excluded only where nudging
+//! one input by a few ulps (or, for a steering rule called directly, turning its contact
+//! direction by a few ulps) gives the Rust model the C answer, and counted.
 //! The drivers also run once under `-fsanitize=address,undefined`. `--lang rust` and the
 //! command line's errors are at the end.
 
@@ -22,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use wmr::eval;
 use wmr::model::Model;
-use wmr::plan::{Branch, Motion, Omega, Plan};
+use wmr::plan::{Branch, Flip, Motion, Omega, Plan};
 use wmr::{
     FkError, Float, IkError, Posture, Rates, Velocity, WheelCommand, WheelKind,
     missing_omega_message,
@@ -145,6 +147,22 @@ impl Robot {
         self.model.plan.wheels().iter().map(|w| w.spec.kind).collect()
     }
 
+    /// Indices of the wheels with a motor or an encoder, the fields of NAME_motors in
+    /// order: by the description, the driven wheels and every wheel with a steering
+    /// axis (orientable, castor: a castor's angle is always sensed).
+    fn motorized(&self) -> Vec<usize> {
+        self.model
+            .plan
+            .wheels()
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| {
+                w.spec.driven || matches!(w.spec.kind, WheelKind::Orientable | WheelKind::Castor)
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+
     /// Indices of the wheels with a sensed angle (orientable, castor), the sensed
     /// struct's fields in order.
     fn steerable(&self) -> Vec<usize> {
@@ -207,6 +225,8 @@ struct Helpers {
     wide: bool,
     least_squares: bool,
     norm: bool,
+    flip: bool,
+    steer_acceleration: bool,
 }
 
 impl Helpers {
@@ -219,6 +239,8 @@ impl Helpers {
             wide: has("steer_wide"),
             least_squares: has("least_squares_in"),
             norm: header.contains(&format!(" {p}_norm(const")),
+            flip: has("flip_robot"),
+            steer_acceleration: has("steer_acceleration"),
         }
     }
 }
@@ -277,7 +299,7 @@ int main(void)
     char tag[8];
     int s;
     (void)flag; /* not every robot prints a flag */
-    for (s = 0; s <= 6; ++s) {{
+    for (s = 0; s <= 9; ++s) {{
         printf("E %d %s\n", s, {p}_strerror(({p}_status)s));
     }}
     /* The robot info: its constants, then each wheel's, and one index past them. */
@@ -353,6 +375,76 @@ int main(void)
         s,
         "            memset(&o, 0x5A, sizeof o);\n            before = o;\n            st = {p}_forward(theta, &c, &o);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(o.velocity.vx);\n                put(o.velocity.vy);\n                put(o.velocity.omega);\n                put(o.residual);\n            }} else {{\n                printf(\" %d\", memcmp(&o, &before, sizeof o) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
     );
+    // Motors: every field of a command and the steering rates, to NAME_to_motors.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"m\") == 0) {{\n            {p}_command c;\n            {p}_sensed rates = {p}_sensed_initial();\n            {p}_motors m;\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let get = if *is_flag { "get() != 0" } else { "get()" };
+            let _ = writeln!(s, "            c.{f}.{part} = {get};");
+        }
+    }
+    for i in r.steerable() {
+        let _ = writeln!(s, "            rates.{} = get();", r.fields[i]);
+    }
+    s.push_str("            memset(&m, 0xA5, sizeof m);\n");
+    let _ = writeln!(s, "            {p}_to_motors(&c, &rates, &m);\n            printf(\"0\");");
+    for i in r.motorized() {
+        for part in ["drive", "steer", "steer_rate"] {
+            let _ = writeln!(s, "            put(m.{}.{part});", r.fields[i]);
+        }
+    }
+    s.push_str("            printf(\"\\n\");\n        }\n");
+    // Encoders: every motorized wheel's three values, to NAME_from_encoders.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"e\") == 0) {{\n            {p}_motors m;\n            {p}_command c;\n            memset(&m, 0, sizeof m);\n"
+    );
+    for i in r.motorized() {
+        for part in ["drive", "steer", "steer_rate"] {
+            let _ = writeln!(s, "            m.{}.{part} = get();", r.fields[i]);
+        }
+    }
+    let _ = writeln!(
+        s,
+        "            memset(&c, 0xA5, sizeof c);\n            {p}_from_encoders(&m, &c);\n            printf(\"0\");"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let call = if *is_flag { "flag" } else { "put" };
+            let _ = writeln!(s, "            {call}(c.{f}.{part});");
+        }
+    }
+    s.push_str("            printf(\"\\n\");\n        }\n");
+    // Acceleration level: an inverse case's inputs, then the acceleration.
+    let _ = write!(
+        s,
+        "        else if (strcmp(tag, \"a\") == 0) {{\n            {p}_posture p;\n            {p}_velocity v;\n            {p}_acceleration a;\n            {p}_sensed z = {p}_sensed_initial();\n            {p}_acceleration_solution out, before;\n            {p}_status st;\n            p.x = get();\n            p.y = get();\n            p.theta = get();\n            v.vx = get();\n            v.vy = get();\n            v.omega = get();\n            v.has_omega = get() != 0;\n            a.ax = get();\n            a.ay = get();\n            a.alpha = get();\n            a.has_alpha = get() != 0;\n"
+    );
+    for i in r.steerable() {
+        let _ = writeln!(s, "            z.{} = get();", r.fields[i]);
+    }
+    let _ = write!(
+        s,
+        "            memset(&out, 0xA5, sizeof out);\n            before = out;\n            st = {p}_inverse_acceleration(&p, &v, &a, &z, &out);\n            printf(\"%d\", (int)st);\n            if (st == {up}_OK) {{\n                put(out.velocity.vx);\n                put(out.velocity.vy);\n                put(out.velocity.omega);\n                put(out.acceleration.ax);\n                put(out.acceleration.ay);\n                put(out.acceleration.alpha);\n"
+    );
+    for (f, k) in r.fields.iter().zip(r.kinds()) {
+        for (part, is_flag) in parts(k) {
+            let call = if *is_flag { "flag" } else { "put" };
+            let _ = writeln!(s, "                {call}(out.command.{f}.{part});");
+        }
+    }
+    for f in &r.fields {
+        for part in ACCELERATION_PARTS {
+            let _ = writeln!(s, "                put(out.accelerations.{f}.{part});");
+        }
+    }
+    let _ = write!(
+        s,
+        "            }} else {{\n                printf(\" %d\", memcmp(&out, &before, sizeof out) == 0);\n            }}\n            printf(\"\\n\");\n        }}\n"
+    );
     // The helpers, called directly.
     let steer = |name: &str, args: &str, call: &str| {
         format!(
@@ -385,6 +477,18 @@ int main(void)
         let _ = write!(
             s,
             "        else if (strcmp(tag, \"norm\") == 0) {{\n            real xs[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                xs[i] = get();\n            }}\n            printf(\"0\");\n            put({p}_norm(xs, n));\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    if h.steer_acceleration {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"sacc\") == 0) {{\n            real a = get(), b = get(), ad = get(), bd = get(), inv = get(), mid = get();\n            {p}_orientable_command c;\n            {p}_wheel_acceleration x;\n            c.beta = get();\n            c.phi_dot = get();\n            c.reorient = false;\n            x = {p}_steer_acceleration(a, b, ad, bd, inv, mid, c);\n            printf(\"0\");\n            put(x.phi_ddot);\n            put(x.beta_dot);\n            put(x.beta_ddot);\n            put(x.roller_phi_ddot);\n            printf(\"\\n\");\n        }}\n"
+        );
+    }
+    if h.flip {
+        let _ = write!(
+            s,
+            "        else if (strcmp(tag, \"flip\") == 0) {{\n            {p}_orientable_command c[8];\n            real prev[8], lo[8], hi[8];\n            bool ranged[8];\n            int n, i;\n            if (scanf(\"%d\", &n) != 1 || n < 0 || n > 8) {{\n                return 3;\n            }}\n            for (i = 0; i < n; ++i) {{\n                c[i].beta = get();\n                c[i].phi_dot = get();\n                c[i].reorient = get() != 0;\n                prev[i] = get();\n                ranged[i] = get() != 0;\n                lo[i] = get();\n                hi[i] = get();\n            }}\n            {p}_flip_robot(c, prev, ranged, lo, hi, n);\n            printf(\"0\");\n            for (i = 0; i < n; ++i) {{\n                put(c[i].beta);\n                put(c[i].phi_dot);\n                flag(c[i].reorient);\n            }}\n            printf(\"\\n\");\n        }}\n"
         );
     }
     s.push_str("        else {\n            return 4;\n        }\n    }\n    return 0;\n}\n");
@@ -425,6 +529,9 @@ fn ik_status(e: &IkError) -> i32 {
         IkError::MissingOmega(_) => 2,
         IkError::OmegaContradicts { .. } => 3,
         IkError::LateralVelocity { .. } => 4,
+        IkError::MissingAlpha(_) => 6,
+        IkError::AlphaContradicts { .. } => 7,
+        IkError::LateralAcceleration { .. } => 8,
         other => panic!("unexpected error class {other:?}"),
     }
 }
@@ -902,6 +1009,10 @@ struct HelperCase<F> {
     layout: Vec<bool>,
     rust: RustHelper<F>,
     inputs: Vec<F>,
+    /// The call reaches the rare path it was built for (the robot-wide flip decision
+    /// turning some wheel, an orientable wheel's held acceleration), by the Rust
+    /// original.
+    rare: bool,
 }
 
 fn orientable_answer<F: Scalar>(c: wmr::OrientableCommand<F>) -> Answer {
@@ -926,6 +1037,12 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
     let mut out = Vec::new();
     let steer_layout = vec![false, false, true];
     for _ in 0..HELPER_CASES {
+        if h.flip {
+            out.push(flip_case(rng));
+        }
+        if h.steer_acceleration {
+            out.push(steer_acceleration_case(rng));
+        }
         let (a, b) = (f(component(rng)), f(component(rng)));
         let inv = f(uniform(rng, 1.0, 25.0));
         let prev = f(uniform(rng, -10.0, 10.0));
@@ -941,6 +1058,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_free(x[0], x[1], x[2], x[3]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.two_quadrant {
@@ -952,6 +1070,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_two_quadrant(x[0], x[1], x[2], x[3]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.narrow {
@@ -974,6 +1093,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     ))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.wide {
@@ -985,6 +1105,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     orientable_answer(wmr::steer::steer_wide(x[0], x[1], x[2], (x[3], x[4]), x[5]))
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.least_squares {
@@ -1023,6 +1144,7 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     }
                 }),
                 inputs,
+                rare: false,
             });
         }
         if h.norm {
@@ -1050,10 +1172,547 @@ fn helper_cases<F: Scalar + 'static>(h: Helpers, rng: &mut Rng) -> Vec<HelperCas
                     untouched: false,
                 }),
                 inputs,
+                rare: false,
             });
         }
     }
     out
+}
+
+/// The Rust robot-wide flip decision on a flattened call: per wheel (beta, phi_dot,
+/// reorient, previous, ranged, lo, hi), the flags as 0 or 1.
+fn flip_rust<F: Scalar>(x: &[F]) -> Vec<wmr::OrientableCommand<F>> {
+    let wheels: Vec<&[F]> = x.chunks(7).collect();
+    let mut commands: Vec<wmr::OrientableCommand<F>> = wheels
+        .iter()
+        .map(|w| wmr::OrientableCommand { beta: w[0], phi_dot: w[1], reorient: w[2] != F::ZERO })
+        .collect();
+    let previous: Vec<F> = wheels.iter().map(|w| w[3]).collect();
+    let ranges: Vec<Option<(F, F)>> =
+        wheels.iter().map(|w| (w[4] != F::ZERO).then_some((w[5], w[6]))).collect();
+    wmr::steer::flip_robot(&mut commands, &previous, &ranges);
+    commands
+}
+
+/// A direct call of the robot-wide flip decision: 1 to 6 wheels, most of them turned by
+/// about a quarter turn either way from their previous angles (inside and around the
+/// margin, and exactly at its ends), some at standstill or flagged, some with a wide
+/// steering range that may not reach the other branch.
+fn flip_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
+    use std::f64::consts::FRAC_PI_2;
+    let f = F::from_f64;
+    let n = 1 + (rng.uniform() * 6.0) as usize % 6;
+    let mut inputs: Vec<F> = Vec::new();
+    for _ in 0..n {
+        let prev = uniform(rng, -4.0, 4.0);
+        let sign = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+        let d = match (rng.uniform() * 10.0) as usize {
+            0 => uniform(rng, -1.2, 1.2),
+            1 => uniform(rng, -3.3, 3.3),
+            2 => {
+                let end = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+                sign * (FRAC_PI_2 + end * wmr::steer::FLIP_MARGIN)
+            }
+            _ => sign * (FRAC_PI_2 + uniform(rng, -0.35, 0.35)),
+        };
+        let phi_dot = if rng.uniform() < 0.1 { 0.0 } else { uniform(rng, -30.0, 30.0) };
+        let reorient = if rng.uniform() < 0.08 { 1.0 } else { 0.0 };
+        let (ranged, lo, hi) = if rng.uniform() < 0.4 {
+            let lo = prev - uniform(rng, 0.0, 3.5);
+            (1.0, lo, lo + uniform(rng, 3.2, 7.0))
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        inputs.extend([prev + d, phi_dot, reorient, prev, ranged, lo, hi].map(f));
+    }
+    let mut rec = format!("flip {n}");
+    for x in &inputs {
+        let _ = write!(rec, " {}", x.hex());
+    }
+    let before: Vec<F> = inputs.chunks(7).map(|w| w[0]).collect();
+    let rare = flip_rust(&inputs).iter().zip(&before).any(|(c, b)| c.beta != *b);
+    HelperCase {
+        record: rec,
+        layout: [false, false, true].repeat(n),
+        rust: Box::new(|x: &[F]| Answer {
+            status: 0,
+            values: flip_rust(x)
+                .iter()
+                .flat_map(|c| flatten(&WheelCommand::Orientable(*c)))
+                .map(Float::to_f64)
+                .collect(),
+            untouched: false,
+        }),
+        inputs,
+        rare,
+    }
+}
+
+/// A direct call of the orientable wheel's acceleration rule: a contact velocity (a, b)
+/// (zero, at rounding level, near the standstill threshold, ordinary), its rate, and the
+/// velocity level's command for it (`steer_free` from a random previous angle:
+/// phi_dot zero exactly at standstill, the held rule's case).
+fn steer_acceleration_case<F: Scalar + 'static>(rng: &mut Rng) -> HelperCase<F> {
+    let f = F::from_f64;
+    let (a, b) = (f(component(rng)), f(component(rng)));
+    let (ad, bd) = (f(uniform(rng, -5.0, 5.0)), f(uniform(rng, -5.0, 5.0)));
+    let inv = f(uniform(rng, 1.0, 25.0));
+    let mid = f(if rng.uniform() < 0.5 { 0.0 } else { uniform(rng, -3.0, 3.0) });
+    let c = wmr::steer::steer_free(a, b, inv, f(uniform(rng, -10.0, 10.0)));
+    let inputs = vec![a, b, ad, bd, inv, mid, c.beta, c.phi_dot];
+    HelperCase {
+        record: record("sacc", &inputs),
+        layout: vec![false; 4],
+        rust: Box::new(|x: &[F]| {
+            let c = wmr::OrientableCommand { beta: x[6], phi_dot: x[7], reorient: false };
+            let r = wmr::steer::steer_acceleration((x[0], x[1]), (x[2], x[3]), x[4], x[5], &c);
+            Answer {
+                status: 0,
+                values: acceleration_values(&r).iter().map(|v| v.to_f64()).collect(),
+                untouched: false,
+            }
+        }),
+        // The held rule (out of line) is the rare path.
+        rare: c.phi_dot == F::ZERO,
+        inputs,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The acceleration level.
+
+/// The fields of a wheel's accelerations, in the order the driver prints them.
+const ACCELERATION_PARTS: [&str; 4] = ["phi_ddot", "beta_dot", "beta_ddot", "roller_phi_ddot"];
+
+fn acceleration_values<F: Scalar>(a: &wmr::WheelAcceleration<F>) -> [F; 4] {
+    [a.phi_ddot, a.beta_dot, a.beta_ddot, a.roller_phi_ddot]
+}
+
+/// An acceleration-level case: an inverse case and the robot's acceleration.
+#[derive(Clone, Debug)]
+struct AccelerationCase<F> {
+    ik: Ik<F>,
+    acceleration: wmr::Acceleration<F>,
+}
+
+/// An admissible acceleration from three free numbers, for a velocity in G at heading
+/// theta: the full acceleration for full maneuverability, (ax, ay) with alpha left to
+/// complete off the fixed axle, and on it a body acceleration (u_dot, v_dot) along the
+/// direction eq. (11) leaves free (with eq. 4 differentiated, the acceleration in R is
+/// (u_dot - w v, v_dot + w u)), with a free alpha.
+fn admissible_acceleration(
+    m: &Model,
+    theta: f64,
+    velocity: &Velocity,
+    (a, b, alpha): (f64, f64, f64),
+) -> wmr::Acceleration {
+    match m.plan.omega {
+        Omega::Given => wmr::Acceleration::new(a, b, alpha),
+        Omega::Completed { .. } => wmr::Acceleration::linear(a, b),
+        Omega::OnAxle { lateral, .. } => {
+            let n = lateral.u.hypot(lateral.v);
+            let (ud, vd) = (-a * lateral.v / n, a * lateral.u / n);
+            let (s, c) = theta.sin_cos();
+            let (u, v) = (velocity.vx * c + velocity.vy * s, velocity.vy * c - velocity.vx * s);
+            let w = velocity.omega.unwrap_or(0.0);
+            let (au, av) = (ud - w * v, vd + w * u);
+            wmr::Acceleration::new(au * c - av * s, au * s + av * c, alpha)
+        }
+    }
+}
+
+/// The acceleration-level cases: each inverse case (every class of the velocity level)
+/// with, drawn at random, an admissible acceleration, alpha left out, alpha given as
+/// the completed one, a full acceleration whatever the robot (contradicts eq. 12
+/// differentiated off the axle, eq. 11 differentiated on it), a non-finite component,
+/// huge, zero and tiny accelerations.
+fn acceleration_cases(
+    m: &Model,
+    ik: &[Ik<f64>],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<AccelerationCase<f64>> {
+    ik.iter()
+        .map(|c| {
+            let theta = c.posture.theta;
+            let (a, b, alpha) =
+                (uniform(rng, -3.0, 3.0), uniform(rng, -3.0, 3.0), uniform(rng, -2.0, 2.0));
+            let admissible =
+                |k: f64| admissible_acceleration(m, theta, &c.velocity, (k * a, k * b, k * alpha));
+            let acceleration = match (rng.uniform() * 20.0) as usize {
+                11 => wmr::Acceleration { alpha: None, ..admissible(1.0) },
+                12 => {
+                    let mut x = admissible(1.0);
+                    if let Omega::Completed { .. } = m.plan.omega {
+                        let case = AccelerationCase { ik: c.clone(), acceleration: x };
+                        let (answer, _) = acceleration_answer(&m.plan, &case);
+                        if answer.status == 0 {
+                            x.alpha =
+                                Some(answer.values[5] * (1.0 + 1e-12 * uniform(rng, -1.0, 1.0)));
+                        }
+                    }
+                    x
+                }
+                13 => wmr::Acceleration::new(a, b, alpha),
+                14 => {
+                    let mut x = admissible(1.0);
+                    match (rng.uniform() * 3.0) as usize {
+                        0 => x.ax = bad(rng),
+                        1 => x.ay = bad(rng),
+                        _ => x.alpha = Some(bad(rng)),
+                    }
+                    x
+                }
+                15 => {
+                    // Huge, as the inverse cases' (1e300 or 1.7e308 in double, 1e30 or
+                    // 3.3e38 in float): every output finite, or the body acceleration
+                    // already overflowing. Not in between, where a sum of finite wheel
+                    // accelerations overflows or not by how the finiteness test groups
+                    // it (the evaluator wheel by wheel, the derive and the C field by
+                    // field).
+                    let k = 10f64.powf(max_exp - if rng.uniform() < 0.5 { 8.0 } else { 0.0 });
+                    let signs = (a.signum(), b.signum(), alpha.signum());
+                    admissible_acceleration(
+                        m,
+                        theta,
+                        &c.velocity,
+                        (k * signs.0, k * signs.1, k * signs.2),
+                    )
+                }
+                16 => admissible(0.0),
+                17 => admissible(magnitude(rng, -14.0, -8.0)),
+                _ => admissible(1.0),
+            };
+            AccelerationCase { ik: c.clone(), acceleration }
+        })
+        .collect()
+}
+
+/// The Rust model's acceleration level (`eval::inverse_acceleration_into`): the
+/// completed velocity and acceleration, the commands, every wheel's accelerations.
+fn acceleration_answer<F: Scalar>(
+    plan: &Plan<F>,
+    case: &AccelerationCase<F>,
+) -> (Answer, Option<IkError>) {
+    let n = plan.wheels().len();
+    let mut out: Vec<WheelCommand<F>> =
+        plan.wheels().iter().map(|w| WheelCommand::rest(w.spec.kind, F::ZERO)).collect();
+    let mut accelerations = vec![wmr::WheelAcceleration::<F>::ZERO; n];
+    let c = &case.ik;
+    match eval::inverse_acceleration_into(
+        plan,
+        &c.posture,
+        &c.velocity,
+        &case.acceleration,
+        &c.angles,
+        &mut out[..n],
+        &mut accelerations,
+    ) {
+        Ok((Rates { vx, vy, omega }, a)) => {
+            let mut values: Vec<f64> =
+                [vx, vy, omega, a.ax, a.ay, a.alpha].iter().map(|x| x.to_f64()).collect();
+            values.extend(out.iter().flat_map(flatten).map(Float::to_f64));
+            values.extend(accelerations.iter().flat_map(acceleration_values).map(Float::to_f64));
+            (Answer { status: 0, values, untouched: false }, None)
+        }
+        Err(e) => (Answer { status: ik_status(&e), values: vec![], untouched: true }, Some(e)),
+    }
+}
+
+fn cast_acceleration_case<F: Scalar>(c: &AccelerationCase<f64>) -> AccelerationCase<F> {
+    let f = F::from_f64;
+    let a = &c.acceleration;
+    AccelerationCase {
+        ik: cast_ik(&c.ik),
+        acceleration: wmr::Acceleration { ax: f(a.ax), ay: f(a.ay), alpha: a.alpha.map(f) },
+    }
+}
+
+/// The driver's record of an acceleration-level case.
+fn acceleration_record<F: Scalar>(r: &Robot, c: &AccelerationCase<F>) -> String {
+    let (p, v, a) = (&c.ik.posture, &c.ik.velocity, &c.acceleration);
+    let flag = |x: bool| if x { F::ONE } else { F::ZERO };
+    let mut xs = vec![p.x, p.y, p.theta, v.vx, v.vy, v.omega.unwrap_or(F::ZERO)];
+    xs.push(flag(v.omega.is_some()));
+    xs.extend([a.ax, a.ay, a.alpha.unwrap_or(F::ZERO), flag(a.alpha.is_some())]);
+    xs.extend(r.steerable().iter().map(|&i| c.ik.angles[i]));
+    record("a", &xs)
+}
+
+/// The size of the castors' swing terms in an acceleration-level answer: eqs. (17),
+/// (18) differentiated multiply a castor's own steering rate beta_dot (the velocity
+/// level's) by the beta-derivatives of its forms at (u, v, w), products that can cancel
+/// to a small beta_ddot or phi_ddot. Per castor, |beta_dot| times the forms' terms
+/// bounded by their coefficients' magnitudes at |u|, |v|, |w| (from the plan's f64
+/// numbers); zero on an error.
+fn swing_size<F: Scalar>(r: &Robot, c: &AccelerationCase<F>, rust: &Answer) -> f64 {
+    if rust.status != 0 {
+        return 0.0;
+    }
+    let (s, co) = c.ik.posture.theta.to_f64().sin_cos();
+    let (vx, vy) = (c.ik.velocity.vx.to_f64(), c.ik.velocity.vy.to_f64());
+    let (u, v, w) = ((vx * co + vy * s).abs(), (vy * co - vx * s).abs(), rust.values[2].abs());
+    let bound = |l: &wmr::plan::TrigLin| {
+        let t = |t: &wmr::plan::Trig| t.k.abs() + t.s.abs() + t.c.abs();
+        t(&l.u) * u + t(&l.v) * v + t(&l.w) * w
+    };
+    let commands: usize = r.kinds().iter().map(|&k| parts(k).len()).sum();
+    let mut size = 0.0;
+    for (i, wp) in r.model.plan.wheels().iter().enumerate() {
+        if let wmr::plan::MotionDerivative::Castor { beta_dot_beta, phi_beta, .. } = &wp.derivative
+        {
+            let rate = rust.values[6 + commands + 4 * i + 1].abs();
+            size += rate * (bound(beta_dot_beta) + bound(phi_beta));
+        }
+    }
+    size
+}
+
+/// Whether some input of an acceleration case, moved by 1 to 4 ulps, gives the Rust
+/// model the C answer.
+fn acceleration_explained<F: Scalar>(
+    plan: &Plan<F>,
+    c: &AccelerationCase<F>,
+    answer: &Answer,
+    size: f64,
+) -> bool {
+    let slots = 8 + c.ik.angles.len();
+    (0..slots).any(|s| {
+        [-4, -3, -2, -1, 1, 2, 3, 4].iter().any(|&k| {
+            let mut n = c.clone();
+            let (ik, a) = (&mut n.ik, &mut n.acceleration);
+            match s {
+                0 => ik.posture.theta = ik.posture.theta.nudge(k),
+                1 => ik.velocity.vx = ik.velocity.vx.nudge(k),
+                2 => ik.velocity.vy = ik.velocity.vy.nudge(k),
+                3 => ik.velocity.omega = ik.velocity.omega.map(|w| w.nudge(k)),
+                4 => ik.posture.x = ik.posture.x.nudge(k),
+                5 => a.ax = a.ax.nudge(k),
+                6 => a.ay = a.ay.nudge(k),
+                7 => a.alpha = a.alpha.map(|x| x.nudge(k)),
+                i => ik.angles[i - 8] = ik.angles[i - 8].nudge(k),
+            }
+            agree::<F>(answer, &acceleration_answer(plan, &n).0, size)
+        })
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Motors and encoders.
+
+/// Cases of each of NAME_to_motors and NAME_from_encoders per robot and scalar type.
+const MOTOR_CASES: usize = 5_000;
+
+/// A NAME_to_motors case: every wheel's command and every steerable wheel's steering
+/// rate (per wheel, file order; others ignored).
+#[derive(Clone, Debug)]
+struct ToMotors<F> {
+    wheels: Vec<WheelCommand<F>>,
+    rates: Vec<F>,
+}
+
+/// The motor set-points by the Rust model (`eval::motor`, the plan's conversions
+/// unfolded), flattened as the driver prints them: per motorized wheel drive, steer,
+/// steer_rate; with each value the size of its terms, |k_d phi_dot| + |k_d coupling
+/// beta_dot|, |k_s beta| + |k_s zero|, |k_s beta_dot|, from the plan's f64 numbers.
+fn motors_rust<F: Scalar>(r: &Robot, plan: &Plan<F>, c: &ToMotors<F>) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for i in r.motorized() {
+        let m = eval::motor(&plan.wheels()[i].actuator, &c.wheels[i], c.rates[i]);
+        let a = &r.model.plan.wheels()[i].actuator;
+        let cmd = &c.wheels[i];
+        let phi = cmd.phi_dot().to_f64();
+        let rate = cmd.beta_dot().unwrap_or(c.rates[i]).to_f64();
+        let beta = cmd.beta().map_or(0.0, Float::to_f64);
+        let sizes = [
+            (a.drive * phi).abs() + (a.drive * a.coupling * rate).abs(),
+            (a.steer * beta).abs() + (a.steer * a.zero).abs(),
+            (a.steer * rate).abs(),
+        ];
+        out.extend([m.drive, m.steer, m.steer_rate].iter().map(|x| x.to_f64()).zip(sizes));
+    }
+    out
+}
+
+/// The readings by the Rust model (`eval::reading_of_motor`, each wheel like its rest
+/// command at the description's angle; a wheel without motors reads zero encoders),
+/// flattened as the driver prints them, with the size of each value's terms:
+/// |zero| + |steer / k_s|, |steer_rate / k_s|, |drive / k_d| + |coupling steer_rate / k_s|.
+fn readings_rust<F: Scalar>(r: &Robot, plan: &Plan<F>, e: &[wmr::Motor<F>]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for (i, w) in plan.wheels().iter().enumerate() {
+        let like = WheelCommand::rest(w.spec.kind, w.spec.initial_angle);
+        let reading = eval::reading_of_motor(&w.actuator, &e[i], like);
+        let a = &r.model.plan.wheels()[i].actuator;
+        let (drive, steer, rate) =
+            (e[i].drive.to_f64(), e[i].steer.to_f64(), e[i].steer_rate.to_f64());
+        let (beta_size, rate_size) = if a.steer != 0.0 {
+            (a.zero.abs() + (steer / a.steer).abs(), (rate / a.steer).abs())
+        } else {
+            (0.0, 0.0)
+        };
+        let phi_size = if a.drive != 0.0 {
+            (drive / a.drive).abs()
+                + if a.steer != 0.0 { (a.coupling * rate / a.steer).abs() } else { 0.0 }
+        } else {
+            0.0
+        };
+        let sizes: &[f64] = match w.spec.kind {
+            WheelKind::Fixed => &[phi_size],
+            WheelKind::Orientable => &[beta_size, phi_size, 0.0],
+            WheelKind::Castor => &[beta_size, rate_size, phi_size],
+            WheelKind::Swedish => &[phi_size, 0.0],
+        };
+        out.extend(flatten(&reading).iter().map(|x| x.to_f64()).zip(sizes.iter().copied()));
+    }
+    out
+}
+
+/// The driver's record of a NAME_to_motors case.
+fn motors_record<F: Scalar>(r: &Robot, c: &ToMotors<F>) -> String {
+    let mut xs: Vec<F> = c.wheels.iter().flat_map(flatten).collect();
+    xs.extend(r.steerable().iter().map(|&i| c.rates[i]));
+    record("m", &xs)
+}
+
+/// The driver's record of a NAME_from_encoders case: the motorized wheels' encoders.
+fn encoders_record<F: Scalar>(r: &Robot, e: &[wmr::Motor<F>]) -> String {
+    let xs: Vec<F> =
+        r.motorized().iter().flat_map(|&i| [e[i].drive, e[i].steer, e[i].steer_rate]).collect();
+    record("e", &xs)
+}
+
+/// The to_motors cases, in f64: the inverse solutions with random steering rates,
+/// random commands, huge ones, and standstill at the encoders' zero (every rate zero,
+/// every angle the zero's: set-points exactly zero). No non-finite values: the
+/// conversions test nothing, and a term with a zero coefficient (no coupling, no
+/// motor), which the derive and the C drop, the evaluator multiplies by zero, the same
+/// on finite inputs only.
+fn motor_cases(
+    r: &Robot,
+    solutions: &[(f64, Vec<WheelCommand<f64>>)],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<ToMotors<f64>> {
+    let n = r.model.plan.wheels().len();
+    assert!(!solutions.is_empty());
+    (0..MOTOR_CASES)
+        .map(|case| {
+            let mut wheels = solutions[case % solutions.len()].1.clone();
+            let mut rates: Vec<f64> = (0..n).map(|_| uniform(rng, -3.0, 3.0)).collect();
+            match case % 10 {
+                0..=5 => {}
+                6 | 7 => {
+                    for c in &mut wheels {
+                        let mut x: Vec<f64> =
+                            flatten(c).iter().map(|_| uniform(rng, -30.0, 30.0)).collect();
+                        if c.kind() == WheelKind::Orientable {
+                            x[2] = 0.0;
+                        }
+                        *c = unflatten(c.kind(), &x);
+                    }
+                }
+                8 => {
+                    let k = 10f64.powf(max_exp - 8.0);
+                    for c in &mut wheels {
+                        let mut x = flatten(c);
+                        let flag = usize::from(c.kind() == WheelKind::Orientable);
+                        let last = x.len() - flag;
+                        for v in &mut x[..last] {
+                            *v = magnitude(rng, -3.0, 0.0) * k;
+                        }
+                        *c = unflatten(c.kind(), &x);
+                    }
+                    rates.iter_mut().for_each(|v| *v = magnitude(rng, -3.0, 0.0) * k);
+                }
+                _ => {
+                    for (c, w) in wheels.iter_mut().zip(r.model.plan.wheels()) {
+                        *c = WheelCommand::rest(c.kind(), w.actuator.zero);
+                    }
+                    rates.iter_mut().for_each(|v| *v = 0.0);
+                }
+            }
+            ToMotors { wheels, rates }
+        })
+        .collect()
+}
+
+/// The from_encoders cases, in f64: the set-points of the to_motors cases (consistent
+/// encoders), random encoder values of a few thousand counts, huge ones, zeros. Wheels
+/// without motors read zero.
+fn encoder_cases(
+    r: &Robot,
+    motors: &[ToMotors<f64>],
+    max_exp: f64,
+    rng: &mut Rng,
+) -> Vec<Vec<wmr::Motor<f64>>> {
+    let plan = &r.model.plan;
+    let n = plan.wheels().len();
+    let motorized = r.motorized();
+    (0..MOTOR_CASES)
+        .map(|case| {
+            let c = &motors[case % motors.len()];
+            let mut e: Vec<wmr::Motor<f64>> = (0..n)
+                .map(|i| eval::motor(&plan.wheels()[i].actuator, &c.wheels[i], c.rates[i]))
+                .collect();
+            let mut each = |f: &mut dyn FnMut(&mut Rng) -> f64| {
+                for &i in &motorized {
+                    e[i] = wmr::Motor { drive: f(rng), steer: f(rng), steer_rate: f(rng) };
+                }
+            };
+            match case % 10 {
+                0..=5 => {}
+                6 | 7 => each(&mut |rng| uniform(rng, -5000.0, 5000.0)),
+                8 => {
+                    let k = 10f64.powf(max_exp - 8.0);
+                    each(&mut |rng| magnitude(rng, -3.0, 0.0) * k);
+                }
+                _ => each(&mut |_| 0.0),
+            }
+            for (i, m) in e.iter_mut().enumerate() {
+                if !motorized.contains(&i) {
+                    *m = wmr::Motor::default();
+                }
+            }
+            e
+        })
+        .collect()
+}
+
+fn cast_motors<F: Scalar>(c: &ToMotors<f64>) -> ToMotors<F> {
+    let wheels = c
+        .wheels
+        .iter()
+        .map(|w| {
+            unflatten(w.kind(), &flatten(w).iter().map(|&x| F::from_f64(x)).collect::<Vec<F>>())
+        })
+        .collect();
+    ToMotors { wheels, rates: c.rates.iter().map(|&x| F::from_f64(x)).collect() }
+}
+
+fn cast_encoders<F: Scalar>(e: &[wmr::Motor<f64>]) -> Vec<wmr::Motor<F>> {
+    let f = F::from_f64;
+    e.iter()
+        .map(|m| wmr::Motor { drive: f(m.drive), steer: f(m.steer), steer_rate: f(m.steer_rate) })
+        .collect()
+}
+
+/// The driver's values against the Rust model's: each equal (NaN to NaN), or within
+/// the tolerance of its own size, |c - r| <= TOL (|r| + size). Returns the largest
+/// |c - r| / (|r| + size) of the finite ones.
+fn motor_agree<F: Scalar>(what: &str, c: &Answer, rust: &[(f64, f64)]) -> f64 {
+    assert_eq!(c.status, 0, "{what}");
+    assert_eq!(c.values.len(), rust.len(), "{what}: the number of values");
+    let mut worst = 0f64;
+    for (k, (a, &(b, size))) in c.values.iter().zip(rust).enumerate() {
+        if *a == b || (a.is_nan() && b.is_nan()) {
+            continue;
+        }
+        let rel = (a - b).abs() / (b.abs() + size);
+        assert!(rel <= F::TOL, "{what}, value {k}: C {a:e}, Rust {b:e} (size {size:e}): {c:?}");
+        worst = worst.max(rel);
+    }
+    worst
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1066,6 +1725,22 @@ struct Tally {
     ik: BTreeMap<i32, usize>,
     fk: BTreeMap<i32, usize>,
     helpers: usize,
+    /// Per status, acceleration-level answers seen.
+    acc: BTreeMap<i32, usize>,
+    /// The largest |C - Rust| / (1 + |Rust| + size) of the agreeing acceleration-level
+    /// answers (the tolerance is 1e-12 or 1e-5 of it).
+    worst_acc: f64,
+    /// NAME_to_motors and NAME_from_encoders cases, and the largest relative difference
+    /// of each.
+    motor_cases: usize,
+    worst_motors: f64,
+    worst_encoders: f64,
+    /// Per helper, the calls that reach the rare path they were built for (the
+    /// robot-wide flip turning a wheel, the held rule of the acceleration level).
+    rare: BTreeMap<String, usize>,
+    /// Inverse cases whose answer the robot-wide flip decision changed (the Rust model
+    /// with and without it).
+    flipped: usize,
     /// Inverse and forward cases excluded as ulp-level branch flips.
     excluded: usize,
     /// Helper calls excluded likewise (their inputs crowd the thresholds on purpose:
@@ -1187,6 +1862,13 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         ik_cases(model, F::MAX_EXP, &mut rng).into_iter().take(cases).collect();
     let ik: Vec<Ik<F>> = ik64.iter().map(cast_ik).collect();
     let ik_rust: Vec<(Answer, Option<IkError>)> = ik.iter().map(|c| ik_answer(&plan, c)).collect();
+    // Where the robot decides the flips, how many answers that decision changed.
+    let flipped = if plan.flip == Flip::Robot {
+        let per_wheel = Plan { flip: Flip::PerWheel, ..plan.clone() };
+        ik.iter().zip(&ik_rust).filter(|(c, (a, _))| ik_answer(&per_wheel, c).0 != *a).count()
+    } else {
+        0
+    };
     // Forward cases from the (f64) solutions.
     let solutions: Vec<(f64, Vec<WheelCommand<f64>>)> = ik64
         .iter()
@@ -1204,6 +1886,14 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         fk_cases(model, &solutions, F::MAX_EXP, &mut rng).iter().take(cases).map(cast_fk).collect();
     let fk_rust: Vec<(Answer, Option<FkError>)> = fk.iter().map(|c| fk_answer(&plan, c)).collect();
     let hc = helper_cases::<F>(helpers, &mut rng);
+    let mc64 = motor_cases(r, &solutions, F::MAX_EXP, &mut rng);
+    let ec: Vec<Vec<wmr::Motor<F>>> =
+        encoder_cases(r, &mc64, F::MAX_EXP, &mut rng).iter().map(|e| cast_encoders(e)).collect();
+    let mc: Vec<ToMotors<F>> = mc64.iter().map(cast_motors).collect();
+    let ac: Vec<AccelerationCase<F>> = acceleration_cases(model, &ik64, F::MAX_EXP, &mut rng)
+        .iter()
+        .map(cast_acceleration_case)
+        .collect();
 
     let mut input = String::new();
     for c in &ik {
@@ -1216,6 +1906,18 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     }
     for c in &hc {
         input.push_str(&c.record);
+        input.push('\n');
+    }
+    for c in &mc {
+        input.push_str(&motors_record(r, c));
+        input.push('\n');
+    }
+    for e in &ec {
+        input.push_str(&encoders_record(r, e));
+        input.push('\n');
+    }
+    for c in &ac {
+        input.push_str(&acceleration_record(r, c));
         input.push('\n');
     }
     let input_path = dir.join(format!("{prefix}_input.txt"));
@@ -1235,19 +1937,19 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
 
     // strerror: every class has its message; MISSING_OMEGA's is the Rust one.
     let mut messages = BTreeMap::new();
-    for s in 0..=6 {
+    for s in 0..=9 {
         let line = lines.next().expect("strerror line");
         let rest = line.strip_prefix(&format!("E {s} ")).expect("strerror record");
         messages.insert(s, rest.to_string());
     }
     assert_eq!(messages[&0], "no error");
-    assert_eq!(messages[&6], "unknown status");
+    assert_eq!(messages[&9], "unknown status");
     let distinct: std::collections::BTreeSet<&String> = messages.values().collect();
-    assert_eq!(distinct.len(), 7, "{messages:?}");
+    assert_eq!(distinct.len(), 10, "{messages:?}");
 
     check_info(r, &mut lines);
 
-    let mut tally = Tally::default();
+    let mut tally = Tally { flipped, ..Tally::default() };
     let scale = model.plan.scale;
     let mut ik_layout = vec![false; 3];
     for k in r.kinds() {
@@ -1334,6 +2036,82 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
             tally.excluded_helpers += 1;
         }
         tally.helpers += 1;
+        if c.rare {
+            *tally.rare.entry(c.record.split(' ').next().unwrap_or("").to_string()).or_default() +=
+                1;
+        }
+    }
+    let motor_layout = vec![false; 3 * r.motorized().len()];
+    for (i, c) in mc.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("a motors answer"), &motor_layout);
+        let worst = motor_agree::<F>(
+            &format!("{prefix} to_motors case {i}"),
+            &answer,
+            &motors_rust(r, &plan, c),
+        );
+        tally.worst_motors = tally.worst_motors.max(worst);
+        tally.motor_cases += 1;
+    }
+    let mut reading_layout = Vec::new();
+    for k in r.kinds() {
+        reading_layout.extend(parts(k).iter().map(|(_, f)| *f));
+    }
+    for (i, e) in ec.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("an encoders answer"), &reading_layout);
+        let rust = readings_rust(r, &plan, e);
+        let worst = motor_agree::<F>(&format!("{prefix} from_encoders case {i}"), &answer, &rust);
+        tally.worst_encoders = tally.worst_encoders.max(worst);
+    }
+    let mut acc_layout = vec![false; 6];
+    for k in r.kinds() {
+        acc_layout.extend(parts(k).iter().map(|(_, f)| *f));
+    }
+    acc_layout.extend(std::iter::repeat_n(false, 4 * r.kinds().len()));
+    for (i, c) in ac.iter().enumerate() {
+        let answer = parse_answer::<F>(lines.next().expect("an acceleration answer"), &acc_layout);
+        let (rust, err) = acceleration_answer(&plan, c);
+        let (v, a) = (&c.ik.velocity, &c.acceleration);
+        let omega = rust.values.get(2).map_or(0.0, |w| w.abs());
+        let linear = v.vx.to_f64().abs() + v.vy.to_f64().abs();
+        // The velocity's size, the acceleration's, the centripetal part omega |v|, and
+        // the castors' swing terms.
+        let size = linear
+            + omega * scale
+            + a.ax.to_f64().abs()
+            + a.ay.to_f64().abs()
+            + rust.values.get(5).map_or(0.0, |x| x.abs()) * scale
+            + omega * linear
+            + swing_size(r, c, &rust);
+        if agree::<F>(&answer, &rust, size) {
+            for (x, y) in answer.values.iter().zip(&rust.values) {
+                if x.is_finite() && y.is_finite() {
+                    tally.worst_acc = tally.worst_acc.max((x - y).abs() / (1.0 + y.abs() + size));
+                }
+            }
+        } else {
+            assert!(
+                acceleration_explained(&plan, c, &answer, size),
+                "{prefix} acceleration case {i}: C {answer:?}\nRust {rust:?} ({err:?})\ninputs {c:?}"
+            );
+            eprintln!("{prefix}: acceleration case {i} excluded: C {answer:?}, Rust {rust:?}");
+            tally.excluded += 1;
+        }
+        if let Some(IkError::MissingAlpha(m)) = err {
+            assert_eq!(&messages[&6], m, "{prefix}: the missing alpha message");
+        }
+        if let Some(e @ IkError::AlphaContradicts { constraint, .. }) = err {
+            let phrase = format!(
+                "contradicts the sliding constraint of {constraint} (eq. 12 differentiated)"
+            );
+            assert!(e.to_string().contains(&phrase) && messages[&7].contains(&phrase));
+        }
+        if let Some(e @ IkError::LateralAcceleration { constraint, .. }) = err {
+            let phrase = format!(
+                "the origin of R is on the axle of {constraint}, so its velocity stays along the rolling direction (eq. 11 differentiated): across it the acceleration must be omega times the speed"
+            );
+            assert!(e.to_string().contains(&phrase) && messages[&8].contains(&phrase));
+        }
+        *tally.acc.entry(answer.status).or_default() += 1;
     }
     assert_eq!(lines.next(), None, "{prefix}: more answers than cases");
     tally
@@ -1409,6 +2187,31 @@ fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
     if singular {
         assert!(fk(5) > 0, "{name}: SINGULAR {:?}", t.fk);
     }
+    // The acceleration level: mostly answered, every class its plan can return.
+    let acc = |s: i32| t.acc.get(&s).copied().unwrap_or(0);
+    assert!(acc(0) > CASES / 2 && acc(1) > 0, "{name}: acceleration {:?}", t.acc);
+    match plan.omega {
+        Omega::Completed { .. } => {
+            assert!(acc(7) > 0, "{name}: ALPHA_CONTRADICTS {:?}", t.acc);
+            assert_eq!(acc(6) + acc(8), 0, "{name}: {:?}", t.acc);
+        }
+        Omega::OnAxle { .. } => assert!(acc(6) > 0 && acc(8) > 0, "{name}: {:?}", t.acc),
+        Omega::Given => {
+            assert!(acc(6) > 0, "{name}: MISSING_ALPHA {:?}", t.acc);
+            assert_eq!(acc(7) + acc(8), 0, "{name}: {:?}", t.acc);
+        }
+    }
+    if plan.flip == Flip::Robot {
+        // The cases reach the robot-wide flip decision, through the inverse and directly.
+        assert!(t.flipped > 0, "{name}: no inverse case flipped by the robot");
+        let flips = t.rare.get("flip").copied().unwrap_or(0);
+        assert!(flips * 20 >= HELPER_CASES, "{name}: {flips} flip calls");
+    }
+    if plan.wheels().iter().any(|w| w.spec.kind == WheelKind::Orientable) {
+        // The held rule of the acceleration level, called directly.
+        let held = t.rare.get("sacc").copied().unwrap_or(0);
+        assert!(held * 50 >= HELPER_CASES, "{name}: {held} held calls");
+    }
     // Ulp-level branch flips are rare.
     assert!(t.excluded * 1000 <= 2 * CASES, "{name}: {} cases excluded", t.excluded);
     assert!(t.excluded_helpers * 50 <= t.helpers, "{name}: {} calls excluded", t.excluded_helpers);
@@ -1418,6 +2221,7 @@ fn check_classes(r: &Robot, float: &str, t: &Tally, singular: bool) {
 fn c_controllers_agree_with_the_rust_model() {
     let dir = scratch("agree");
     let (mut excluded, mut excluded_helpers, mut calls) = (0, 0, 0);
+    let (mut worst_acc, mut worst_acc32) = (0f64, 0f64);
     let mut classes: BTreeMap<i32, usize> = BTreeMap::new();
     let mut kinds_of_branch = std::collections::BTreeSet::new();
     let all = robots(&dir);
@@ -1441,33 +2245,47 @@ fn c_controllers_agree_with_the_rust_model() {
         check_classes(r, "double", &t, singular);
         let t32 = run::<f32>(r, &dir, false, CASES);
         check_classes(r, "float", &t32, singular);
+        worst_acc = worst_acc.max(t.worst_acc);
+        worst_acc32 = worst_acc32.max(t32.worst_acc);
         for t in [&t, &t32] {
             excluded += t.excluded;
             excluded_helpers += t.excluded_helpers;
             calls += t.helpers;
-            for (s, n) in t.ik.iter().chain(&t.fk) {
+            for (s, n) in t.ik.iter().chain(&t.fk).chain(&t.acc) {
                 *classes.entry(*s).or_default() += n;
             }
         }
         eprintln!(
-            "{}: inverse {:?}, forward {:?}; float inverse {:?}, forward {:?}; {} helper calls; excluded {} + {} cases, {} + {} calls",
+            "{}: inverse {:?}, forward {:?}, acceleration {:?}; float inverse {:?}, forward {:?}, acceleration {:?}; {} helper calls; flipped by the robot {} + {} cases, {} + {} calls; excluded {} + {} cases, {} + {} calls; motors {} + {} cases each way, worst relative {:.1e} {:.1e} (to), {:.1e} {:.1e} (from)",
             r.stem,
             t.ik,
             t.fk,
+            t.acc,
             t32.ik,
             t32.fk,
+            t32.acc,
             t.helpers + t32.helpers,
+            t.flipped,
+            t32.flipped,
+            t.rare.get("flip").copied().unwrap_or(0),
+            t32.rare.get("flip").copied().unwrap_or(0),
             t.excluded,
             t32.excluded,
             t.excluded_helpers,
-            t32.excluded_helpers
+            t32.excluded_helpers,
+            t.motor_cases,
+            t32.motor_cases,
+            t.worst_motors,
+            t32.worst_motors,
+            t.worst_encoders,
+            t32.worst_encoders
         );
     }
     eprintln!(
-        "every robot: statuses {classes:?}; excluded as ulp-level branch flips: {excluded} cases, {excluded_helpers} of {calls} helper calls"
+        "every robot: statuses {classes:?}; excluded as ulp-level differences: {excluded} cases, {excluded_helpers} of {calls} helper calls; acceleration level, worst relative difference {worst_acc:.1e} (double), {worst_acc32:.1e} (float)"
     );
     assert_eq!(kinds_of_branch.len(), 4, "every steering rule is exercised: {kinds_of_branch:?}");
-    for s in 0..=5 {
+    for s in 0..=8 {
         assert!(classes.get(&s).is_some_and(|&n| n > 0), "status {s} never returned: {classes:?}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -1479,6 +2297,163 @@ fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
     for r in robots(&dir) {
         run::<f64>(&r, &dir, true, 2_000);
         run::<f32>(&r, &dir, true, 1_000);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// NAME_to_motors and NAME_from_encoders in the motors' units, against values computed
+/// here from the descriptions' gear ratios and units: the swerve's MK4i modules (drive
+/// 6.75:1 and steering 150/7:1 in Falcon counts, 2048 per motor revolution, zero at
+/// beta = 90 degrees, coupling (50/14) / 6.75 wheel revolutions per steering
+/// revolution) and the car (rear hub motors 10:1 in rpm, steering column 16:1 in
+/// degrees from straight ahead).
+#[test]
+fn c_motor_conversions_in_the_motors_units() {
+    use std::f64::consts::{FRAC_PI_2, PI, TAU};
+    let dir = scratch("motors");
+    // (robot, C statements setting the inputs, the outputs printed, their values here)
+    let counts = 2048.0;
+    let (ratio_d, ratio_s, coupling) = (6.75, 150.0 / 7.0, (50.0 / 14.0) / 6.75);
+    let (k_d, k_s) = (ratio_d * counts / TAU, ratio_s * counts / TAU);
+    let swerve_beta = FRAC_PI_2 + 0.5;
+    let swerve = (
+        "swerve",
+        format!(
+            "c.front_left.beta = {swerve_beta:?};\n    c.front_left.phi_dot = 10.0;\n    rates.front_left = 2.0;\n    e.front_left.drive = {:?};\n    e.front_left.steer = {:?};\n    e.front_left.steer_rate = {:?};\n",
+            ratio_d * counts,
+            ratio_s * counts / 4.0,
+            ratio_s * counts
+        ),
+        [
+            "m.front_left.drive",
+            "m.front_left.steer",
+            "m.front_left.steer_rate",
+            "r.front_left.phi_dot",
+            "r.front_left.beta",
+        ],
+        [
+            // 10 rad/s of the wheel less the coupling's share of 2 rad/s of steering.
+            k_d * (10.0 - coupling * 2.0),
+            // Half a radian past the zero, in counts.
+            k_s * 0.5,
+            k_s * 2.0,
+            // One wheel revolution a second from the drive, and one steering revolution
+            // a second, which turns the wheel by the coupling too.
+            TAU * (1.0 + coupling),
+            // A quarter turn of the wheel past the zero at 90 degrees.
+            PI,
+        ],
+    );
+    let rpm = 60.0 / TAU;
+    let deg = 180.0 / PI;
+    let car = (
+        "car",
+        format!(
+            "c.rear_left.phi_dot = 10.0;\n    c.front_left.beta = {:?};\n    rates.front_left = 0.1;\n    e.rear_left.drive = 1000.0;\n    e.front_left.steer = -320.0;\n",
+            FRAC_PI_2 + 10.0 / deg
+        ),
+        [
+            "m.rear_left.drive",
+            "m.front_left.steer",
+            "m.front_left.steer_rate",
+            "r.rear_left.phi_dot",
+            "r.front_left.beta",
+        ],
+        [
+            10.0 * 10.0 * rpm,
+            // 10 degrees left of straight ahead on a 16:1 column.
+            160.0,
+            16.0 * 0.1 * deg,
+            1000.0 / rpm / 10.0,
+            // 320 degrees of the column to the right: 20 degrees of the wheel.
+            FRAC_PI_2 - 20.0 / deg,
+        ],
+    );
+    for (stem, inputs, outputs, expected) in [swerve, car] {
+        let prints: String =
+            outputs.iter().map(|o| format!("    printf(\"%.17g\\n\", {o});\n")).collect();
+        let body = format!(
+            "    {stem}_command c, r;\n    {stem}_sensed rates;\n    {stem}_motors m, e;\n    memset(&c, 0, sizeof c);\n    memset(&rates, 0, sizeof rates);\n    memset(&e, 0, sizeof e);\n    {inputs}    {stem}_to_motors(&c, &rates, &m);\n    {stem}_from_encoders(&e, &r);\n{prints}"
+        );
+        let got = run_c(&dir, stem, &body);
+        assert_eq!(got.len(), expected.len(), "{stem}");
+        for ((o, g), x) in outputs.iter().zip(&got).zip(&expected) {
+            assert!((g - x).abs() <= 1e-12 * x.abs(), "{stem} {o}: C {g}, expected {x}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Compiles a C program using the header of robots/STEM.yaml (double, prefix STEM),
+/// whose `main` runs `body`, and returns the numbers it prints, one a line.
+fn run_c(dir: &Path, stem: &str, body: &str) -> Vec<f64> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let path = root.join(format!("robots/{stem}.yaml"));
+    let model = Model::load(&path).unwrap();
+    let fields = model.plan.wheels().iter().map(|w| w.name.as_str().to_string()).collect();
+    let r = Robot { stem: stem.to_string(), path, model, fields };
+    generate(&r, "double", stem, dir);
+    let src = format!(
+        "#include \"{stem}.h\"\n#include <stdio.h>\n#include <string.h>\n\nint main(void)\n{{\n{body}    return 0;\n}}\n"
+    );
+    let (src_path, bin) = (dir.join(format!("{stem}_main.c")), dir.join(format!("{stem}_main")));
+    std::fs::write(&src_path, src).unwrap();
+    let (src_s, bin_s) =
+        (src_path.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
+    let mut args: Vec<&str> = C_FLAGS.to_vec();
+    args.extend(["-O2", "-o", &bin_s, &src_s, "-lm"]);
+    compile(false, &args);
+    let out = Command::new(&bin).output().expect("the program runs");
+    assert!(out.status.success(), "{stem}: {:?}", out.status);
+    String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().expect("a number")).collect()
+}
+
+/// NAME_inverse_acceleration against what the motions imply, derived here: a swerve
+/// translating without turning has every module's contact point moving at the robot's
+/// velocity v, so each module's angle turns at the rate the velocity's direction does,
+/// (v x a) / |v|^2, and its wheel speeds up at phi_dot (v . a) / |v|^2; a differential
+/// drive speeding up straight ahead, or turning on the spot ever faster, speeds each
+/// wheel up at phi_dot a / v, or phi_dot alpha / omega.
+#[test]
+fn c_acceleration_level_by_hand() {
+    let dir = scratch("acceleration");
+    let (theta, vx, vy, ax, ay) = (0.3, 1.0, 0.5, 0.2, 0.7);
+    let body = format!(
+        "    swerve_posture p;\n    swerve_velocity v;\n    swerve_acceleration a;\n    swerve_sensed z = swerve_sensed_initial();\n    swerve_acceleration_solution out;\n    memset(&out, 0, sizeof out);\n    p.x = 1.0;\n    p.y = 2.0;\n    p.theta = {theta:?};\n    v.vx = {vx:?};\n    v.vy = {vy:?};\n    v.omega = 0.0;\n    v.has_omega = true;\n    a.ax = {ax:?};\n    a.ay = {ay:?};\n    a.alpha = 0.0;\n    a.has_alpha = true;\n    printf(\"%d\\n\", (int)swerve_inverse_acceleration(&p, &v, &a, &z, &out));\n{}",
+        ["front_left", "front_right", "rear_left", "rear_right"]
+            .iter()
+            .map(|f| format!("    printf(\"%.17g\\n%.17g\\n%.17g\\n\", out.command.{f}.phi_dot, out.accelerations.{f}.phi_ddot, out.accelerations.{f}.beta_dot);\n"))
+            .collect::<String>()
+    );
+    let got = run_c(&dir, "swerve", &body);
+    assert_eq!(got.len(), 13);
+    assert_eq!(got[0], 0.0, "status OK");
+    let v2 = vx * vx + vy * vy;
+    let (turn, speed_up) = ((vx * ay - vy * ax) / v2, (vx * ax + vy * ay) / v2);
+    for m in got[1..].chunks(3) {
+        let (phi_dot, phi_ddot, beta_dot) = (m[0], m[1], m[2]);
+        // |phi_dot| = |v| / r with r = 0.05 m.
+        assert!((phi_dot.abs() - v2.sqrt() / 0.05).abs() <= 1e-12 * phi_dot.abs(), "{m:?}");
+        assert!((phi_ddot - phi_dot * speed_up).abs() <= 1e-12 * phi_ddot.abs(), "{m:?}");
+        assert!((beta_dot - turn).abs() <= 1e-12 * turn.abs(), "{m:?}");
+    }
+    // The differential drive (origin on the axle: alpha given): straight ahead at 1 m/s
+    // speeding up at 0.5 m/s^2, then on the spot at 1 rad/s speeding up at 2 rad/s^2.
+    let body = [(1.0, 0.0, 0.5, 0.0), (0.0, 1.0, 0.0, 2.0)]
+        .iter()
+        .map(|(v, w, a, alpha)| {
+            format!(
+                "    {{\n        differential_drive_posture p;\n        differential_drive_velocity v;\n        differential_drive_acceleration a;\n        differential_drive_sensed z = differential_drive_sensed_initial();\n        differential_drive_acceleration_solution out;\n        memset(&out, 0, sizeof out);\n        p.x = 0.0;\n        p.y = 0.0;\n        p.theta = 0.0;\n        v.vx = {v:?};\n        v.vy = 0.0;\n        v.omega = {w:?};\n        v.has_omega = true;\n        a.ax = {a:?};\n        a.ay = 0.0;\n        a.alpha = {alpha:?};\n        a.has_alpha = true;\n        printf(\"%d\\n\", (int)differential_drive_inverse_acceleration(&p, &v, &a, &z, &out));\n        printf(\"%.17g\\n%.17g\\n\", out.command.left.phi_dot, out.accelerations.left.phi_ddot);\n        printf(\"%.17g\\n%.17g\\n\", out.command.right.phi_dot, out.accelerations.right.phi_ddot);\n    }}\n"
+            )
+        })
+        .collect::<String>();
+    let got = run_c(&dir, "differential_drive", &body);
+    assert_eq!(got.len(), 10);
+    for (case, ratio) in got.chunks(5).zip([0.5, 2.0]) {
+        assert_eq!(case[0], 0.0, "status OK");
+        for w in case[1..].chunks(2) {
+            assert!(w[0] != 0.0 && (w[1] - ratio * w[0]).abs() <= 1e-12 * w[1].abs(), "{case:?}");
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
