@@ -329,7 +329,7 @@ pub fn forward_from<F: Float>(
         if c.kind() != wp.spec.kind {
             return Err(FkError::WrongKind { wheel: i });
         }
-        sum = sum + read_fields(&wp.spec, c).fold(F::ZERO, |a, x| a + x);
+        sum = sum + read_sum(&wp.spec, c);
     }
     // Most robots leave few residual components: a small accumulator for them.
     let sums = if folded.n_residual <= 4 {
@@ -350,6 +350,18 @@ pub fn forward_from<F: Float>(
         }
     }
     result
+}
+
+/// The sum of [`read_fields`], without the iterator (the fast path's test).
+#[inline]
+fn read_sum<F: Float>(spec: &WheelSpec<F>, c: &WheelCommand<F>) -> F {
+    let phi = if spec.driven { c.phi_dot() } else { F::ZERO };
+    match c {
+        WheelCommand::Fixed(_) | WheelCommand::Swedish(_) => phi,
+        WheelCommand::Orientable(o) => phi + o.beta,
+        WheelCommand::Castor(k) if spec.steered => phi + k.beta + k.beta_dot,
+        WheelCommand::Castor(k) => phi + k.beta,
+    }
 }
 
 /// The fields of a wheel's command that odometry reads: a driven wheel's rate, a

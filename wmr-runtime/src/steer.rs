@@ -281,9 +281,36 @@ fn undecided<F: Float>(c: &OrientableCommand<F>, previous: F, range: Option<(F, 
 
 /// [`flip_robot`] over the orientable wheels among `wheels` that may flip: those for
 /// which `range_of(i)` is `Some(range)` (their steering range, if any), each about its
-/// previous angle `previous(i)`.
+/// previous angle `previous(i)`. The common case (no two undecided wheels turning
+/// opposite ways) is one pass over the commands in place.
 #[inline]
 pub fn flip_wheels<F: Float>(
+    wheels: &mut [WheelCommand<F>],
+    previous: impl Fn(usize) -> F,
+    range_of: impl Fn(usize) -> Option<Option<(F, F)>>,
+) {
+    let (mut anticlockwise, mut clockwise) = (false, false);
+    for (i, w) in wheels.iter().enumerate() {
+        if let (WheelCommand::Orientable(c), Some(range)) = (w, range_of(i)) {
+            let p = previous(i);
+            if undecided(c, p, range).is_some() {
+                if c.beta > p {
+                    anticlockwise = true;
+                } else {
+                    clockwise = true;
+                }
+            }
+        }
+    }
+    if anticlockwise && clockwise {
+        decide_wheels(wheels, previous, range_of);
+    }
+}
+
+/// The rare case of [`flip_wheels`]: the wheels that may flip gathered for
+/// [`decide_flips`], and written back.
+#[inline(never)]
+fn decide_wheels<F: Float>(
     wheels: &mut [WheelCommand<F>],
     previous: impl Fn(usize) -> F,
     range_of: impl Fn(usize) -> Option<Option<(F, F)>>,
@@ -300,7 +327,7 @@ pub fn flip_wheels<F: Float>(
             k += 1;
         }
     }
-    flip_robot(&mut commands[..k], &before[..k], &ranges[..k]);
+    decide_flips(&mut commands[..k], &before[..k], &ranges[..k]);
     for (c, &i) in commands[..k].iter().zip(&index[..k]) {
         if let Some(slot) = wheels.get_mut(i) {
             *slot = WheelCommand::Orientable(*c);
