@@ -2,13 +2,13 @@
 //! the robot's inverse kinematics, and dead-reckoning odometry. `no_std`, no allocation:
 //! wheel data live in fixed arrays of [`MAX_WHEELS`].
 
-use crate::command::{Rates, WheelCommand};
+use crate::command::{Acceleration, Rates, WheelAcceleration, WheelCommand};
 use crate::error::IkError;
 use crate::estimate::{EstimateError, compose, increment};
-use crate::kinematics::{Kinematics, MAX_WHEELS};
+use crate::kinematics::{Kinematics, MAX_WHEELS, WheelSpec};
 use crate::math::Float;
 use crate::reference::{Sample, wrap};
-use crate::types::{AxleCase, Posture, Velocity, WheelKind, to_robot};
+use crate::types::{AxleCase, Posture, Velocity, WheelKind, to_global, to_robot};
 use core::fmt;
 
 /// Why a controller cannot be built or a step cannot be taken.
@@ -40,6 +40,15 @@ pub enum ControlError {
     NonFinite(&'static str),
     /// The inverse kinematics refused the control velocity.
     Kinematics(IkError),
+    /// A parameter of the low-level model ([`LowLevel`]) is out of its domain.
+    LowLevel {
+        /// Which parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An option this robot cannot take (the reason, and what would do).
+    Unsupported(&'static str),
 }
 
 impl fmt::Display for ControlError {
@@ -61,6 +70,12 @@ impl fmt::Display for ControlError {
             }
             ControlError::NonFinite(what) => write!(f, "{what} is not a finite number"),
             ControlError::Kinematics(e) => write!(f, "{e}"),
+            ControlError::LowLevel { what, value } => write!(
+                f,
+                "the low-level model's {what} is {value}: give a positive finite number{}",
+                if *what == "steering time constant" { " (0 for ideal steering)" } else { "" }
+            ),
+            ControlError::Unsupported(why) => write!(f, "{why}"),
         }
     }
 }
@@ -101,6 +116,11 @@ pub struct Integral<F> {
 /// referenced error obeys e' = -a e + sigma, where sigma = |w| sin(delta) across the
 /// heading is the part of (5) the robot cannot realize: once aligned, every error
 /// decays at its pole as (6) says; from a start with delta = 0, from the start.
+///
+/// Options: integral action ([`Controller::with_integral`]), compensation of the low
+/// level ([`Controller::with_compensation`]), discretization of the control velocity
+/// ([`Controller::with_discretization`]) and cosine scaling of steered drives
+/// ([`Controller::with_cosine_scaling`]).
 #[derive(Clone, Debug)]
 pub struct Controller<K: Kinematics> {
     kin: K,
@@ -111,7 +131,11 @@ pub struct Controller<K: Kinematics> {
     dt: K::Float,
     angles: [K::Float; MAX_WHEELS],
     wheels: [WheelCommand<K::Float>; MAX_WHEELS],
+    kinematic: [WheelCommand<K::Float>; MAX_WHEELS],
     n: usize,
+    compensation: Option<Compensation<K::Float>>,
+    discretize: bool,
+    cosine_scaling: bool,
 }
 
 impl<K: Kinematics> Controller<K> {
@@ -153,7 +177,11 @@ impl<K: Kinematics> Controller<K> {
             dt,
             angles,
             wheels,
+            kinematic: wheels,
             n,
+            compensation: None,
+            discretize: false,
+            cosine_scaling: false,
         })
     }
 
@@ -206,9 +234,91 @@ impl<K: Kinematics> Controller<K> {
         &self.angles[..self.n]
     }
 
+    /// Compensates the low-level loops `model` (Fig. 3's steering and traction loops):
+    /// each wheel is sent the loops' inverse applied to its kinematic command
+    /// ([`feedforward`]), so that its actual motion follows the command, with the
+    /// derivatives from the acceleration-level inverse kinematics.
+    ///
+    /// The acceleration is eq. (5) differentiated, pddot_ref + A (pdot_ref - pdot) (plus
+    /// the integral gains times e), with pdot the velocity the modelled loops give the
+    /// robot: the forward kinematics of their exact response to the commands sent. Along
+    /// a line the error then obeys (s + a) D(s) e = 0, D the traction's characteristic
+    /// polynomial: eq. (6) and the loops' own modes, stable for every pole. (Taking pdot
+    /// as the command instead makes the loop gain a (1 - 2 zeta a / wn + a^2 / wn^2),
+    /// which is a at the limit a = 2 zeta wn: the limit would not move.) Encoder rates
+    /// are not differentiated: their noise would be amplified by 1 / T. pddot_ref is the
+    /// reference's normal acceleration v_t w_t (eq. 23) plus the backward difference of
+    /// v_t, alpha_ref the backward difference of omega_ref (none across a planned stop's
+    /// boundaries), phi_dddot the backward difference of phi_ddot; R turns at the
+    /// predicted omega. On the fixed axle the heading loop is differentiated too (its
+    /// feed-forward dchi/dt by backward difference). A step whose acceleration level is
+    /// refused sends the velocity level's commands.
+    ///
+    /// Only steering angles are bounded (clamped to their ranges): wrap the controller in
+    /// [`crate::Safe`] for the robot's limits. Refused where the traction is modelled for
+    /// robots with a driven castor whose steering is passive: its rotation depends on the
+    /// swing the actual motion makes, which the acceleration level does not differentiate.
+    pub fn with_compensation(mut self, model: LowLevel<K::Float>) -> Result<Self, ControlError> {
+        model.validate()?;
+        let passive_hub = (0..self.n).any(|i| {
+            let w = self.kin.wheel(i);
+            w.kind == WheelKind::Castor && w.driven && !w.steered
+        });
+        if passive_hub && model.traction.is_some() {
+            return Err(ControlError::Unsupported(
+                "traction compensation cannot follow a driven castor whose steering is \
+                 passive: its rotation depends on the swing the actual motion makes; model \
+                 the traction as ideal (compensate the steering only) or drive the castor's \
+                 steering",
+            ));
+        }
+        self.compensation = Some(Compensation::new(&self.kin, model, self.n));
+        Ok(self)
+    }
+
+    /// The low-level model compensated, if any.
+    pub fn compensation(&self) -> Option<LowLevel<K::Float>> {
+        self.compensation.as_ref().map(|c| c.model)
+    }
+
+    /// Discretizes the control velocity over the sample time (WPILib's
+    /// `ChassisSpeeds.discretize`, [`discretize`]): the twist the wheels realize, held for
+    /// one sample along its arc, reaches the posture the control velocity (5), constant
+    /// in G over the sample, reaches. Robots of full maneuverability only (types 1, 3,
+    /// 5): a restricted robot's twist is tied to its fixed wheels (eqs. 11, 12).
+    pub fn with_discretization(mut self) -> Result<Self, ControlError> {
+        if !self.kin.robot_type().full_maneuverability() {
+            return Err(ControlError::Unsupported(
+                "discretization needs a robot of full maneuverability (types 1, 3, 5): a \
+                 restricted robot's twist is tied to its fixed wheels (eqs. 11, 12), which the \
+                 discretized twist would break; leave it off for this robot",
+            ));
+        }
+        self.discretize = true;
+        Ok(self)
+    }
+
+    /// Scales each orientable wheel's drive by cos(beta - beta_sensed) while its steering
+    /// catches up (WPILib's `SwerveModuleState.cosineScale`): the rolling rate that moves
+    /// the contact point, along the wheel's actual plane, as the kinematic command's
+    /// contact velocity projected on it (the no-slip rolling row, eq. 2, at the sensed
+    /// angle). The sensed angles are `step`'s `sensed` entries of orientable wheels
+    /// (a wheel without one is not scaled); beta is the kinematic angle.
+    pub fn with_cosine_scaling(mut self) -> Self {
+        self.cosine_scaling = true;
+        self
+    }
+
+    /// The last step's kinematic commands: the inverse kinematics of the control
+    /// velocity, before compensation and cosine scaling.
+    pub fn kinematic_commands(&self) -> &[WheelCommand<K::Float>] {
+        &self.kinematic[..self.n]
+    }
+
     /// One step: eq. (5) from the reference sample and the estimated posture, then the
-    /// inverse kinematics. `sensed` holds per wheel the sensed angles of castors (other
-    /// entries are ignored; an empty slice keeps the last ones).
+    /// inverse kinematics. `sensed` holds per wheel the sensed angles of castors (and,
+    /// with cosine scaling, of orientable wheels; other entries are ignored; an empty
+    /// slice keeps the castors' last ones).
     pub fn step(
         &mut self,
         reference: &Sample<K::Float>,
@@ -224,35 +334,117 @@ impl<K: Kinematics> Controller<K> {
             return Err(ControlError::NonFinite("the estimated posture"));
         }
         for (i, a) in sensed.iter().enumerate().take(self.n) {
-            if self.kin.wheel(i).kind == WheelKind::Castor {
-                if !a.is_finite() {
+            match self.kin.wheel(i).kind {
+                WheelKind::Castor if !a.is_finite() => {
                     return Err(ControlError::NonFinite("a sensed castor angle"));
                 }
+                WheelKind::Orientable if self.cosine_scaling && !a.is_finite() => {
+                    return Err(ControlError::NonFinite("a sensed steering angle"));
+                }
+                _ => {}
+            }
+        }
+        for (i, a) in sensed.iter().enumerate().take(self.n) {
+            if self.kin.wheel(i).kind == WheelKind::Castor {
                 self.angles[i] = *a;
             }
         }
-        let velocity = if r.hold {
-            self.hold_velocity(r, estimate)
-        } else {
-            self.control_velocity(r, estimate)
-        };
         let n = self.n;
-        let rates = self
-            .kin
-            .inverse_into(estimate, &velocity, &self.angles[..n], &mut self.wheels[..n])
-            .map_err(ControlError::Kinematics)?;
-        if r.hold && !self.turns_in_place() {
+        // The modelled low level moves under the commands sent last.
+        let mut compensation = self.compensation.take();
+        let predicted = compensation.as_mut().and_then(|c| {
+            c.advance(&self.kin, n, self.dt);
+            c.predicted(&self.kin, estimate.theta, &self.angles[..n])
+        });
+        let (velocity, aux) = if r.hold {
+            (self.hold_velocity(r, estimate), None)
+        } else {
+            let (v, aux) = self.control_velocity(r, estimate);
+            (v, Some(aux))
+        };
+        let velocity = if self.discretize && !r.hold {
+            discretize_velocity(&velocity, estimate.theta, self.dt)
+        } else {
+            velocity
+        };
+        let result =
+            self.kin.inverse_into(estimate, &velocity, &self.angles[..n], &mut self.wheels[..n]);
+        let rates = match result {
+            Ok(rates) => rates,
+            Err(e) => {
+                self.compensation = compensation;
+                return Err(ControlError::Kinematics(e));
+            }
+        };
+        let stopped = r.hold && !self.turns_in_place();
+        if stopped {
             // A planned stop: steer for the motion that follows, roll nothing.
             for w in &mut self.wheels[..n] {
                 *w = w.at_rest();
             }
         }
+        self.kinematic[..n].copy_from_slice(&self.wheels[..n]);
+        if let Some(c) = &mut compensation {
+            let reference_acceleration = c.reference_acceleration(r, self.dt);
+            let acceleration = match (aux, predicted) {
+                (Some(aux), Some(p)) => {
+                    let heading = estimate.theta;
+                    let parts = (&velocity, &rates, &aux, &p);
+                    Some(self.acceleration(r, heading, parts, reference_acceleration, c))
+                }
+                _ => None,
+            };
+            let mut accelerations = [WheelAcceleration::ZERO; MAX_WHEELS];
+            let mut scratch = self.wheels;
+            let solved = acceleration.is_some_and(|a| {
+                self.kin
+                    .inverse_acceleration_into(
+                        estimate,
+                        &velocity,
+                        &a,
+                        &self.angles[..n],
+                        &mut scratch[..n],
+                        &mut accelerations[..n],
+                    )
+                    .is_ok()
+            });
+            if solved {
+                for (i, acc) in accelerations[..n].iter().enumerate() {
+                    let spec = self.kin.wheel(i);
+                    // A branch change (beta + pi, phi_dot flipped) is no motion to
+                    // differentiate.
+                    let flipped = match (self.kinematic[i], spec.kind) {
+                        (WheelCommand::Orientable(k), WheelKind::Orientable) => {
+                            (k.beta - self.angles[i]).abs() > F2::<K::Float>::half_pi()
+                        }
+                        _ => false,
+                    };
+                    let jerk = c.jerk(i, acc.phi_ddot, flipped, self.dt);
+                    self.wheels[i] = feedforward(&c.model, &spec, self.kinematic[i], acc, jerk);
+                }
+            } else {
+                c.unprime();
+            }
+        }
+        if self.cosine_scaling {
+            for (i, a) in sensed.iter().enumerate().take(n) {
+                if let (WheelCommand::Orientable(k), WheelCommand::Orientable(c)) =
+                    (self.kinematic[i], &mut self.wheels[i])
+                {
+                    c.phi_dot = c.phi_dot * cosine_scale(k.beta, *a);
+                }
+            }
+        }
         for i in 0..n {
-            if let WheelCommand::Orientable(c) = self.wheels[i] {
+            if let WheelCommand::Orientable(c) = self.kinematic[i] {
                 self.angles[i] = c.beta;
             }
         }
-        let stopped = r.hold && !self.turns_in_place();
+        if let Some(c) = &mut compensation {
+            c.sent[..n].copy_from_slice(&self.wheels[..n]);
+            c.started = true;
+        }
+        self.compensation = compensation;
         let velocity = if stopped {
             Rates { vx: K::Float::ZERO, vy: K::Float::ZERO, omega: K::Float::ZERO }
         } else {
@@ -266,14 +458,84 @@ impl<K: Kinematics> Controller<K> {
         self.kin.axle() == AxleCase::OnAxle && self.kin.robot_type() == crate::RobotType::Type2
     }
 
-    /// Eq. (5), with the heading loop where the origin is on the fixed axle.
+    /// The derivative of the control velocity for the acceleration level (see
+    /// [`Controller::with_compensation`]): eq. (5) differentiated along the predicted
+    /// motion `p`, in the form the acceleration level reads (the frame R turning at the
+    /// commanded omega, so the predicted turning rate enters as a correction).
+    #[allow(clippy::type_complexity)]
+    fn acceleration(
+        &self,
+        r: &Sample<K::Float>,
+        theta: K::Float,
+        (velocity, rates, aux, p): (
+            &Velocity<K::Float>,
+            &Rates<K::Float>,
+            &Aux<K::Float>,
+            &Rates<K::Float>,
+        ),
+        reference: [K::Float; 3],
+        c: &mut Compensation<K::Float>,
+    ) -> Acceleration<K::Float> {
+        let a = self.poles;
+        let mut d = [
+            reference[0] + a[0] * (r.vx - p.vx),
+            reference[1] + a[1] * (r.vy - p.vy),
+            reference[2] + a[2] * (r.omega - p.omega),
+        ];
+        if let Some(i) = self.integral {
+            for (k, d) in d.iter_mut().enumerate() {
+                // The integrated error moves where it is not clamped.
+                if self.accumulated[k].abs() < i.limit {
+                    *d = *d + i.gains[k] * aux.e[k];
+                }
+            }
+        }
+        if let (AxleCase::OnAxle, Some(dir)) = (self.kin.axle(), self.kin.rolling_direction())
+            && !self.kin.robot_type().full_maneuverability()
+        {
+            // The heading loop: along = w . h and omega = dchi/dt + a_h delta
+            // differentiated, with w' = d and h turning at the predicted omega; the
+            // feed-forward dchi/dt's own rate by backward difference.
+            let (s, co) = (theta + dir).sin_cos();
+            let w = aux.w;
+            let along = velocity.vx * co + velocity.vy * s;
+            let along_dot = d[0] * co + d[1] * s + p.omega * (-w[0] * s + w[1] * co);
+            let norm2 = w[0] * w[0] + w[1] * w[1];
+            let chi_dot = if norm2.sqrt() > K::Float::from_f64(1e-9) {
+                (w[0] * d[1] - w[1] * d[0]) / norm2
+            } else {
+                r.w_t
+            };
+            let alpha =
+                c.chi_rate_dot(aux.chi_rate, self.dt) + self.heading_pole * (chi_dot - p.omega);
+            let omega = rates.omega;
+            return Acceleration::new(
+                along_dot * co - along * omega * s,
+                along_dot * s + along * omega * co,
+                alpha,
+            );
+        }
+        // The acceleration level turns R at the commanded omega; it turns at the
+        // predicted one: pddot' = pddot + (omega_p - omega) (vy, -vx).
+        let turn = p.omega - rates.omega;
+        let (ax, ay) = (d[0] + turn * velocity.vy, d[1] - turn * velocity.vx);
+        if self.kin.robot_type().full_maneuverability() {
+            Acceleration::new(ax, ay, d[2])
+        } else {
+            Acceleration::linear(ax, ay)
+        }
+    }
+
+    /// Eq. (5), with the heading loop where the origin is on the fixed axle; also what
+    /// the compensation differentiates.
     fn control_velocity(
         &mut self,
         r: &Sample<K::Float>,
         p: &Posture<K::Float>,
-    ) -> Velocity<K::Float> {
+    ) -> (Velocity<K::Float>, Aux<K::Float>) {
         let a = self.poles;
-        let mut e = [r.x - p.x, r.y - p.y, wrap(r.theta - p.theta)];
+        let raw = [r.x - p.x, r.y - p.y, wrap(r.theta - p.theta)];
+        let mut e = raw;
         if let Some(i) = self.integral {
             for k in 0..3 {
                 let acc = self.accumulated[k] + e[k] * self.dt;
@@ -283,8 +545,9 @@ impl<K: Kinematics> Controller<K> {
         }
         let vx = r.vx + a[0] * e[0];
         let vy = r.vy + a[1] * e[1];
+        let mut aux = Aux { e: raw, w: [vx, vy], chi_rate: K::Float::ZERO };
         if self.kin.robot_type().full_maneuverability() {
-            return Velocity::new(vx, vy, r.omega + a[2] * e[2]);
+            return (Velocity::new(vx, vy, r.omega + a[2] * e[2]), aux);
         }
         match (self.kin.axle(), self.kin.rolling_direction()) {
             (AxleCase::OnAxle, Some(dir)) => {
@@ -315,10 +578,11 @@ impl<K: Kinematics> Controller<K> {
                 } else {
                     r.w_t
                 };
+                aux.chi_rate = chi_rate;
                 let omega = chi_rate + self.heading_pole * err;
-                Velocity::new(along * c, along * s, omega)
+                (Velocity::new(along * c, along * s, omega), aux)
             }
-            _ => Velocity::linear(vx, vy),
+            _ => (Velocity::linear(vx, vy), aux),
         }
     }
 
@@ -346,6 +610,320 @@ impl<K: Kinematics> Controller<K> {
             Velocity::linear(r.vx, r.vy)
         }
     }
+}
+
+/// What eq. (5) computed on the way, for its derivative.
+#[derive(Clone, Copy, Debug)]
+struct Aux<F> {
+    /// The errors p_ref - p (theta wrapped), before integral action.
+    e: [F; 3],
+    /// The control velocity's (x, y) before the heading loop projects it.
+    w: [F; 2],
+    /// The heading loop's feed-forward dchi/dt (on-axle robots).
+    chi_rate: F,
+}
+
+/// A second-order loop: x'' + 2 zeta wn x' + wn^2 x = wn^2 u (a traction loop's rotation
+/// rate x under the commanded rate u).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SecondOrder<F> {
+    /// Natural frequency wn (rad/s).
+    pub natural_frequency: F,
+    /// Damping ratio zeta.
+    pub damping: F,
+}
+
+/// The low-level loops between the kinematic commands and the wheels (paper Fig. 3), as
+/// a compensating controller models them: the simulator's plant's loops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LowLevel<F> {
+    /// Time constant tau (s) of first-order steering loops, tau beta' + beta = beta_cmd
+    /// (the 2 % settling time over 4); zero: ideal steering.
+    pub steering: F,
+    /// Second-order traction loops; `None`: ideal traction.
+    pub traction: Option<SecondOrder<F>>,
+}
+
+impl<F: Float> LowLevel<F> {
+    /// Ideal loops: nothing to compensate.
+    pub const IDEAL: LowLevel<F> = LowLevel { steering: F::ZERO, traction: None };
+
+    /// The same loops with every time constant times `k` (tau k, wn / k, zeta kept): a
+    /// model that is `k` times slower than the loops it describes.
+    pub fn scaled(self, k: F) -> Self {
+        LowLevel {
+            steering: self.steering * k,
+            traction: self.traction.map(|t| SecondOrder {
+                natural_frequency: t.natural_frequency / k,
+                damping: t.damping,
+            }),
+        }
+    }
+
+    /// Checks every parameter: tau finite and zero or more, wn and zeta positive and
+    /// finite.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        let bad = |what, x: F| Err(ControlError::LowLevel { what, value: x.to_f64() });
+        if !(self.steering.is_finite() && self.steering >= F::ZERO) {
+            return bad("steering time constant", self.steering);
+        }
+        if let Some(t) = self.traction {
+            if !(t.natural_frequency.is_finite() && t.natural_frequency > F::ZERO) {
+                return bad("traction natural frequency (rad/s)", t.natural_frequency);
+            }
+            if !(t.damping.is_finite() && t.damping > F::ZERO) {
+                return bad("traction damping ratio", t.damping);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The command that makes a wheel's low-level loops, as `model` describes them, follow
+/// its kinematic command `command` whose derivatives are `acceleration` and (the rotation
+/// rate's second derivative) `phi_dddot`: the loops' inverse applied to the command.
+/// A first-order steering loop takes beta + tau beta_dot (clamped to the wheel's range,
+/// as the loop would clamp it); a second-order traction loop phi_dot + (2 zeta / wn)
+/// phi_ddot + phi_dddot / wn^2. With ideal loops the command is returned as it is.
+pub fn feedforward<F: Float>(
+    model: &LowLevel<F>,
+    spec: &WheelSpec<F>,
+    command: WheelCommand<F>,
+    acceleration: &WheelAcceleration<F>,
+    phi_dddot: F,
+) -> WheelCommand<F> {
+    let traction = |phi: F| match model.traction {
+        Some(t) if spec.driven => {
+            let wn = t.natural_frequency;
+            phi + F::from_f64(2.0) * t.damping / wn * acceleration.phi_ddot + phi_dddot / (wn * wn)
+        }
+        _ => phi,
+    };
+    match command {
+        WheelCommand::Orientable(mut c) => {
+            if model.steering > F::ZERO {
+                let beta = c.beta + model.steering * acceleration.beta_dot;
+                c.beta = match spec.steering_range {
+                    Some((lo, _)) if beta < lo => lo,
+                    Some((_, hi)) if beta > hi => hi,
+                    _ => beta,
+                };
+            }
+            c.phi_dot = traction(c.phi_dot);
+            WheelCommand::Orientable(c)
+        }
+        other => other.with_phi_dot(traction(other.phi_dot())),
+    }
+}
+
+/// WPILib's `cosineScale`: the factor cos(beta - sensed) by which an orientable wheel's
+/// drive is scaled while its steering, at `sensed`, has not reached `beta`.
+pub fn cosine_scale<F: Float>(beta: F, sensed: F) -> F {
+    (beta - sensed).cos()
+}
+
+/// WPILib's `ChassisSpeeds.discretize`: the body twist (u, v, w) that, held for `dt`
+/// along its arc (the exponential map of SE(2), [`increment`]), moves the robot to
+/// (u dt, v dt, w dt) in its frame at the start: where the velocity (u, v) held in that
+/// frame and the turn w dt take it. The twist is the logarithm of that pose over dt:
+/// V(w dt)^-1 (u, v), V the exponential's matrix. Returned as it is where dt is not
+/// positive and finite or w dt is a whole non-zero turn (no twist reaches that pose).
+pub fn discretize<F: Float>(twist: [F; 3], dt: F) -> [F; 3] {
+    let [u, v, w] = twist;
+    if !(dt.is_finite() && dt > F::ZERO) {
+        return twist;
+    }
+    // increment([1, 0, phi]) is V's first column: (sin(phi) / phi, (1 - cos(phi)) / phi).
+    let [s, c, _] = increment([F::ONE, F::ZERO, w * dt]);
+    let det = s * s + c * c;
+    if !(det.is_finite() && det > F::EPSILON) {
+        return twist;
+    }
+    [(s * u + c * v) / det, (s * v - c * u) / det, w]
+}
+
+/// A G velocity discretized over `dt` at heading `theta` ([`discretize`] of its body
+/// twist, back in G).
+fn discretize_velocity<F: Float>(v: &Velocity<F>, theta: F, dt: F) -> Velocity<F> {
+    let Some(w) = v.omega else { return *v };
+    let sc = theta.sin_cos();
+    let (u, lateral) = to_robot(sc, v.vx, v.vy);
+    let [du, dv, _] = discretize([u, lateral, w], dt);
+    let (vx, vy) = to_global(sc, du, dv);
+    Velocity::new(vx, vy, w)
+}
+
+/// A compensating controller's model of the low level and what it remembers.
+#[derive(Clone, Copy, Debug)]
+struct Compensation<F> {
+    model: LowLevel<F>,
+    /// The commands sent last (what the loops follow over the step).
+    sent: [WheelCommand<F>; MAX_WHEELS],
+    /// The modelled loops' state: steering angles, rotation rates and their derivatives.
+    beta: [F; MAX_WHEELS],
+    phi: [F; MAX_WHEELS],
+    rate: [F; MAX_WHEELS],
+    /// Each wheel's last kinematic phi_ddot, and whether it is one to difference.
+    phi_ddot: [F; MAX_WHEELS],
+    primed: [bool; MAX_WHEELS],
+    started: bool,
+    /// The last sample's (v_t, omega), where it was no planned stop.
+    reference: Option<(F, F)>,
+    /// The heading loop's last dchi/dt.
+    chi_rate: Option<F>,
+}
+
+impl<F: Float> Compensation<F> {
+    fn new<K: Kinematics<Float = F>>(kin: &K, model: LowLevel<F>, n: usize) -> Self {
+        let mut sent = [WheelCommand::rest(WheelKind::Fixed, F::ZERO); MAX_WHEELS];
+        let mut beta = [F::ZERO; MAX_WHEELS];
+        for i in 0..n {
+            let w = kin.wheel(i);
+            sent[i] = WheelCommand::rest(w.kind, w.initial_angle);
+            beta[i] = w.initial_angle;
+        }
+        Compensation {
+            model,
+            sent,
+            beta,
+            phi: [F::ZERO; MAX_WHEELS],
+            rate: [F::ZERO; MAX_WHEELS],
+            phi_ddot: [F::ZERO; MAX_WHEELS],
+            primed: [false; MAX_WHEELS],
+            started: false,
+            reference: None,
+            chi_rate: None,
+        }
+    }
+
+    /// The modelled loops over one held step under the commands sent: exact solutions,
+    /// as the plant's (the target angle clamped to the range first).
+    fn advance<K: Kinematics<Float = F>>(&mut self, kin: &K, n: usize, dt: F) {
+        if !self.started {
+            return;
+        }
+        let tau = self.model.steering;
+        let keep = if tau > F::ZERO { exp(-dt / tau) } else { F::ZERO };
+        for i in 0..n {
+            let cmd = self.sent[i];
+            if let WheelCommand::Orientable(c) = cmd {
+                let target = match kin.wheel(i).steering_range {
+                    Some((lo, hi)) => min(max(c.beta, lo), hi),
+                    None => c.beta,
+                };
+                self.beta[i] = target + (self.beta[i] - target) * keep;
+            }
+            let u = cmd.phi_dot();
+            match self.model.traction {
+                Some(t) => {
+                    let (y, r) = second_order_step(t, self.phi[i] - u, self.rate[i], dt);
+                    self.phi[i] = u + y;
+                    self.rate[i] = r;
+                }
+                None => {
+                    self.phi[i] = u;
+                    self.rate[i] = F::ZERO;
+                }
+            }
+        }
+    }
+
+    /// The robot's velocity the modelled wheel motions make (forward kinematics at the
+    /// estimated heading; castors at their sensed angles).
+    fn predicted<K: Kinematics<Float = F>>(
+        &self,
+        kin: &K,
+        theta: F,
+        angles: &[F],
+    ) -> Option<Rates<F>> {
+        let n = angles.len();
+        let mut wheels = self.sent;
+        for i in 0..n {
+            wheels[i] = match self.sent[i].with_phi_dot(self.phi[i]) {
+                WheelCommand::Orientable(mut c) => {
+                    c.beta = self.beta[i];
+                    WheelCommand::Orientable(c)
+                }
+                WheelCommand::Castor(mut c) => {
+                    c.beta = angles[i];
+                    WheelCommand::Castor(c)
+                }
+                other => other,
+            };
+        }
+        kin.forward_from(theta, &wheels[..n]).ok().map(|o| o.velocity)
+    }
+
+    /// The reference's acceleration (ax, ay, alpha): its normal part v_t w_t (eq. 23)
+    /// and the backward differences of v_t and omega_ref, none across a planned stop.
+    fn reference_acceleration(&mut self, r: &Sample<F>, dt: F) -> [F; 3] {
+        let z = F::ZERO;
+        let (s, c) = if r.v_t > z { (r.vy / r.v_t, r.vx / r.v_t) } else { r.chi.sin_cos() };
+        let (v_t_dot, alpha) = match self.reference {
+            Some((v, w)) if !r.hold => ((r.v_t - v) / dt, (r.omega - w) / dt),
+            _ => (z, z),
+        };
+        self.reference = (!r.hold).then_some((r.v_t, r.omega));
+        let normal = r.v_t * r.w_t;
+        let a = [v_t_dot * c - normal * s, v_t_dot * s + normal * c, alpha];
+        if a.iter().all(|x| x.is_finite()) { a } else { [z; 3] }
+    }
+
+    /// The backward difference of the heading loop's dchi/dt (zero on the first step).
+    fn chi_rate_dot(&mut self, chi_rate: F, dt: F) -> F {
+        let d = self.chi_rate.map_or(F::ZERO, |was| (chi_rate - was) / dt);
+        self.chi_rate = Some(chi_rate);
+        d
+    }
+
+    /// Wheel `i`'s phi_dddot: the backward difference of its kinematic phi_ddot (zero on
+    /// the first step, after an unprimed one and where the branch flipped).
+    fn jerk(&mut self, i: usize, phi_ddot: F, flipped: bool, dt: F) -> F {
+        let j =
+            if self.primed[i] && !flipped { (phi_ddot - self.phi_ddot[i]) / dt } else { F::ZERO };
+        self.phi_ddot[i] = phi_ddot;
+        self.primed[i] = true;
+        j
+    }
+
+    /// Nothing to difference on the next step.
+    fn unprime(&mut self) {
+        self.primed = [false; MAX_WHEELS];
+        self.chi_rate = None;
+    }
+}
+
+/// One exact step of x'' + 2 sigma x' + wn^2 x = 0 (sigma = zeta wn) over `dt` from
+/// (x, x'): under-, critically or over-damped.
+fn second_order_step<F: Float>(t: SecondOrder<F>, y0: F, r0: F, dt: F) -> (F, F) {
+    let (wn, zeta) = (t.natural_frequency.to_f64(), t.damping.to_f64());
+    let (y0, r0, dt) = (y0.to_f64(), r0.to_f64(), dt.to_f64());
+    let sigma = zeta * wn;
+    // x(t) = C(t) x0 + S(t) (x0' + sigma x0), x'(t) = C(t) x0' - S(t) (sigma x0' + wn^2 x0),
+    // C and S carrying the decay e^(-sigma t).
+    let (c, s) = if zeta < 1.0 - 1e-6 {
+        let wd = wn * libm::sqrt(1.0 - zeta * zeta);
+        let decay = libm::exp(-sigma * dt);
+        (decay * libm::cos(wd * dt), decay * libm::sin(wd * dt) / wd)
+    } else if zeta > 1.0 + 1e-6 {
+        let mu = wn * libm::sqrt(zeta * zeta - 1.0);
+        let (d1, d2) = (libm::exp((mu - sigma) * dt), libm::exp(-(mu + sigma) * dt));
+        ((d1 + d2) / 2.0, (d1 - d2) / (2.0 * mu))
+    } else {
+        let decay = libm::exp(-sigma * dt);
+        (decay, decay * dt)
+    };
+    let y = c * y0 + s * (r0 + sigma * y0);
+    let r = c * r0 - s * (sigma * r0 + wn * wn * y0);
+    (F::from_f64(y), F::from_f64(r))
+}
+
+fn exp<F: Float>(x: F) -> F {
+    F::from_f64(libm::exp(x.to_f64()))
+}
+
+fn max<F: Float>(a: F, b: F) -> F {
+    if a > b { a } else { b }
 }
 
 struct F2<F>(core::marker::PhantomData<F>);
