@@ -7,11 +7,12 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::collections::VecDeque;
-use wmr_runtime::control::{arc_step, body_velocity};
+use wmr_runtime::control::{LowLevel, SecondOrder, arc_step, body_velocity};
 use wmr_runtime::reference::wrap;
 use wmr_runtime::{
-    ControlError, Controller, DeadReckoning, EstimateError, Estimator, Fix, FkError, GyroReading,
-    Kinematics, MAX_WHEELS, Posture, Rates, Reference, Sample, Velocity, WheelCommand, WheelKind,
+    CastorCommand, ControlError, Controller, DeadReckoning, EstimateError, Estimator, Fix, FkError,
+    GyroReading, Kinematics, MAX_WHEELS, Posture, Rates, Reference, Sample, Velocity, WheelCommand,
+    WheelKind,
 };
 
 /// Steps of history the plant's estimator keeps: late fixes up to this many control
@@ -132,6 +133,28 @@ impl Actuators {
     };
 }
 
+impl Actuators {
+    /// The low-level loops as a compensating controller models them
+    /// ([`wmr_runtime::Controller::with_compensation`]): tau = settling / 4 of first-order
+    /// steering, (wn, zeta) of second-order traction ([`second_order`]). The rate limit
+    /// and the noise are not part of the model.
+    pub fn low_level(&self) -> LowLevel<f64> {
+        LowLevel {
+            steering: match self.steer {
+                SteerDynamics::Ideal => 0.0,
+                SteerDynamics::FirstOrder { settling } => settling / 4.0,
+            },
+            traction: match self.drive {
+                DriveDynamics::Ideal => None,
+                DriveDynamics::SecondOrder { settling, overshoot } => {
+                    let (damping, natural_frequency) = second_order(settling, overshoot);
+                    Some(SecondOrder { natural_frequency, damping })
+                }
+            },
+        }
+    }
+}
+
 /// The paper's practical stability criterion (section V.C): the kinematic loop's settling
 /// time (about 5 / a) at least twice the slowest low-level settling time, so
 /// a <= 5 / (2 * slowest). For the forklift, 5 / (2 * 3.5) = 0.71 1/s.
@@ -181,6 +204,7 @@ pub struct Plant<K: Kinematics<Float = f64>> {
     estimating: Option<Box<Estimating>>,
     time: f64,
     velocity: Rates,
+    steering_sensors: bool,
 }
 
 impl<K: Kinematics<Float = f64>> Plant<K> {
@@ -206,7 +230,15 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
             estimating: None,
             time: 0.0,
             velocity: Rates::default(),
+            steering_sensors: false,
         }
+    }
+
+    /// Senses the orientable wheels' steering angles too ([`Plant::measured_angles`]),
+    /// for a controller that reads them (cosine scaling).
+    pub fn with_steering_sensors(mut self) -> Self {
+        self.steering_sensors = true;
+        self
     }
 
     /// Localizes by dead reckoning from the encoders ([`Plant::encoders`], noisy with
@@ -309,16 +341,22 @@ impl<K: Kinematics<Float = f64>> Plant<K> {
         }
     }
 
-    /// The castor angles a sensor reports, per wheel (other entries: 0).
+    /// The castor angles a sensor reports, per wheel, and with steering sensors
+    /// ([`Plant::with_steering_sensors`]) the orientable wheels' (other entries: 0).
     pub fn measured_angles(&mut self, out: &mut [f64]) {
         let noise = self.actuators.noise.map_or(0.0, |n| n.angle);
         for i in 0..self.n.min(out.len()) {
             out[i] = match self.actual[i] {
-                WheelCommand::Castor(c) => {
-                    c.beta + if noise > 0.0 { noise * self.rng.normal() } else { 0.0 }
+                WheelCommand::Castor(CastorCommand { beta, .. }) => beta,
+                WheelCommand::Orientable(c) if self.steering_sensors => c.beta,
+                _ => {
+                    out[i] = 0.0;
+                    continue;
                 }
-                _ => 0.0,
             };
+            if noise > 0.0 {
+                out[i] += noise * self.rng.normal();
+            }
         }
     }
 
@@ -682,6 +720,35 @@ impl Trace {
         let decays = fit.is_some_and(|f| f.rate > 0.0 && f.r_squared >= EXPONENTIAL);
         let converges = level < 1.0 && (decays || level <= SETTLED);
         Verdict { converges, fit, level, late_peak }
+    }
+
+    /// The decay rate of the errors' envelope (x, y, and theta if `full`) from the start:
+    /// the exponential fitted to the envelope's peaks over consecutive `quarter`s (s),
+    /// from the first on, while they stay above `floor` times the first. Where
+    /// [`Trace::verdict`] judges the run's second half, this measures the main transient
+    /// of a run that decays fast as well as of one that decays slowly. `None` with fewer
+    /// than three quarters above the floor.
+    pub fn envelope_decay(&self, quarter: f64, floor: f64, full: bool) -> Option<EnvelopeFit> {
+        let end = self.records.last().map_or(0.0, |r| r.t);
+        if !(quarter.is_finite() && quarter > 0.0) {
+            return None;
+        }
+        let quarters = libm::floor(end / quarter + 1e-9) as usize;
+        let mut pts = Vec::new();
+        let mut first = None;
+        for i in 0..quarters {
+            let from = i as f64 * quarter;
+            let peak = self.envelope(from, from + quarter, full);
+            if !peak.is_finite() {
+                return None;
+            }
+            let start = *first.get_or_insert(peak);
+            if peak <= floor * start {
+                break;
+            }
+            pts.push((from + quarter / 2.0, libm::log(peak)));
+        }
+        fit_envelope(&pts)
     }
 
     /// The decay rate (1/s) of a coordinate's error, fitted on its clean exponential
