@@ -1,5 +1,6 @@
 //! Parsing the command line's numbers and the options every closed loop takes.
 
+use wmr::control::LowLevel;
 use wmr::{Posture, Velocity};
 use wmr_sim::{Actuators, DriveDynamics, Noise, SteerDynamics};
 
@@ -46,6 +47,23 @@ pub struct RunArgs {
     /// icr_factor, radius or position): what a model error costs the controller.
     #[arg(long)]
     pub plant: Option<String>,
+    /// Compensate the low-level loops: the controller feeds forward the kinematic
+    /// commands' derivatives (beta + tau beta_dot; phi_dot + 2 zeta / wn phi_ddot +
+    /// phi_dddot / wn^2) for the loops that --steer-settling and --drive-settling give.
+    #[arg(long)]
+    pub compensate: bool,
+    /// With --compensate: the controller's model of the loops K times slower than the
+    /// plant's (tau K, wn / K): a model error, e.g. 1.2 or 0.8.
+    #[arg(long)]
+    pub model_scale: Option<f64>,
+    /// Discretize the control velocity over --dt (WPILib's ChassisSpeeds.discretize;
+    /// robots of full maneuverability).
+    #[arg(long)]
+    pub discretize: bool,
+    /// Scale each orientable wheel's drive by cos(beta - beta_sensed) while its steering
+    /// catches up (WPILib's cosineScale); the plant senses the steering angles.
+    #[arg(long)]
+    pub cosine_scaling: bool,
 }
 
 #[derive(Clone, Copy)]
@@ -83,6 +101,19 @@ pub fn parse_range(s: &str) -> Result<PoleRange, String> {
         return Err(format!("{} poles: at most 10000", n + 1));
     }
     Ok(PoleRange((0..=n).map(|k| from + step * k as f64).collect()))
+}
+
+/// The low-level model a compensating controller uses, if --compensate: the plant's
+/// loops, scaled by --model-scale.
+pub fn compensation(r: &RunArgs, act: &Actuators) -> Result<Option<LowLevel<f64>>, String> {
+    match (r.compensate, r.model_scale) {
+        (false, Some(_)) => Err("error: --model-scale needs --compensate".into()),
+        (false, None) => Ok(None),
+        (true, Some(k)) if !(k.is_finite() && k > 0.0) => {
+            Err(format!("error: --model-scale must be positive, found {k}"))
+        }
+        (true, k) => Ok(Some(act.low_level().scaled(k.unwrap_or(1.0)))),
+    }
 }
 
 /// How long a planned stop holds: long enough for the steering to settle.

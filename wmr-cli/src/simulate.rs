@@ -1,7 +1,7 @@
 //! `wmr simulate`, `wmr sweep` and `wmr references`: the closed loop on the model, the
 //! stability study and Table 4's breaks.
 
-use crate::args::{PoleRange, Poles, RunArgs, actuators, hold_time};
+use crate::args::{PoleRange, Poles, RunArgs, actuators, compensation, hold_time};
 use crate::estimate::EstimatorArgs;
 use wmr::model::Model;
 use wmr::{Controller, Posture, Reference};
@@ -69,7 +69,8 @@ pub fn sweep(
             "error: --window must be positive and less than half the duration ({duration} s)"
         ));
     }
-    actuators(run)?;
+    let act = actuators(run)?;
+    let compensated = compensation(run, &act)?;
     let full = model.class.robot_type.full_maneuverability();
     let mut failure = None;
     let (points, threshold) = wmr_sim::sweep(&poles.0, window, full, |a| {
@@ -85,8 +86,15 @@ pub fn sweep(
         return Err(e);
     }
     use std::fmt::Write as _;
+    let how = match (compensated, run.model_scale) {
+        (None, _) => String::new(),
+        (Some(_), Some(k)) if k != 1.0 => {
+            format!("; compensating the low level, modelled {k} times slower")
+        }
+        (Some(_), _) => "; compensating the low level".to_string(),
+    };
     let mut out = format!(
-        "{}: {} over {duration} s, dt {} s; envelope judged in quarters of {window} s\n{:>8} {:>10} {:>18} {:>10} {:>15}\n",
+        "{}: {} over {duration} s, dt {} s{how}; envelope judged in quarters of {window} s\n{:>8} {:>10} {:>18} {:>10} {:>15}\n",
         model.description.name,
         run.reference,
         run.dt,
@@ -266,12 +274,24 @@ fn closed_loop(
         ));
     }
     let mut ctrl = Controller::new(model, poles, r.dt).map_err(|e| format!("error: {e}"))?;
+    if let Some(low) = compensation(r, &act)? {
+        ctrl = ctrl.with_compensation(low).map_err(|e| format!("error: {e}"))?;
+    }
+    if r.discretize {
+        ctrl = ctrl.with_discretization().map_err(|e| format!("error: --discretize: {e}"))?;
+    }
+    if r.cosine_scaling {
+        ctrl = ctrl.with_cosine_scaling();
+    }
     let start = r.start.unwrap_or(Posture::new(0.0, 0.0, 0.0));
     let plant_model = match &r.plant {
         Some(file) => same_wheels(model, crate::load(file)?, file)?,
         None => model.clone(),
     };
     let mut plant = Plant::new(&plant_model, act, start);
+    if r.cosine_scaling {
+        plant = plant.with_steering_sensors();
+    }
     if r.odometry {
         plant = plant.with_odometry();
     }
