@@ -487,3 +487,82 @@ fn draw<K: Kinematics<Float = f64>>(
     root.present()?;
     Ok(())
 }
+
+/// One curve of a sweep plot ([`sweep_svg`]): (pole, decay rate) points, measured or
+/// predicted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepCurve {
+    /// The legend's text.
+    pub label: String,
+    /// (pole [1/s], decay rate [1/s]); non-finite rates are left out.
+    pub points: Vec<(f64, f64)>,
+    /// A prediction (a closed form), drawn dashed; a measurement is drawn solid with
+    /// its points marked.
+    pub predicted: bool,
+}
+
+/// Stability sweeps on one figure: the errors' decay rate against the pole, each curve
+/// with its label, zero marked (where the errors stop converging) and vertical lines at
+/// `marks` (pole, label).
+pub fn sweep_svg(
+    title: &str,
+    curves: &[SweepCurve],
+    marks: &[(f64, String)],
+    path: &str,
+) -> Result<(), String> {
+    draw_sweeps(title, curves, marks, path).map_err(|e| format!("cannot write {path}: {e}"))
+}
+
+fn draw_sweeps(
+    title: &str,
+    curves: &[SweepCurve],
+    marks: &[(f64, String)],
+    path: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (1100, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let points = || curves.iter().flat_map(|c| c.points.iter().filter(finite));
+    let (x0, x1) = bounds(points().map(|p| p.0).chain(marks.iter().map(|m| m.0)));
+    let (y0, y1) = bounds(points().map(|p| p.1).chain([0.0]));
+    let mut ch = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    ch.configure_mesh()
+        .x_desc("pole a [1/s]")
+        .y_desc("decay rate of the error envelope [1/s]")
+        .draw()?;
+    ch.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5)))?;
+    for (m, label) in marks {
+        let grey = RGBColor(120, 120, 120);
+        ch.draw_series(DashedLineSeries::new([(*m, y0), (*m, y1)], 4, 4, grey.into()))?;
+        ch.draw_series(std::iter::once(Text::new(
+            label.clone(),
+            (*m, y1 - 0.04 * (y1 - y0)),
+            ("sans-serif", 13).into_font().color(&grey),
+        )))?;
+    }
+    for (k, c) in curves.iter().enumerate() {
+        let color = COLORS[k % COLORS.len()];
+        let pts: Vec<(f64, f64)> = c.points.iter().filter(finite).copied().collect();
+        let series = if c.predicted {
+            ch.draw_series(DashedLineSeries::new(pts, 7, 5, color.stroke_width(2)))?
+        } else {
+            ch.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
+            ch.draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+        };
+        series
+            .label(c.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    }
+    ch.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
