@@ -1,0 +1,312 @@
+//! Compensating the low level (issue 14, part 2): the forklift's stability threshold
+//! with and without it on the same plant (section V.C), a model 20 % off, posture
+//! noise, Fig. 7's corner and Fig. 8's circle; ideal loops change no command; the
+//! feed-forward through the simulator's exact loops against bounds derived for a held
+//! command; the model's and the robot's refusals.
+
+mod common;
+
+use std::f64::consts::FRAC_PI_2;
+use wmr::control::{LowLevel, SecondOrder, feedforward};
+use wmr::model::Model;
+use wmr::{
+    Circle, ControlError, Controller, Kinematics, Line, Polyline, Posture, Reference,
+    WheelAcceleration, WheelCommand, WithHeading,
+};
+use wmr_sim::sim::{
+    Actuators, DriveDynamics, Noise, Plant, SteerDynamics, Threshold, Trace, run, second_order,
+    sweep,
+};
+
+const DT: f64 = 1e-3;
+
+fn forklift() -> Model {
+    common::catalogue().into_iter().find(|(_, m)| m.description.name == "forklift").unwrap().1
+}
+
+/// Section V.C's run: the line at 0.5 m/s from 0.3 m beside it, 60 s, with the
+/// controller's model of the loops `model` (none: plain).
+fn line_run(m: &Model, a: f64, act: Actuators, model: Option<LowLevel<f64>>) -> Trace {
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
+    let mut ctrl = Controller::new(m, &[a], DT).unwrap();
+    if let Some(low) = model {
+        ctrl = ctrl.with_compensation(low).unwrap();
+    }
+    let mut plant = Plant::new(m, act, Posture::new(0.3, 0.0, 0.0));
+    run(&mut ctrl, &mut plant, &r, 60.0, 10, |_| {}).unwrap()
+}
+
+/// The plain loop stops converging where its envelope's rate reaches zero, at the
+/// closed form 8 / (T_s + 4 T) = 2.283 1/s (tests/closed_loop.rs derives it). On the
+/// same plant the compensated loop converges at every pole the sample time's rule
+/// allows, up to 1 / (10 T) = 100 1/s, 43.8 times that threshold: its error obeys
+/// (s + a) D(s) e = 0, D the traction's polynomial, and decays at min(a, zeta wn) =
+/// 1.143 1/s (measured 1.06 at twice the threshold: the heading's own slow mode, v / d
+/// = 0.5 / 1.45 = 0.34 1/s, mixes in at a small amplitude; 12 % allowed). With a model
+/// 20 % slower or faster than the plant it still converges at ten times the threshold
+/// (its first failures were measured at 45 and 68 1/s).
+#[test]
+fn compensation_lifts_the_threshold_to_the_sample_time_rule() {
+    let m = forklift();
+    let act = Actuators::PAPER_FORKLIFT;
+    let poles: Vec<f64> = (0..6).map(|k| 2.1 + 0.05 * k as f64).collect();
+    let plain = sweep(&poles, 10.0, false, |a| Some(line_run(&m, a, act, None))).1;
+    let Threshold::At { crossing: Some(c), .. } = plain else { panic!("{plain:?}") };
+    assert!((c - 8.0 / (3.5 + 4.0 * DT)).abs() < 0.01, "plain threshold {c}");
+
+    let model = act.low_level();
+    let (zeta, wn) = second_order(3.5, 0.15);
+    let high = [2.0 * c, 5.0 * c, 10.0 * c, 20.0 * c, 0.1 / DT];
+    let (points, compensated) =
+        sweep(&high, 10.0, false, |a| Some(line_run(&m, a, act, Some(model))));
+    assert_eq!(compensated, Threshold::AboveRange { last: 0.1 / DT }, "{points:?}");
+    // Down to rounding (1e-12 of the start measured).
+    assert!(points.iter().all(|p| p.verdict.level < 1e-9), "{points:?}");
+    let rate = line_run(&m, 2.0 * c, act, Some(model)).envelope_decay(1.5, 1e-3, false);
+    let predicted = (2.0 * c).min(zeta * wn);
+    assert!(rate.is_some_and(|f| (f.rate / predicted - 1.0).abs() < 0.12), "{rate:?}");
+    // The plain loop at twice its threshold grows.
+    assert!(!line_run(&m, 2.0 * c, act, None).converges(10.0, false));
+
+    for k in [1.2, 0.8] {
+        let off = model.scaled(k);
+        let (points, t) = sweep(&high[..3], 10.0, false, |a| Some(line_run(&m, a, act, Some(off))));
+        assert_eq!(t, Threshold::AboveRange { last: 10.0 * c }, "model x {k}: {points:?}");
+    }
+}
+
+/// With 1 cm and 0.01 rad of noise on the measured posture, the compensated loop at
+/// twice the plain threshold settles on a floor below 1 mm (0.66 mm measured), where
+/// the plain one, at the same pole, grows.
+#[test]
+fn posture_noise_leaves_a_millimetre_floor() {
+    let m = forklift();
+    let noise = Noise { seed: 7, position: 0.01, angle: 0.01, encoder: 0.0 };
+    let act = Actuators { noise: Some(noise), ..Actuators::PAPER_FORKLIFT };
+    let a = 2.0 * 2.283;
+    let comp = line_run(&m, a, act, Some(act.low_level()));
+    assert!(comp.converges(10.0, false) && comp.envelope(50.0, 61.0, false) < 1e-3);
+    assert!(!line_run(&m, a, act, None).converges(10.0, false));
+}
+
+/// Fig. 7's corner (aligned start) and Fig. 8's circle (0.2 m off), with the paper's
+/// loops: compensated, the corner's peak error falls by a quarter at a = 1 1/s (0.477
+/// against 0.623 m measured; 15 % required) and a third at a = 2 (0.351 against 0.517;
+/// 25 %); the circle's error is within 1 mm in half the time at a = 1 (5.8 against 12.0
+/// s; 0.6 required) and at a = 2, where the plain loop still rings after 30 s (1.8 cm),
+/// below 1e-6 m.
+#[test]
+fn the_corner_and_the_circle_are_tracked_closer() {
+    let m = forklift();
+    let act = Actuators::PAPER_FORKLIFT;
+    let corner = Polyline { points: vec![[0.0, -1.0], [4.0, -1.0], [4.0, 3.0]], speed: 0.5 };
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 5.0, speed: 0.5, phase: -FRAC_PI_2 };
+    let go = |r: &dyn Reference<f64>, a: f64, start: Posture, d: f64, comp: bool| {
+        let mut ctrl = Controller::new(&m, &[a], DT).unwrap();
+        if comp {
+            ctrl = ctrl.with_compensation(act.low_level()).unwrap();
+        }
+        let mut plant = Plant::new(&m, act, start);
+        run(&mut ctrl, &mut plant, r, d, 10, |_| {}).unwrap()
+    };
+    let within = |t: &Trace, band: f64| {
+        t.records.iter().rev().find(|r| r.errors[0].hypot(r.errors[1]) > band).map_or(0.0, |r| r.t)
+    };
+    let aligned = Posture::new(0.0, -1.0, -FRAC_PI_2);
+    let off = Posture::new(0.2, -5.2, -FRAC_PI_2);
+    for (a, drop) in [(1.0, 0.85), (2.0, 0.75)] {
+        let plain = go(&corner, a, aligned, 16.0, false).envelope(7.0, 17.0, false);
+        let comp = go(&corner, a, aligned, 16.0, true).envelope(7.0, 17.0, false);
+        assert!(comp < drop * plain, "a = {a}: corner {comp} m against {plain} m");
+    }
+    let (plain, comp) = (go(&circle, 1.0, off, 90.0, false), go(&circle, 1.0, off, 90.0, true));
+    assert!(within(&comp, 1e-3) < 0.6 * within(&plain, 1e-3));
+    let (plain, comp) = (go(&circle, 2.0, off, 90.0, false), go(&circle, 2.0, off, 90.0, true));
+    assert!(plain.envelope(30.0, 91.0, false) > 1e-2 && comp.envelope(30.0, 91.0, false) < 1e-6);
+}
+
+/// With ideal loops the feed-forward vanishes: on every catalogue and test robot the
+/// compensated controller sends exactly the plain one's commands, step by step, and the
+/// runs are the same to the bit.
+#[test]
+fn ideal_loops_change_no_command() {
+    for (path, m) in common::catalogue() {
+        let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.3, phase: -FRAC_PI_2 };
+        let full = m.class.robot_type.full_maneuverability();
+        let r: &dyn Reference<f64> =
+            if full { &WithHeading { path: circle, theta: 0.0 } } else { &circle };
+        let start = Posture::new(0.1, -3.05, common::start_heading(&m, &r.sample(0.0)));
+        let mut traces = Vec::new();
+        for comp in [false, true] {
+            let mut ctrl = Controller::new(&m, &[1.0], DT).unwrap();
+            if comp {
+                ctrl = ctrl.with_compensation(LowLevel::IDEAL).unwrap();
+            }
+            let mut plant = Plant::new(&m, Actuators::IDEAL, start);
+            traces.push(run(&mut ctrl, &mut plant, r, 10.0, 1, |_| {}).unwrap());
+        }
+        assert!(traces[0] == traces[1], "{}", path.display());
+    }
+    // And the function itself, every wheel kind: any derivatives, ideal loops, the
+    // command as it is; a steady command (no derivatives) through real loops too.
+    let m = forklift();
+    let acc =
+        WheelAcceleration { phi_ddot: 3.0, beta_dot: -2.0, beta_ddot: 5.0, roller_phi_ddot: 1.0 };
+    let paper = Actuators::PAPER_FORKLIFT.low_level();
+    for i in 0..m.wheel_count() {
+        let spec = m.wheel(i);
+        let c = WheelCommand::rest(spec.kind, 0.4).with_phi_dot(-2.5);
+        assert_eq!(feedforward(&LowLevel::IDEAL, &spec, c, &acc, 7.0), c);
+        assert_eq!(feedforward(&paper, &spec, c, &WheelAcceleration::ZERO, 0.0), c);
+    }
+}
+
+/// The steering loop's feed-forward through the simulator's exact first-order loop
+/// (tau = 1.5 s / 4), held over each 1 ms step: the commanded angle a step response
+/// beta_k = B (1 - e^(-t / tau_r)) from the wheel's own angle. The error eps = beta -
+/// beta_k obeys tau eps' = -eps + (u_n - u*(t)), u* = beta_k + tau beta_k' the ideal
+/// continuous command, which the held one misses by at most T max |u*'|: so |eps| <= T
+/// max |u*'| = T (B / tau_r) |1 - tau / tau_r| (the kernel's integral is 1). Without the
+/// feed-forward the angle lags by tau B (e^(-t/tau_r) - e^(-t/tau)) / (tau_r - tau), 0.32
+/// rad at its peak: over 600 times the bound (measured: 1.1e-4 rad with it, the bound
+/// 5e-4).
+#[test]
+fn steering_feedforward_follows_the_commanded_step() {
+    let m = forklift();
+    let steer = 2;
+    let spec = m.wheel(steer);
+    let act = Actuators { steer: SteerDynamics::FirstOrder { settling: 1.5 }, ..Actuators::IDEAL };
+    let model = act.low_level();
+    let (tau, tau_r, b) = (model.steering, 0.5, 1.0);
+    assert_eq!(tau, 0.375);
+    let bound = DT * (b / tau_r) * (1.0 - tau / tau_r).abs();
+    // The lag's peak, where e^(-t/tau_r) / tau_r = e^(-t/tau) / tau.
+    let t_peak = (tau_r.ln() - tau.ln()) / (1.0 / tau - 1.0 / tau_r);
+    let lag_peak = tau * b * ((-t_peak / tau_r).exp() - (-t_peak / tau).exp()) / (tau_r - tau);
+    for compensate in [true, false] {
+        let mut plant = Plant::new(&m, act, Posture::new(0.0, 0.0, 0.0));
+        let mut worst = 0.0f64;
+        for k in 0..3000 {
+            let t = k as f64 * DT;
+            let beta = b * (1.0 - (-t / tau_r).exp());
+            let acc = WheelAcceleration {
+                beta_dot: b / tau_r * (-t / tau_r).exp(),
+                ..WheelAcceleration::ZERO
+            };
+            let kinematic = WheelCommand::rest(spec.kind, beta);
+            let mut commands: Vec<WheelCommand> =
+                plant.wheels().iter().map(|w| w.at_rest()).collect();
+            commands[steer] = if compensate {
+                feedforward(&model, &spec, kinematic, &acc, 0.0)
+            } else {
+                kinematic
+            };
+            worst = worst.max((plant.wheels()[steer].beta().unwrap() - beta).abs());
+            plant.step(&commands, DT).unwrap();
+        }
+        if compensate {
+            assert!(worst <= bound, "{worst} rad against the bound {bound}");
+        } else {
+            // The held command adds at most the same bound to the continuous lag.
+            assert!((worst - lag_peak).abs() <= bound, "{worst} against {lag_peak}");
+            assert!(lag_peak > 600.0 * bound, "{lag_peak} {bound}");
+        }
+    }
+}
+
+/// The traction loop's feed-forward through the simulator's exact second order (3.5 s,
+/// 15 %), held over each step: the commanded rate phi_k = P (1 - (1 + t / tau_r)
+/// e^(-t / tau_r)), which starts at rest with the wheel (phi_k(0) = phi_k'(0) = 0). The
+/// error obeys D(d/dt) eps = wn^2 (u_n - u*(t)), u* = phi_k + 2 zeta / wn phi_k' +
+/// phi_k'' / wn^2, so |eps| <= ||g||_1 T max |u*'|, g the loop's impulse response
+/// (unit gain): ||g||_1 = (1 + q) / (1 - q), q = e^(-zeta pi / sqrt(1 - zeta^2)), the
+/// overshoot 0.15 (measured: 6.5e-4 rad/s against the bound 1.7e-3). Without the
+/// feed-forward the rate lags by 1.03 rad/s.
+#[test]
+fn traction_feedforward_follows_the_commanded_rate() {
+    let m = forklift();
+    let wheel = 0;
+    let spec = m.wheel(wheel);
+    let act = Actuators {
+        drive: DriveDynamics::SecondOrder { settling: 3.5, overshoot: 0.15 },
+        ..Actuators::IDEAL
+    };
+    let model = act.low_level();
+    let SecondOrder { natural_frequency: wn, damping: zeta } = model.traction.unwrap();
+    let (p, tau_r) = (4.0, 0.8);
+    let e = |t: f64| (-t / tau_r).exp();
+    // The rate and its first three derivatives.
+    let rate = |t: f64| p * (1.0 - (1.0 + t / tau_r) * e(t));
+    let d1 = |t: f64| p * t / tau_r.powi(2) * e(t);
+    let d2 = |t: f64| p / tau_r.powi(2) * (1.0 - t / tau_r) * e(t);
+    let d3 = |t: f64| p / tau_r.powi(3) * (t / tau_r - 2.0) * e(t);
+    let (c1, c2) = (2.0 * zeta / wn, 1.0 / (wn * wn));
+    let max_u_rate =
+        (0..100_000).map(|k| k as f64 * 1e-4).map(|t| (d1(t) + c1 * d2(t) + c2 * d3(t)).abs());
+    let max_u_rate = max_u_rate.fold(0.0, f64::max);
+    let q = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
+    assert!((q - 0.15).abs() < 1e-12);
+    let bound = (1.0 + q) / (1.0 - q) * DT * max_u_rate;
+    for compensate in [true, false] {
+        let mut plant = Plant::new(&m, act, Posture::new(0.0, 0.0, 0.0));
+        let mut worst = 0.0f64;
+        for k in 0..8000 {
+            let t = k as f64 * DT;
+            let kinematic = WheelCommand::rest(spec.kind, 0.0).with_phi_dot(rate(t));
+            let acc = WheelAcceleration { phi_ddot: d1(t), ..WheelAcceleration::ZERO };
+            let mut commands: Vec<WheelCommand> =
+                plant.wheels().iter().map(|w| w.at_rest()).collect();
+            commands[wheel] = if compensate {
+                feedforward(&model, &spec, kinematic, &acc, d2(t))
+            } else {
+                kinematic
+            };
+            worst = worst.max((plant.wheels()[wheel].phi_dot() - rate(t)).abs());
+            plant.step(&commands, DT).unwrap();
+        }
+        if compensate {
+            assert!(worst <= bound && bound < 0.01, "{worst} rad/s against the bound {bound}");
+        } else {
+            assert!(worst > 100.0 * bound, "{worst} rad/s");
+        }
+    }
+}
+
+/// The model's parameters and the robots compensation cannot serve are refused with
+/// what is wrong.
+#[test]
+fn bad_models_and_passive_hub_castors_are_refused() {
+    let m = forklift();
+    let ctrl = || Controller::new(&m, &[1.0], DT).unwrap();
+    let order = |wn: f64, zeta: f64| Some(SecondOrder { natural_frequency: wn, damping: zeta });
+    for (low, what) in [
+        (LowLevel { steering: -0.1, traction: None }, "steering time constant"),
+        (LowLevel { steering: f64::NAN, traction: None }, "steering time constant"),
+        (LowLevel { steering: 0.3, traction: order(0.0, 0.5) }, "traction natural frequency"),
+        (LowLevel { steering: 0.3, traction: order(2.0, f64::INFINITY) }, "traction damping"),
+    ] {
+        let e = ctrl().with_compensation(low).unwrap_err();
+        assert!(matches!(e, ControlError::LowLevel { .. }), "{e:?}");
+        let text = e.to_string();
+        assert!(text.contains(what) && text.contains("positive finite"), "{text}");
+    }
+    // Overdamped and critically damped traction are models too.
+    for zeta in [1.0, 2.5] {
+        assert!(
+            ctrl()
+                .with_compensation(LowLevel { steering: 0.0, traction: order(3.0, zeta) })
+                .is_ok()
+        );
+    }
+    let hub = common::catalogue()
+        .into_iter()
+        .find(|(_, m)| m.description.name == "steered_castors")
+        .unwrap()
+        .1;
+    let c = Controller::new(&hub, &[1.0], DT).unwrap();
+    let e = c.clone().with_compensation(Actuators::PAPER_FORKLIFT.low_level()).unwrap_err();
+    assert!(matches!(e, ControlError::Unsupported(_)) && e.to_string().contains("castor"));
+    // Its steering alone can be compensated.
+    let steering = LowLevel { steering: 0.375, traction: None };
+    assert!(c.with_compensation(steering).is_ok());
+}
