@@ -310,3 +310,83 @@ fn bad_models_and_passive_hub_castors_are_refused() {
     let steering = LowLevel { steering: 0.375, traction: None };
     assert!(c.with_compensation(steering).is_ok());
 }
+
+/// Behind the safety layer (wheel speed 8 rad/s, wheel acceleration 20 rad/s^2,
+/// steering rate 1 rad/s), at twice the plain threshold: every command the compensated
+/// controller's wheels receive keeps the limits, the layer scales only the start (430
+/// steps measured) and the error goes to rounding (1e-12 m); the plain loop is held at
+/// the limits the whole run (59861 of 60000 steps) and misses the line by 1.3 m.
+#[test]
+fn compensated_commands_behind_the_safety_layer_keep_the_limits() {
+    use wmr::safety::Inputs;
+    use wmr::{Limits, Safe, Status};
+    let m = forklift();
+    let act = Actuators::PAPER_FORKLIFT;
+    let limits = Limits {
+        wheel_speed: Some(8.0),
+        wheel_acceleration: Some(20.0),
+        steering_rate: Some(1.0),
+        ..Limits::default()
+    };
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
+    for compensate in [true, false] {
+        let mut ctrl = Controller::new(&m, &[2.0 * 2.283], DT).unwrap();
+        if compensate {
+            ctrl = ctrl.with_compensation(act.low_level()).unwrap();
+        }
+        let mut safe = Safe::new(ctrl, Some(limits)).unwrap();
+        let mut plant = Plant::new(&m, act, Posture::new(0.3, 0.0, 0.0));
+        let mut prev: Vec<WheelCommand> = plant.wheels().to_vec();
+        let (mut held, mut late) = (0, 0.0f64);
+        for k in 0..60_000 {
+            let t = k as f64 * DT;
+            let s = r.sample(t);
+            if t > 50.0 {
+                late = late.max((s.x - plant.posture.x).hypot(s.y - plant.posture.y));
+            }
+            let p = plant.posture;
+            let out = safe.step(Inputs::new(Some(&s), &p)).unwrap();
+            held += usize::from(out.status != Status::Tracking);
+            for (w, q) in out.wheels.iter().zip(&prev) {
+                assert!(w.phi_dot().abs() <= 8.0 + 1e-9, "step {k}: {w:?}");
+                assert!((w.phi_dot() - q.phi_dot()).abs() <= 20.0 * DT + 1e-9, "step {k}");
+                if let (Some(b), Some(c)) = (w.beta(), q.beta()) {
+                    assert!((b - c).abs() <= DT + 1e-12, "step {k}: {b} after {c}");
+                }
+            }
+            prev = out.wheels.to_vec();
+            plant.step(&prev, DT).unwrap();
+        }
+        if compensate {
+            assert!(held < 1000 && late < 1e-6, "{held} steps held, {late} m");
+        } else {
+            assert!(held > 59_000 && late > 0.5, "{held} steps held, {late} m");
+        }
+    }
+}
+
+/// On the fixed axle (a differential drive, R on its axle) the heading loop is
+/// differentiated too: with the paper's traction loops on a circle of 3 m at 0.3 m/s,
+/// from 0.1 m off, the plain loop at a = 1 1/s still misses by 1.09 m after 50 s while
+/// the compensated one is at rounding (6e-14 m measured).
+#[test]
+fn the_heading_loop_is_compensated_on_the_axle() {
+    let m = common::catalogue()
+        .into_iter()
+        .find(|(_, m)| m.description.name == "differential_drive")
+        .unwrap()
+        .1;
+    let act = Actuators::PAPER_FORKLIFT;
+    let circle = Circle { cx: 0.0, cy: 0.0, radius: 3.0, speed: 0.3, phase: -FRAC_PI_2 };
+    let start = Posture::new(0.1, -3.05, 0.0);
+    let late = |comp: bool| {
+        let mut ctrl = Controller::new(&m, &[1.0], DT).unwrap();
+        if comp {
+            ctrl = ctrl.with_compensation(act.low_level()).unwrap();
+        }
+        let mut plant = Plant::new(&m, act, start);
+        run(&mut ctrl, &mut plant, &circle, 60.0, 10, |_| {}).unwrap().envelope(50.0, 61.0, false)
+    };
+    let (plain, comp) = (late(false), late(true));
+    assert!(plain > 0.5 && comp < 1e-9, "plain {plain} m, compensated {comp} m");
+}
