@@ -1026,6 +1026,35 @@ impl<F: Float> DeadReckoning<F> {
 mod tests {
     use super::*;
 
+    /// The model's exact step of x'' + 2 zeta wn x' + wn^2 x = 0, under-, critically and
+    /// over-damped, against RK4 with a step a thousand times finer.
+    #[test]
+    fn second_order_steps_are_exact_in_every_damping() {
+        for zeta in [0.2, 0.517, 1.0, 1.0 + 5e-7, 2.5] {
+            let t = SecondOrder { natural_frequency: 2.2, damping: zeta };
+            let (wn, sigma) = (2.2, 2.2 * zeta);
+            let f = |y: f64, r: f64| (r, -2.0 * sigma * r - wn * wn * y);
+            let (mut y, mut r) = (0.7, -1.3);
+            let h = 1e-5;
+            for _ in 0..50_000 {
+                let (k1, l1) = f(y, r);
+                let (k2, l2) = f(y + h / 2.0 * k1, r + h / 2.0 * l1);
+                let (k3, l3) = f(y + h / 2.0 * k2, r + h / 2.0 * l2);
+                let (k4, l4) = f(y + h * k3, r + h * l3);
+                y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+                r += h / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+            }
+            let (ye, re) = second_order_step(t, 0.7, -1.3, 0.5);
+            // Near zeta = 1 the critical form stands in for both: its error is of the
+            // order of |zeta - 1|.
+            let tol = if (zeta - 1.0f64).abs() < 1e-3 { 1e-6 } else { 1e-12 };
+            assert!(
+                (ye - y).abs() < tol && (re - r).abs() < tol,
+                "zeta {zeta}: {ye} {re}, {y} {r}"
+            );
+        }
+    }
+
     #[test]
     fn arc_step_follows_the_circle() {
         // u = 1 m/s, w = 1 rad/s: a unit circle about (0, 1) from the origin.
