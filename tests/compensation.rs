@@ -390,3 +390,63 @@ fn the_heading_loop_is_compensated_on_the_axle() {
     let (plain, comp) = (late(false), late(true));
     assert!(plain > 0.5 && comp < 1e-9, "plain {plain} m, compensated {comp} m");
 }
+
+/// A derived controller in single precision (what a Cortex-M4F runs) compensates as its
+/// double-precision twin does, stepped on the twin's closed loop (the postures it sees,
+/// cast) for 20 s: the kinematic rates agree within 1e-5 of the commands' size and the
+/// angles within 1e-5 rad (f32's tolerance, 64 epsilons, is 7.6e-6; 3.8e-6 and 7.7e-6
+/// measured); the sent rates within 2 / (wn^2 T) times that, 4e-3, since the backward
+/// difference of phi_ddot divides two roundings by T (1.5e-4 measured).
+#[test]
+fn single_precision_compensates_as_double_does() {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml")]
+    struct Fork;
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/forklift.yaml", float = "f32")]
+    struct Fork32;
+    let act = Actuators::PAPER_FORKLIFT;
+    let low = act.low_level();
+    let low32 = LowLevel {
+        steering: low.steering as f32,
+        traction: low.traction.map(|t| SecondOrder {
+            natural_frequency: t.natural_frequency as f32,
+            damping: t.damping as f32,
+        }),
+    };
+    let mut c64 = Controller::new(Fork, &[2.0], DT).unwrap().with_compensation(low).unwrap();
+    let mut c32 =
+        Controller::new(Fork32, &[2.0f32], DT as f32).unwrap().with_compensation(low32).unwrap();
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 20.0 };
+    let r32 = Line { x0: 0.0f32, y0: 0.0, heading: FRAC_PI_2 as f32, speed: 0.5, duration: 20.0 };
+    let mut plant = Plant::new(Fork, act, Posture::new(0.3, 0.0, 0.0));
+    // The worst difference of the compensated rates (relative to the commands' size),
+    // of the kinematic ones, and of the angles.
+    let (mut sent, mut kinematic, mut angles) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..20_000 {
+        let t = k as f64 * DT;
+        let p = plant.posture;
+        let p32 = Posture::new(p.x as f32, p.y as f32, p.theta as f32);
+        let wheels: Vec<WheelCommand> = c64.step(&r.sample(t), &p, &[]).unwrap().wheels.to_vec();
+        let w32 = c32.step(&r32.sample(t as f32), &p32, &[]).unwrap().wheels.to_vec();
+        let size = wheels.iter().map(|w| w.phi_dot().abs()).fold(1.0, f64::max);
+        let pairs = [(&wheels[..], &w32[..]), (c64.kinematic_commands(), c32.kinematic_commands())];
+        for (j, (w, v)) in pairs.into_iter().enumerate() {
+            for (a, b) in w.iter().zip(v) {
+                let d = (a.phi_dot() - f64::from(b.phi_dot())).abs() / size;
+                if j == 0 {
+                    sent = sent.max(d)
+                } else {
+                    kinematic = kinematic.max(d)
+                }
+                if let (Some(x), Some(y)) = (a.beta(), b.beta()) {
+                    angles = angles.max((x - f64::from(y)).abs());
+                }
+            }
+        }
+        plant.step(&wheels, DT).unwrap();
+    }
+    let wn = low.traction.unwrap().natural_frequency;
+    assert!(kinematic < 1e-5 && angles < 1e-5, "{kinematic} {angles}");
+    assert!(sent < 2.0 / (wn * wn * DT) * 1e-5, "{sent}");
+}
