@@ -51,7 +51,17 @@ pub fn simulate(
         let title = format!("{}: {}", model.description.name, run.reference);
         wmr_sim::report::svg(model, &trace, &title, path).map_err(|e| format!("error: {e}"))?;
     }
-    Ok(wmr_sim::report::summary(model, &model.description.name, &trace, poles.0, &stops))
+    let mut out = wmr_sim::report::summary(model, &model.description.name, &trace, poles.0, &stops);
+    if let Some(low) = compensation(run, &actuators(run)?)? {
+        let traction = low.traction.map_or("ideal".to_string(), |t| {
+            format!("wn {:.4} rad/s, zeta {:.4}", t.natural_frequency, t.damping)
+        });
+        out.push_str(&format!(
+            "compensating the low level: steering tau {:.4} s, traction {traction}\n",
+            low.steering
+        ));
+    }
+    Ok(out)
 }
 
 /// `wmr sweep`: whether the errors converge, pole by pole.

@@ -49,7 +49,8 @@ fn the_sweep_with_and_without_compensation() {
     assert!(off.contains("every pole up to a = 40.000 1/s converges"), "{off}");
 }
 
-/// A compensated simulation's summary is the plain one's format; at a = 2 1/s the plain
+/// A compensated simulation's summary is the plain one's format, with the model it
+/// compensates (tau = 1.5 s / 4, wn = 4 / (zeta 3.5 s)); at a = 2 1/s the plain
 /// loop ends 1.8 mm off along the line (it still rings), the compensated one at rounding.
 #[test]
 fn simulate_compensated() {
@@ -61,6 +62,8 @@ fn simulate_compensated() {
         let out = wmr(&args);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let text = String::from_utf8(out.stdout).unwrap();
+        let said = "compensating the low level: steering tau 0.3750 s, traction wn 2.2109 rad/s";
+        assert_eq!(text.contains(said), !extra.is_empty(), "{text}");
         // The final errors, the summary's fourth column.
         let last = |c: &str| {
             let row = text.lines().find(|l| l.starts_with(c)).unwrap();
