@@ -229,7 +229,8 @@ impl<K: Kinematics> Controller<K> {
         self.dt
     }
 
-    /// The steering angles the controller holds (previous commands; sensed castors).
+    /// The steering angles the controller holds (its previous kinematic commands, before
+    /// compensation; sensed castors).
     pub fn angles(&self) -> &[K::Float] {
         &self.angles[..self.n]
     }
@@ -684,7 +685,9 @@ impl<F: Float> LowLevel<F> {
 /// rate's second derivative) `phi_dddot`: the loops' inverse applied to the command.
 /// A first-order steering loop takes beta + tau beta_dot (clamped to the wheel's range,
 /// as the loop would clamp it); a second-order traction loop phi_dot + (2 zeta / wn)
-/// phi_ddot + phi_dddot / wn^2. With ideal loops the command is returned as it is.
+/// phi_ddot + phi_dddot / wn^2 (every driven wheel's rotation). A castor's steering rate
+/// passes as it is (the simulator steers castors ideally). With ideal loops the command
+/// is returned as it is.
 pub fn feedforward<F: Float>(
     model: &LowLevel<F>,
     spec: &WheelSpec<F>,
