@@ -256,7 +256,11 @@ impl<K: Kinematics> Controller<K> {
     /// refused sends the velocity level's commands.
     ///
     /// Only steering angles are bounded (clamped to their ranges): wrap the controller in
-    /// [`crate::Safe`] for the robot's limits. Refused where the traction is modelled for
+    /// [`crate::Safe`] for the robot's limits. The modelled loops follow the controller's
+    /// own commands, not the scaled ones `Safe` sends: a model that does not wind up
+    /// under the limits. (Following what was sent was measured worse: the forklift at a =
+    /// 4.6 1/s behind 3 rad/s^2 and 0.3 rad/s comes within 1 mm of the line in 12.1 s this
+    /// way, and not in 60 s that way.) Refused where the traction is modelled for
     /// robots with a driven castor whose steering is passive: its rotation depends on the
     /// swing the actual motion makes, which the acceleration level does not differentiate.
     pub fn with_compensation(mut self, model: LowLevel<K::Float>) -> Result<Self, ControlError> {
