@@ -65,7 +65,7 @@ pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelC
 /// Inverse kinematics: every wheel's command for a robot velocity at a posture, into
 /// `out` (one entry per wheel); `angles` holds per wheel the previous steering angle
 /// (orientable) or the sensed one (castor); other entries are ignored. Where the plan
-/// decides the flips for the robot ([`Flip::Robot`]), [`flip_robot`] does.
+/// decides the flips for the robot ([`Flip::Robot`]), [`crate::steer::flip_robot`] does.
 pub fn inverse_into<F: Float>(
     plan: &Plan<F>,
     posture: &Posture<F>,
