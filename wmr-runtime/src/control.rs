@@ -317,7 +317,13 @@ impl<K: Kinematics> Controller<K> {
     /// The last step's kinematic commands: the inverse kinematics of the control
     /// velocity, before compensation and cosine scaling.
     pub fn kinematic_commands(&self) -> &[WheelCommand<K::Float>] {
-        &self.kinematic[..self.n]
+        if self.modifies() { &self.kinematic[..self.n] } else { &self.wheels[..self.n] }
+    }
+
+    /// Whether the commands sent differ from the kinematic ones (else those are not
+    /// copied aside: the plain step stays as cheap as it was).
+    fn modifies(&self) -> bool {
+        self.compensation.is_some() || self.cosine_scaling
     }
 
     /// One step: eq. (5) from the reference sample and the estimated posture, then the
@@ -355,9 +361,9 @@ impl<K: Kinematics> Controller<K> {
             }
         }
         let n = self.n;
-        // The modelled low level moves under the commands sent last.
-        let mut compensation = self.compensation.take();
-        let predicted = compensation.as_mut().and_then(|c| {
+        // The modelled low level moves under the commands sent last. (The compensation's
+        // state is borrowed where it lies: moving it out and back copied 1.4 kB a step.)
+        let predicted = self.compensation.as_mut().and_then(|c| {
             c.advance(&self.kin, n, self.dt);
             c.predicted(&self.kin, estimate.theta, &self.angles[..n])
         });
@@ -376,10 +382,7 @@ impl<K: Kinematics> Controller<K> {
             self.kin.inverse_into(estimate, &velocity, &self.angles[..n], &mut self.wheels[..n]);
         let rates = match result {
             Ok(rates) => rates,
-            Err(e) => {
-                self.compensation = compensation;
-                return Err(ControlError::Kinematics(e));
-            }
+            Err(e) => return Err(ControlError::Kinematics(e)),
         };
         let stopped = r.hold && !self.turns_in_place();
         if stopped {
@@ -388,17 +391,27 @@ impl<K: Kinematics> Controller<K> {
                 *w = w.at_rest();
             }
         }
-        self.kinematic[..n].copy_from_slice(&self.wheels[..n]);
-        if let Some(c) = &mut compensation {
-            let reference_acceleration = c.reference_acceleration(r, self.dt);
-            let acceleration = match (aux, predicted) {
-                (Some(aux), Some(p)) => {
-                    let heading = estimate.theta;
-                    let parts = (&velocity, &rates, &aux, &p);
-                    Some(self.acceleration(r, heading, parts, reference_acceleration, c))
-                }
+        if self.modifies() {
+            self.kinematic[..n].copy_from_slice(&self.wheels[..n]);
+        }
+        // The reference's and the heading loop's differences first, then the
+        // acceleration (which reads the controller), then the state again.
+        let differences = self.compensation.as_mut().map(|c| {
+            let reference = c.reference_acceleration(r, self.dt);
+            let chi_rate_dot = match (aux, predicted) {
+                (Some(aux), Some(_)) => Some(c.chi_rate_dot(aux.chi_rate, self.dt)),
                 _ => None,
             };
+            (reference, chi_rate_dot)
+        });
+        let acceleration = match (differences, aux, predicted) {
+            (Some((reference, Some(chi_rate_dot))), Some(aux), Some(p)) => {
+                let parts = (&velocity, &rates, &aux, &p);
+                Some(self.acceleration(r, estimate.theta, parts, reference, chi_rate_dot))
+            }
+            _ => None,
+        };
+        if let Some(c) = self.compensation.as_mut() {
             let mut accelerations = [WheelAcceleration::ZERO; MAX_WHEELS];
             let mut scratch = self.wheels;
             let solved = acceleration.is_some_and(|a| {
@@ -440,16 +453,16 @@ impl<K: Kinematics> Controller<K> {
                 }
             }
         }
-        for i in 0..n {
-            if let WheelCommand::Orientable(c) = self.kinematic[i] {
-                self.angles[i] = c.beta;
+        let kinematic = if self.modifies() { &self.kinematic } else { &self.wheels };
+        for (angle, k) in self.angles[..n].iter_mut().zip(&kinematic[..n]) {
+            if let WheelCommand::Orientable(c) = k {
+                *angle = c.beta;
             }
         }
-        if let Some(c) = &mut compensation {
+        if let Some(c) = self.compensation.as_mut() {
             c.sent[..n].copy_from_slice(&self.wheels[..n]);
             c.started = true;
         }
-        self.compensation = compensation;
         let velocity = if stopped {
             Rates { vx: K::Float::ZERO, vy: K::Float::ZERO, omega: K::Float::ZERO }
         } else {
@@ -479,7 +492,7 @@ impl<K: Kinematics> Controller<K> {
             &Rates<K::Float>,
         ),
         reference: [K::Float; 3],
-        c: &mut Compensation<K::Float>,
+        chi_rate_dot: K::Float,
     ) -> Acceleration<K::Float> {
         let a = self.poles;
         let mut d = [
@@ -511,8 +524,7 @@ impl<K: Kinematics> Controller<K> {
             } else {
                 r.w_t
             };
-            let alpha =
-                c.chi_rate_dot(aux.chi_rate, self.dt) + self.heading_pole * (chi_dot - p.omega);
+            let alpha = chi_rate_dot + self.heading_pole * (chi_dot - p.omega);
             let omega = rates.omega;
             return Acceleration::new(
                 along_dot * co - along * omega * s,
