@@ -115,7 +115,15 @@ pub fn calibrate(model: &Model, log: &str, window: f64) -> Result<String, String
     let text =
         std::fs::read_to_string(log).map_err(|e| format!("error: cannot read {log}: {e}"))?;
     let log = Log::parse(model, &text).map_err(|e| format!("error: {log}: {e}"))?;
-    let c = fit(&log, window, |scale| scaled(model, scale)).map_err(|e| format!("error: {e}"))?;
+    // A skid-steer base turns by the lever CHI b / 2 alone (its virtual axle through the
+    // wheels' centre), so its track and icr_factor cannot be told apart: the one scale
+    // fitted is CHI's.
+    let skid = model.description.skid_steer.map(|s| s.icr_factor);
+    let build = |k: f64| match skid {
+        Some(chi) => with_icr_factor(model, chi * k),
+        None => scaled(model, k),
+    };
+    let c = fit(&log, window, build).map_err(|e| format!("error: {e}"))?;
     use std::fmt::Write as _;
     let mut out = format!(
         "{}: {} samples over {:.3} s, fitted on {:.1} s windows ({} by {})\n",
@@ -135,11 +143,24 @@ pub fn calibrate(model: &Model, log: &str, window: f64) -> Result<String, String
         let _ =
             writeln!(out, "{:<16} {:>10.5} {:>10.5} {:>9.5}", w.name, w.radius, w.radius * k, k);
     }
-    let _ = writeln!(
-        out,
-        "geometry scale (track, wheelbase, every position): {:.5} (positions x {:.5})",
-        c.geometry, c.geometry
-    );
+    match skid {
+        Some(chi) => {
+            let _ = writeln!(
+                out,
+                "icr_factor (skid steer; the track acts through it alone): {:.5} -> {:.5} (x {:.5})",
+                chi,
+                chi * c.geometry,
+                c.geometry
+            );
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "geometry scale (track, wheelbase, every position): {:.5} (positions x {:.5})",
+                c.geometry, c.geometry
+            );
+        }
+    }
     let _ = writeln!(
         out,
         "systematic error (dead reckoning over the log, end point): before {:.4e} m, after {:.4e} m ({:.1}x smaller)",
@@ -148,6 +169,19 @@ pub fn calibrate(model: &Model, log: &str, window: f64) -> Result<String, String
         c.before / c.after.max(1e-300)
     );
     Ok(out)
+}
+
+/// The model with another skid-steer `icr_factor` (the fit may try one below the
+/// parser's bound of 1: the ICR model holds for any positive one).
+pub fn with_icr_factor(model: &Model, chi: f64) -> Result<Model, String> {
+    if !(chi.is_finite() && chi > 0.0) {
+        return Err(format!("the fit reached icr_factor {chi}: the log does not fix the turn"));
+    }
+    let mut d = model.description.clone();
+    d.skid_steer = Some(wmr::model::description::SkidSteer { icr_factor: chi });
+    let class = wmr::model::classify::classify(&d).map_err(|e| e.to_string())?;
+    let plan = Box::new(wmr::model::plan::plan(&d, &class));
+    Ok(Model { description: d, class, plan })
 }
 
 /// The model with every position (and castor offset) scaled.

@@ -656,6 +656,46 @@ fn calibrate_finds_the_radius_and_the_track() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A skid-steer base turns by the lever CHI b / 2, so the calibration fits its
+/// `icr_factor` (the track acts through it alone): a log of a Husky-class base whose
+/// floor skids 4 % more than the file says (CHI 1.95 for 1.875) gives back 1.95, and the
+/// radii, which are right, stay at factor 1.
+#[test]
+fn calibrate_finds_the_icr_factor_of_a_skid_steer_base() {
+    let dir = std::env::temp_dir().join(format!("wmr-cal-skid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo_root().join("robots/skid_steer.yaml"))
+        .unwrap()
+        .replace("icr_factor: 1.875", "icr_factor: 1.95");
+    let truth = dir.join("truth.yaml");
+    std::fs::write(&truth, text).unwrap();
+    let log = dir.join("run.csv");
+    let out = wmr(&[
+        "simulate",
+        truth.to_str().unwrap(),
+        "--reference",
+        "polyline:0.5;0,0;4,0;4,-4;0,-4;0,0;4,0;4,4;0,4;0,0",
+        "--dt",
+        "0.01",
+        "--csv",
+        log.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = wmr(&["calibrate", "robots/skid_steer.yaml", "--log", log.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    println!("{text}");
+    assert!(
+        text.contains("icr_factor (skid steer; the track acts through it alone): 1.87500 -> 1.95000 (x 1.04000)"),
+        "{text}"
+    );
+    for wheel in ["front_left", "front_right", "rear_left", "rear_right"] {
+        let line = text.lines().find(|l| l.starts_with(wheel)).unwrap();
+        assert!(line.ends_with("1.00000"), "{line}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// The car's odometry keeps its rear axle from sliding whatever the readings (the
 /// fixed wheels' sliding constraint holds exactly): the command of the issue prints a
 /// zero lateral speed, and the residual shows the readings' disagreement.
