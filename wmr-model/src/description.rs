@@ -30,10 +30,10 @@ use crate::locate::{Seg, Target, locate};
 use keys::TOP_KEYS;
 use serde_yaml::{Mapping, Value};
 use values::{closest, describe, list};
-use wmr_runtime::WheelKind;
+use wmr_runtime::{LimitKey, WheelKind};
 
-/// The most wheels a description may have.
-pub const MAX_WHEELS: usize = 16;
+/// The most wheels a description may have: the runtime's bound (its fixed-size arrays).
+pub use wmr_runtime::MAX_WHEELS;
 
 /// The longest wheel name, in characters: generated error types carry the name inline,
 /// so that reporting an error never allocates.
@@ -152,19 +152,16 @@ impl Wheel {
     }
 }
 
-/// The keys of `limits`, each a positive number in SI units.
-const LIMIT_KEYS: &[&str] = &[
-    "wheel_speed",
-    "wheel_acceleration",
-    "steering_rate",
-    "linear_speed",
-    "angular_speed",
-    "linear_acceleration",
-    "angular_acceleration",
-    "linear_jerk",
-    "angular_jerk",
-    "timeout",
-];
+/// The keys of `limits`, each a positive number in SI units: the runtime's one table.
+const LIMIT_KEYS: [&str; LimitKey::ALL.len()] = {
+    let mut names = [""; LimitKey::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = LimitKey::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// Reads and validates a description. `file` is the name used in diagnostics.
 pub fn parse(file: &str, text: &str) -> Result<Description, Errors> {
@@ -361,16 +358,17 @@ impl<'a> Checker<'a> {
                 vec![Seg::Key("limits")],
                 Target::Value,
                 None,
-                format!("`limits` must be a mapping of {}, found {found}", list(LIMIT_KEYS)),
+                format!("`limits` must be a mapping of {}, found {found}", list(&LIMIT_KEYS)),
             );
             return out;
         };
         let at = [Seg::Key("limits")];
-        self.unknown_keys(map, &at, LIMIT_KEYS, None);
+        self.unknown_keys(map, &at, &LIMIT_KEYS, None);
         for (k, value) in map {
-            let Some(key) = k.as_str().and_then(|k| LIMIT_KEYS.iter().find(|l| **l == k)) else {
+            let Some(limit) = k.as_str().and_then(LimitKey::from_name) else {
                 continue;
             };
+            let key = limit.name();
             let path = vec![Seg::Key("limits"), Seg::Key(key)];
             let Some(x) = self.number(value, path.clone(), None, key) else { continue };
             if x <= 0.0 {
@@ -382,19 +380,7 @@ impl<'a> Checker<'a> {
                 );
                 continue;
             }
-            let slot = match *key {
-                "wheel_speed" => &mut out.wheel_speed,
-                "wheel_acceleration" => &mut out.wheel_acceleration,
-                "steering_rate" => &mut out.steering_rate,
-                "linear_speed" => &mut out.linear_speed,
-                "angular_speed" => &mut out.angular_speed,
-                "linear_acceleration" => &mut out.linear_acceleration,
-                "angular_acceleration" => &mut out.angular_acceleration,
-                "linear_jerk" => &mut out.linear_jerk,
-                "angular_jerk" => &mut out.angular_jerk,
-                _ => &mut out.timeout,
-            };
-            *slot = Some(x);
+            out.set(limit, Some(x));
         }
         out
     }

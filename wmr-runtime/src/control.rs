@@ -519,7 +519,7 @@ impl<K: Kinematics> Controller<K> {
             let along = velocity.vx * co + velocity.vy * s;
             let along_dot = d[0] * co + d[1] * s + p.omega * (-w[0] * s + w[1] * co);
             let norm2 = w[0] * w[0] + w[1] * w[1];
-            let chi_dot = if norm2.sqrt() > K::Float::from_f64(1e-9) {
+            let chi_dot = if norm2.sqrt() > K::Float::STANDSTILL {
                 (w[0] * d[1] - w[1] * d[0]) / norm2
             } else {
                 r.w_t
@@ -572,7 +572,7 @@ impl<K: Kinematics> Controller<K> {
                 let (s, c) = (h.sin(), h.cos());
                 let along = vx * c + vy * s;
                 let mut err = K::Float::ZERO;
-                if vx.hypot(vy) > K::Float::from_f64(1e-9) {
+                if vx.hypot(vy) > K::Float::STANDSTILL {
                     err = wrap(vy.atan2(vx) - h);
                     let half = F2::<K::Float>::half_pi();
                     if err > half {
@@ -590,7 +590,7 @@ impl<K: Kinematics> Controller<K> {
                 let dvx = -r.w_t * r.vy + a[0] * (r.vx - along * c);
                 let dvy = r.w_t * r.vx + a[1] * (r.vy - along * s);
                 let norm2 = vx * vx + vy * vy;
-                let chi_rate = if vx.hypot(vy) > K::Float::from_f64(1e-9) {
+                let chi_rate = if vx.hypot(vy) > K::Float::STANDSTILL {
                     (vx * dvy - vy * dvx) / norm2
                 } else {
                     r.w_t

@@ -523,7 +523,10 @@ pub fn two_quadrant<F: Float>((lo, hi): (F, F)) -> bool {
 /// Whether a steering range reaches at most one of the branches beta, beta +/- pi: it
 /// is narrower than a half turn ([`Branch::Narrow`]).
 pub fn narrow<F: Float>((lo, hi): (F, F)) -> bool {
-    hi - lo < F::PI - F::from_f64(1.0e-9)
+    // 1e-9 in f64; the angle tolerance where the float type cannot hold that (in f32 a
+    // half turn cast from f64 may come out an ulp short of pi: still a half turn).
+    let (fine, coarse) = (F::from_f64(1.0e-9), F::ANGLE_TOLERANCE);
+    hi - lo < F::PI - if fine > coarse { fine } else { coarse }
 }
 
 /// Whether an orientable wheel steering within `range` may take either branch (no
@@ -968,4 +971,30 @@ impl<F: Float> Plan<F> {
         skid_steer: false,
         flip: Flip::PerWheel,
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A half turn stays a half turn in f32: cast from f64, its width may come out an
+    /// ulp short of pi (the old `pi - 1e-9`, which rounds to pi in f32, called such a
+    /// range narrow), and the two-quadrant range stays two-quadrant.
+    #[test]
+    fn range_rules_agree_across_float_types() {
+        let mut short = 0;
+        for k in 0..200 {
+            let lo = -3.0 + 0.0271 * k as f64;
+            let (lo32, hi32) = (lo as f32, (lo + core::f64::consts::PI) as f32);
+            short += usize::from(hi32 - lo32 < core::f32::consts::PI);
+            assert!(!narrow((lo, lo + core::f64::consts::PI)));
+            assert!(!narrow((lo32, hi32)), "[{lo32}, {hi32}] is a half turn");
+            assert!(narrow((lo32, hi32 - 1e-3)), "[{lo32}, {}] is narrower", hi32 - 1e-3);
+        }
+        assert!(short > 10, "only {short} ranges came out short in f32");
+        let half = core::f64::consts::FRAC_PI_2;
+        assert!(two_quadrant((-half, half)));
+        assert!(two_quadrant((-half as f32, half as f32)));
+        assert!(!two_quadrant((-half as f32, half as f32 + 1e-3)));
+    }
 }

@@ -490,7 +490,9 @@ impl<K: Kinematics> Safe<K> {
             lo = max(lo, x);
             hi = min(hi, y);
         }
-        (lo <= hi + K::Float::from_f64(1e-12)).then_some((lo, hi))
+        // 1e-12 of slack in f64, a few ulps where the float type cannot hold that.
+        let slack = max(K::Float::from_f64(1e-12), K::Float::from_f64(4.0) * K::Float::EPSILON);
+        (lo <= hi + slack).then_some((lo, hi))
     }
 
     /// The largest s in [0, upper] within every limit (jerk as near as they allow), or
