@@ -6,7 +6,8 @@ description: >
   skidding: the treads' instantaneous centres of rotation lie further out than the
   wheels (Mandow et al., IROS 2007), icr_factor CHI = 1.875: the multiplier Clearpath's
   husky_control (ROS 1 branches) applies to the track read from the URDF, i.e. an
-  effective track of 1.07 m. Calibrate it on your own floor.
+  effective track of 1.07 m. Measure it on your own floor (`wmr calibrate` fits it to a
+  logged run).
 angles: degrees
 skid_steer: {icr_factor: 1.875}
 wheels:

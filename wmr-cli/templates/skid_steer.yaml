@@ -11,6 +11,7 @@ angles: degrees              # every angle in this file is in degrees (default: 
 skid_steer:
   icr_factor: 1              # 1: the ideal model; a real base turns as if its
                              # track were wider (about 1.4 to 2): measure it on your floor
+                             # (`wmr calibrate` fits it to a logged run)
 wheels:
   - name: front_left
     kind: fixed              # every wheel of a skid-steer base is fixed
