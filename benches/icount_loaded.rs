@@ -1,0 +1,111 @@
+//! Instruction counts (not time) of the inverse kinematics derived at compile time
+//! against the same robots loaded at run time (`wmr::model::Model` through
+//! `wmr::Kinematics`), on the inputs of `benches/kinematics.rs`: 10 000 calls each in
+//! out-of-line loops, one per robot and form, for `valgrind --tool=callgrind
+//! --toggle-collect=<loop>` (`bash benches/icount_loaded.sh` runs them all). Timing on
+//! a shared machine is noisier than the ratio it would measure; these counts repeat.
+//! Run alone it only checks that both forms agree.
+
+use std::hint::black_box;
+use wmr::model::Model;
+use wmr::{Commands, Kinematics, Posture, Robot, Velocity, WheelCommand, WheelKind, WmrController};
+
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml")]
+struct Forklift;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/car.yaml")]
+struct Car;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/mecanum.yaml")]
+struct Mecanum;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/swerve.yaml")]
+struct Swerve;
+
+const N: usize = 10_000;
+
+/// As `benches/kinematics.rs`: full velocities for full maneuverability, (vx, vy) where
+/// omega is completed, along the rolling direction where the origin is on the axle.
+fn inputs<R: Robot<Float = f64>>() -> Vec<(Posture, Velocity)> {
+    let info = R::INFO;
+    (0..N)
+        .map(|i| {
+            let t = i as f64 * 0.37;
+            let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
+            let (vx, vy, w) = (0.5 * t.cos(), 0.5 + 0.2 * t.sin(), 0.1 * t.sin());
+            let v = match (info.rolling_direction, info.robot_type.full_maneuverability()) {
+                (_, true) => Velocity::new(vx, vy, w),
+                (Some(d), false) => {
+                    let h = p.theta + d;
+                    Velocity::new(vy * h.cos(), vy * h.sin(), w)
+                }
+                (None, false) => Velocity::linear(vx, vy),
+            };
+            (p, v)
+        })
+        .collect()
+}
+
+fn model(name: &str) -> Model {
+    Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
+        .expect("catalogue robot")
+}
+
+macro_rules! loops {
+    ($robot:ident, $derived:ident, $loaded:ident) => {
+        #[inline(never)]
+        fn $derived(xs: &[(Posture, Velocity)]) -> f64 {
+            let sensed = <$robot as Robot>::Sensed::default();
+            let mut acc = 0.0;
+            for (p, v) in xs {
+                if let Ok(s) = $robot::inverse(black_box(p), v, &sensed) {
+                    acc += s.velocity.omega;
+                    for i in 0..<$robot as Robot>::INFO.wheels.len() {
+                        acc += s.command.wheel(i).map_or(0.0, |c| c.phi_dot());
+                    }
+                }
+            }
+            acc
+        }
+
+        #[inline(never)]
+        fn $loaded(m: &Model, xs: &[(Posture, Velocity)]) -> f64 {
+            let angles = m.initial_angles();
+            let mut out = [WheelCommand::rest(WheelKind::Fixed, 0.0); 16];
+            let n = angles.len();
+            let mut acc = 0.0;
+            for (p, v) in xs {
+                if let Ok(r) = m.inverse_into(black_box(p), v, &angles, &mut out[..n]) {
+                    acc += r.omega;
+                    for c in &out[..n] {
+                        acc += c.phi_dot();
+                    }
+                }
+            }
+            acc
+        }
+    };
+}
+
+loops!(Forklift, derived_forklift_loop, loaded_forklift_loop);
+loops!(Car, derived_car_loop, loaded_car_loop);
+loops!(Mecanum, derived_mecanum_loop, loaded_mecanum_loop);
+loops!(Swerve, derived_swerve_loop, loaded_swerve_loop);
+
+fn main() {
+    let check = |name: &str, a: f64, b: f64| {
+        assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{name}: derived {a}, loaded {b}");
+    };
+    let (m, xs) = (model("forklift"), inputs::<Forklift>());
+    check("forklift", derived_forklift_loop(&xs), loaded_forklift_loop(&m, &xs));
+    let (m, xs) = (model("car"), inputs::<Car>());
+    check("car", derived_car_loop(&xs), loaded_car_loop(&m, &xs));
+    let (m, xs) = (model("mecanum"), inputs::<Mecanum>());
+    check("mecanum", derived_mecanum_loop(&xs), loaded_mecanum_loop(&m, &xs));
+    let (m, xs) = (model("swerve"), inputs::<Swerve>());
+    check("swerve", derived_swerve_loop(&xs), loaded_swerve_loop(&m, &xs));
+}
