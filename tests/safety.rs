@@ -601,6 +601,54 @@ fn per_step_limits_use_the_measured_sample_time() {
     }
 }
 
+/// The measured dt reaches the controller too: its integral action integrates the
+/// error over the time that passed, not over the nominal period. A mecanum held 0.1 m
+/// from a still reference, its loop running at 2 ms where 1 ms was planned: after k
+/// steps the integral is 0.1 k 2 ms (the control velocity a e + k_i e t, t = 2 ms k),
+/// through `Safe` and through `Controller::step_measured` alike, where the nominal one
+/// would have integrated half of it. A bad measured dt is refused, nothing changed.
+#[test]
+fn the_integral_action_integrates_over_the_measured_time() {
+    use wmr::control::Integral;
+    let m = robot("mecanum");
+    let (a, ki, e, dt) = (1.0, 0.5, 0.1, 2e-3);
+    let still = wmr::Sample {
+        x: e,
+        y: 0.0,
+        theta: 0.0,
+        vx: 0.0,
+        vy: 0.0,
+        omega: 0.0,
+        chi: 0.0,
+        v_t: 0.0,
+        w_t: 0.0,
+        kappa: 0.0,
+        hold: false,
+    };
+    let p = Posture::new(0.0, 0.0, 0.0);
+    let integral = Integral { gains: [ki; 3], limit: 10.0 };
+    let ctrl = Controller::new(&m, &[a], DT).unwrap().with_integral(integral).unwrap();
+    let mut safe = Safe::new(ctrl.clone(), Some(Limits::NONE)).unwrap();
+    let mut direct = ctrl.clone();
+    let mut nominal = ctrl;
+    for k in 1..=100 {
+        let expected = a * e + ki * e * dt * k as f64;
+        let out = safe.step(Inputs { dt: Some(dt), ..Inputs::new(Some(&still), &p) }).unwrap();
+        assert!((out.velocity.vx - expected).abs() < 1e-12, "step {k}: {:?}", out.velocity);
+        let out = direct.step_measured(&still, &p, &[], dt).unwrap();
+        assert!((out.velocity.vx - expected).abs() < 1e-12, "step {k}: {:?}", out.velocity);
+        let out = nominal.step(&still, &p, &[]).unwrap();
+        let half = a * e + ki * e * DT * k as f64;
+        assert!((out.velocity.vx - half).abs() < 1e-12, "step {k}: {:?}", out.velocity);
+    }
+    let before = format!("{direct:?}");
+    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        let err = direct.step_measured(&still, &p, &[], bad).unwrap_err();
+        assert_eq!(err.to_string(), format!("sample time {bad} s must be positive and finite"));
+    }
+    assert_eq!(format!("{direct:?}"), before);
+}
+
 /// Issue 17, item 5: a posture estimate older than the timeout brakes the robot as a
 /// stale reference does, within the deceleration limit, and tracking resumes when it is
 /// fresh again; a posture or reference beyond any physical size is a fault.

@@ -129,6 +129,9 @@ pub struct Controller<K: Kinematics> {
     integral: Option<Integral<K::Float>>,
     accumulated: [K::Float; 3],
     dt: K::Float,
+    /// This step's sample time: the nominal `dt`, or the measured one of
+    /// [`Controller::step_measured`].
+    step_dt: K::Float,
     angles: [K::Float; MAX_WHEELS],
     wheels: [WheelCommand<K::Float>; MAX_WHEELS],
     kinematic: [WheelCommand<K::Float>; MAX_WHEELS],
@@ -175,6 +178,7 @@ impl<K: Kinematics> Controller<K> {
             integral: None,
             accumulated: [K::Float::ZERO; 3],
             dt,
+            step_dt: dt,
             angles,
             wheels,
             kinematic: wheels,
@@ -336,6 +340,36 @@ impl<K: Kinematics> Controller<K> {
         estimate: &Posture<K::Float>,
         sensed: &[K::Float],
     ) -> Result<Output<'_, K::Float>, ControlError> {
+        self.step_dt = self.dt;
+        self.step_at(reference, estimate, sensed)
+    }
+
+    /// [`Controller::step`] where the loop measures its period: `dt` (s), the time since
+    /// the last step, integrates the integral action, moves a compensating controller's
+    /// model of the loops and takes the backward differences, and is the period
+    /// [`Controller::with_discretization`] discretizes over, in place of the nominal
+    /// sample time (which still bounds the poles). A `dt` that is not positive and finite
+    /// is refused, and nothing changes.
+    pub fn step_measured(
+        &mut self,
+        reference: &Sample<K::Float>,
+        estimate: &Posture<K::Float>,
+        sensed: &[K::Float],
+        dt: K::Float,
+    ) -> Result<Output<'_, K::Float>, ControlError> {
+        if !(dt.is_finite() && dt > K::Float::ZERO) {
+            return Err(ControlError::SampleTime(dt.to_f64()));
+        }
+        self.step_dt = dt;
+        self.step_at(reference, estimate, sensed)
+    }
+
+    fn step_at(
+        &mut self,
+        reference: &Sample<K::Float>,
+        estimate: &Posture<K::Float>,
+        sensed: &[K::Float],
+    ) -> Result<Output<'_, K::Float>, ControlError> {
         let r = reference;
         let finite = [r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.w_t].iter().all(|v| v.is_finite());
         if !finite {
@@ -364,7 +398,7 @@ impl<K: Kinematics> Controller<K> {
         // The modelled low level moves under the commands sent last. (The compensation's
         // state is borrowed where it lies: moving it out and back copied 1.4 kB a step.)
         let predicted = self.compensation.as_mut().and_then(|c| {
-            c.advance(&self.kin, n, self.dt);
+            c.advance(&self.kin, n, self.step_dt);
             c.predicted(&self.kin, estimate.theta, &self.angles[..n])
         });
         let (velocity, aux) = if r.hold {
@@ -374,7 +408,7 @@ impl<K: Kinematics> Controller<K> {
             (v, Some(aux))
         };
         let velocity = if self.discretize && !r.hold {
-            discretize_velocity(&velocity, estimate.theta, self.dt)
+            discretize_velocity(&velocity, estimate.theta, self.step_dt)
         } else {
             velocity
         };
@@ -397,9 +431,9 @@ impl<K: Kinematics> Controller<K> {
         // The reference's and the heading loop's differences first, then the
         // acceleration (which reads the controller), then the state again.
         let differences = self.compensation.as_mut().map(|c| {
-            let reference = c.reference_acceleration(r, self.dt);
+            let reference = c.reference_acceleration(r, self.step_dt);
             let chi_rate_dot = match (aux, predicted) {
-                (Some(aux), Some(_)) => Some(c.chi_rate_dot(aux.chi_rate, self.dt)),
+                (Some(aux), Some(_)) => Some(c.chi_rate_dot(aux.chi_rate, self.step_dt)),
                 _ => None,
             };
             (reference, chi_rate_dot)
@@ -437,7 +471,7 @@ impl<K: Kinematics> Controller<K> {
                         }
                         _ => false,
                     };
-                    let jerk = c.jerk(i, acc.phi_ddot, flipped, self.dt);
+                    let jerk = c.jerk(i, acc.phi_ddot, flipped, self.step_dt);
                     self.wheels[i] = feedforward(&c.model, &spec, self.kinematic[i], acc, jerk);
                 }
             } else {
@@ -555,7 +589,7 @@ impl<K: Kinematics> Controller<K> {
         let mut e = raw;
         if let Some(i) = self.integral {
             for k in 0..3 {
-                let acc = self.accumulated[k] + e[k] * self.dt;
+                let acc = self.accumulated[k] + e[k] * self.step_dt;
                 self.accumulated[k] = clamp(acc, i.limit);
                 e[k] = e[k] + i.gains[k] / a[k] * self.accumulated[k];
             }

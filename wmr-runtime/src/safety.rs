@@ -94,7 +94,9 @@ pub struct Inputs<'a, F> {
     /// last ones).
     pub sensed: &'a [F],
     /// The time since the previous step, as measured (s); `None`: the controller's
-    /// sample time. Every per-step limit (acceleration, jerk, steering rate) uses it.
+    /// sample time. Every per-step limit (acceleration, jerk, steering rate) uses it,
+    /// and so does the controller ([`Controller::step_measured`]: integral action,
+    /// compensation, discretization).
     pub dt: Option<F>,
 }
 
@@ -290,7 +292,7 @@ impl<K: Kinematics> Safe<K> {
         };
         let n = self.n;
         let mut wheels = self.wheels;
-        let velocity = match self.controller.step(reference, estimate, sensed) {
+        let velocity = match self.controller.step_measured(reference, estimate, sensed, dt) {
             Ok(o) => {
                 wheels[..n].copy_from_slice(o.wheels);
                 o.velocity
