@@ -11,10 +11,13 @@
 //! (`CC`, default `cc`) the C benchmark says so and is skipped; `CFLAGS` adds flags.
 //! Run: `cargo bench --bench c_forklift`.
 
+use common::{forklift_by_hand, inputs};
 use divan::{Bencher, black_box};
 use std::ffi::{CString, c_void};
 use std::path::PathBuf;
 use wmr::{Posture, Robot, Velocity, WmrController};
+
+mod common;
 
 fn main() {
     divan::main();
@@ -25,37 +28,6 @@ fn main() {
 struct Forklift;
 
 const N: usize = 1024;
-
-/// The inputs of `benches/kinematics.rs` for the forklift: postures and linear
-/// velocities that vary from call to call (omega is completed, eq. 12).
-fn inputs() -> Vec<(Posture, Velocity)> {
-    (0..N)
-        .map(|i| {
-            let t = i as f64 * 0.37;
-            let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
-            (p, Velocity::linear(0.5 * t.cos(), 0.5 + 0.2 * t.sin()))
-        })
-        .collect()
-}
-
-/// The hand-written floor of `benches/kinematics.rs` (the paper's closed forms
-/// (39)-(43) with e = 1.45 m, l12 = 0.46 m, l3 = 2.70 m, r = 0.229 m, r3 = 0.19 m),
-/// repeated here so that the three are timed in one run.
-fn forklift_by_hand(p: &Posture, v: &Velocity) -> Option<[f64; 5]> {
-    use wmr::Float;
-    let (s, c) = Float::sin_cos(p.theta);
-    let fwd = v.vx * c + v.vy * s;
-    let lat = -v.vx * s + v.vy * c;
-    let omega = -fwd / 1.45; // (39)
-    let phi1 = -(lat - 0.46 / 1.45 * fwd) / 0.229; // (40)
-    let phi2 = -(lat + 0.46 / 1.45 * fwd) / 0.229;
-    let a = (2.70 - 1.45) / 1.45 * fwd;
-    let beta3 = Float::atan(a / lat); // (41)
-    let phi3 = -Float::sqrt(a * a + lat * lat) / 0.19; // (42)
-    let phi3b = if lat < 0.0 { -phi3 } else { phi3 }; // (43)
-    let out = [omega, phi1, phi2, beta3, phi3b];
-    out.iter().all(|x| x.is_finite()).then_some(out)
-}
 
 /// The derived answer in the order of the floor and the C `flat`: omega, phi_dot of
 /// left and right, beta and phi_dot of steer.
@@ -192,7 +164,7 @@ mod inverse {
 
     #[divan::bench]
     fn derived_rust(b: Bencher) {
-        let xs = inputs();
+        let xs = inputs::<Forklift>(N);
         let sensed = Default::default();
         b.counter(divan::counter::ItemsCount::new(N)).bench_local(|| {
             for (p, v) in &xs {
@@ -203,7 +175,7 @@ mod inverse {
 
     #[divan::bench]
     fn hand_written(b: Bencher) {
-        let xs = inputs();
+        let xs = inputs::<Forklift>(N);
         for (p, v) in &xs {
             let (hand, d) = (forklift_by_hand(p, v).unwrap(), derived(p, v));
             assert!(hand.iter().zip(&d).all(|(a, b)| (a - b).abs() < 1e-9), "{hand:?} {d:?}");
@@ -218,7 +190,7 @@ mod inverse {
     #[divan::bench]
     fn c_gcc_o2(b: Bencher) {
         let Some(c) = compile_c() else { return };
-        let xs = inputs();
+        let xs = inputs::<Forklift>(N);
         let ps: Vec<CPosture> =
             xs.iter().map(|(p, _)| CPosture { x: p.x, y: p.y, theta: p.theta }).collect();
         let vs: Vec<CVelocity> = xs

@@ -6,6 +6,7 @@
 //! a shared machine is noisier than the ratio it would measure; these counts repeat.
 //! Run alone it only checks that both forms agree.
 
+use common::inputs;
 use std::hint::black_box;
 use wmr::model::Model;
 use wmr::{Commands, Kinematics, Posture, Robot, Velocity, WheelCommand, WheelKind, WmrController};
@@ -28,27 +29,7 @@ struct Swerve;
 
 const N: usize = 10_000;
 
-/// As `benches/kinematics.rs`: full velocities for full maneuverability, (vx, vy) where
-/// omega is completed, along the rolling direction where the origin is on the axle.
-fn inputs<R: Robot<Float = f64>>() -> Vec<(Posture, Velocity)> {
-    let info = R::INFO;
-    (0..N)
-        .map(|i| {
-            let t = i as f64 * 0.37;
-            let p = Posture::new(t.sin(), t.cos(), 0.3 * t);
-            let (vx, vy, w) = (0.5 * t.cos(), 0.5 + 0.2 * t.sin(), 0.1 * t.sin());
-            let v = match (info.rolling_direction, info.robot_type.full_maneuverability()) {
-                (_, true) => Velocity::new(vx, vy, w),
-                (Some(d), false) => {
-                    let h = p.theta + d;
-                    Velocity::new(vy * h.cos(), vy * h.sin(), w)
-                }
-                (None, false) => Velocity::linear(vx, vy),
-            };
-            (p, v)
-        })
-        .collect()
-}
+mod common;
 
 fn model(name: &str) -> Model {
     Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
@@ -100,12 +81,12 @@ fn main() {
     let check = |name: &str, a: f64, b: f64| {
         assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{name}: derived {a}, loaded {b}");
     };
-    let (m, xs) = (model("forklift"), inputs::<Forklift>());
+    let (m, xs) = (model("forklift"), inputs::<Forklift>(N));
     check("forklift", derived_forklift_loop(&xs), loaded_forklift_loop(&m, &xs));
-    let (m, xs) = (model("car"), inputs::<Car>());
+    let (m, xs) = (model("car"), inputs::<Car>(N));
     check("car", derived_car_loop(&xs), loaded_car_loop(&m, &xs));
-    let (m, xs) = (model("mecanum"), inputs::<Mecanum>());
+    let (m, xs) = (model("mecanum"), inputs::<Mecanum>(N));
     check("mecanum", derived_mecanum_loop(&xs), loaded_mecanum_loop(&m, &xs));
-    let (m, xs) = (model("swerve"), inputs::<Swerve>());
+    let (m, xs) = (model("swerve"), inputs::<Swerve>(N));
     check("swerve", derived_swerve_loop(&xs), loaded_swerve_loop(&m, &xs));
 }

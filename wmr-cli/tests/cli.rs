@@ -615,45 +615,47 @@ fn simulate_on_the_estimator_reports_its_error() {
     );
 }
 
+/// `wmr calibrate FILE` on the log of `wmr simulate` of the truth: `robots/FILE` with
+/// `edit` applied, on a UMBmark-like square driven both ways; returns what calibrate
+/// printed, and what it printed for `robots/forklift.yaml` (which the log does not fit).
+fn calibrate_against(file: &str, tag: &str, edit: impl Fn(String) -> String) -> (String, Output) {
+    let dir = std::env::temp_dir().join(format!("wmr-cal-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo_root().join("robots").join(file)).unwrap();
+    let truth = dir.join("truth.yaml");
+    std::fs::write(&truth, edit(text)).unwrap();
+    let log = dir.join("run.csv");
+    let square = "polyline:0.5;0,0;4,0;4,-4;0,-4;0,0;4,0;4,4;0,4;0,0";
+    let (truth, log_path) = (truth.to_str().unwrap(), log.to_str().unwrap());
+    let out = wmr(&["simulate", truth, "--reference", square, "--dt", "0.01", "--csv", log_path]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let nominal = format!("robots/{file}");
+    let out = wmr(&["calibrate", &nominal, "--log", log_path]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    println!("{text}");
+    let other = wmr(&["calibrate", "robots/forklift.yaml", "--log", log_path]);
+    let _ = std::fs::remove_dir_all(&dir);
+    (text, other)
+}
+
 /// `wmr calibrate` on a log of a differential drive whose left wheel is 2 % larger and
 /// whose track is 5 % wider than the description finds both.
 #[test]
 fn calibrate_finds_the_radius_and_the_track() {
-    let dir = std::env::temp_dir().join(format!("wmr-cal-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(common::repo_root().join("robots/differential_drive.yaml"))
-        .unwrap()
-        .replace("y: 0.25}", "y: 0.2625}")
-        .replace("y: -0.25}", "y: -0.2625}")
-        .replacen("radius: 0.1\n", "radius: 0.102\n", 1)
-        .replace("x: -0.35, y: 0.0", "x: -0.3675, y: 0.0")
-        .replace("offset: 0.04", "offset: 0.042");
-    let truth = dir.join("truth.yaml");
-    std::fs::write(&truth, text).unwrap();
-    let log = dir.join("run.csv");
-    let out = wmr(&[
-        "simulate",
-        truth.to_str().unwrap(),
-        "--reference",
-        "polyline:0.5;0,0;4,0;4,-4;0,-4;0,0;4,0;4,4;0,4;0,0",
-        "--dt",
-        "0.01",
-        "--csv",
-        log.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let out = wmr(&["calibrate", "robots/differential_drive.yaml", "--log", log.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).unwrap();
-    println!("{text}");
+    let (text, other) = calibrate_against("differential_drive.yaml", "dd", |t| {
+        t.replace("y: 0.25}", "y: 0.2625}")
+            .replace("y: -0.25}", "y: -0.2625}")
+            .replacen("radius: 0.1\n", "radius: 0.102\n", 1)
+            .replace("x: -0.35, y: 0.0", "x: -0.3675, y: 0.0")
+            .replace("offset: 0.04", "offset: 0.042")
+    });
     assert!(text.contains("left                0.10000    0.10200   1.02000"), "{text}");
     assert!(text.contains("right               0.10000    0.10000   1.00000"), "{text}");
     assert!(text.contains("geometry scale (track, wheelbase, every position): 1.05000"), "{text}");
-    let out = wmr(&["calibrate", "robots/forklift.yaml", "--log", log.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8(other.stderr).unwrap();
     assert!(err.contains("the log has no column `steer_phi_dot`"), "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A skid-steer base turns by the lever CHI b / 2, so the calibration fits its
@@ -662,38 +664,16 @@ fn calibrate_finds_the_radius_and_the_track() {
 /// radii, which are right, stay at factor 1.
 #[test]
 fn calibrate_finds_the_icr_factor_of_a_skid_steer_base() {
-    let dir = std::env::temp_dir().join(format!("wmr-cal-skid-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(common::repo_root().join("robots/skid_steer.yaml"))
-        .unwrap()
-        .replace("icr_factor: 1.875", "icr_factor: 1.95");
-    let truth = dir.join("truth.yaml");
-    std::fs::write(&truth, text).unwrap();
-    let log = dir.join("run.csv");
-    let out = wmr(&[
-        "simulate",
-        truth.to_str().unwrap(),
-        "--reference",
-        "polyline:0.5;0,0;4,0;4,-4;0,-4;0,0;4,0;4,4;0,4;0,0",
-        "--dt",
-        "0.01",
-        "--csv",
-        log.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let out = wmr(&["calibrate", "robots/skid_steer.yaml", "--log", log.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).unwrap();
-    println!("{text}");
-    assert!(
-        text.contains("icr_factor (skid steer; the track acts through it alone): 1.87500 -> 1.95000 (x 1.04000)"),
-        "{text}"
-    );
+    let (text, _) = calibrate_against("skid_steer.yaml", "skid", |t| {
+        t.replace("icr_factor: 1.875", "icr_factor: 1.95")
+    });
+    let line =
+        "icr_factor (skid steer; the track acts through it alone): 1.87500 -> 1.95000 (x 1.04000)";
+    assert!(text.contains(line), "{text}");
     for wheel in ["front_left", "front_right", "rear_left", "rear_right"] {
         let line = text.lines().find(|l| l.starts_with(wheel)).unwrap();
         assert!(line.ends_with("1.00000"), "{line}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The car's odometry keeps its rear axle from sliding whatever the readings (the
