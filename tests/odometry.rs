@@ -256,6 +256,156 @@ fn ros2_controllers_steering_odometry_cases() {
     assert!(eta[1].abs() < 1e-15 && residual < 1e-12);
 }
 
+/// A tricycle as ros2_controllers' steering controllers see it (`TRICYCLE_CONFIG`): two
+/// driven fixed rear wheels `track` apart, R at the middle of their axle, one steered
+/// front wheel without encoder `wheelbase` ahead, every radius `radius`.
+fn tricycle(wheelbase: f64, track: f64, radius: f64) -> Model {
+    let q = std::f64::consts::FRAC_PI_2;
+    let h = 0.5 * track;
+    Model::parse(
+        "tricycle.yaml",
+        &format!(
+            "name: tricycle\nwheels:\n  - {{name: rear_left, kind: fixed, position: {{x: 0, y: {h}}}, beta: {q}, radius: {radius}}}\n  - {{name: rear_right, kind: fixed, position: {{x: 0, y: -{h}}}, beta: {q}, radius: {radius}}}\n  - {{name: front, kind: orientable, position: {{x: {wheelbase}, y: 0}}, beta: {q}, radius: {radius}, driven: false}}\n"
+        ),
+    )
+    .unwrap()
+}
+
+/// ros2_controllers' odometry of a double-traction axle with one steering angle, as
+/// `SteeringOdometry::update_from_velocity(right, left, steer, dt)` computes it
+/// (steering_odometry.cpp, `get_lin_velocity_double_traction_axle`): each rear wheel's
+/// speed scaled to the axle's middle by the turning radius of the steering angle, the two
+/// averaged, and the turning rate from the steering angle alone.
+fn ros2_tricycle(l: f64, t: f64, r: f64, right: f64, left: f64, steer: f64) -> (f64, f64) {
+    let radius = l / steer.tan();
+    let v_r = right * r * radius / (radius + 0.5 * t);
+    let v_l = left * r * radius / (radius - 0.5 * t);
+    let linear = 0.5 * (v_r + v_l);
+    (linear, steer.tan() * linear / l)
+}
+
+/// ros2_controllers' steering_controllers_library/test/test_steering_odometry.cpp
+/// (ros-controls/ros2_controllers; read at commits 8ec335a8 and 077bb7dd, where the case
+/// is the same), `tricycle_odometry`: `set_wheel_params(1, 1, 1)` (radius, wheelbase,
+/// track), `TRICYCLE_CONFIG`, `update_from_velocity(1, 1, 0.1, 0.1)`: both rear wheels
+/// at 1 rad/s, the front wheel steered 0.1 rad to the left, for 0.1 s. Expected:
+/// linear 1.002, angular 0.1, x 0.1, heading 0.01, all within 1e-3.
+///
+/// The readings contradict each other: equal rear speeds say "straight ahead"
+/// (omega 0), the steering angle says omega = u tan(0.1). Theirs trusts the angle for
+/// omega and scales the rear speeds by it: linear 1.002523, angular 0.100588, x 0.100251,
+/// heading 0.010059. Ours is the least squares of the three no-slip rows with v = 0
+/// exactly: u = 0.998331, omega = 0.066555 (residual 0.0578 m/s), x 0.099832,
+/// heading 0.006655 after the 0.1 s. Our lateral velocity is 0, as theirs; against their
+/// expectations ours keeps x (0.0002 off) but not linear (0.0037 off), angular (0.0334)
+/// or heading (0.0033): ours weighs the two encoders against the one angle.
+#[test]
+fn ros2_controllers_tricycle_odometry() {
+    let (l, t, rad) = (1.0, 1.0, 1.0);
+    let trike = tricycle(l, t, rad);
+    let q = std::f64::consts::FRAC_PI_2;
+    let r = |phi: Option<f64>, beta: f64| WheelReading { phi_dot: phi, beta, beta_dot: None };
+    let readings = [r(Some(1.0), q), r(Some(1.0), q), r(None, q + 0.1)];
+    let (eta, residual) = body(&trike, 0.0, &readings);
+    assert!(eta[1].abs() < 1e-15, "{eta:?}");
+    // By hand, in (u, w): the rear wheels' centres move at u -/+ w t/2 = r phi_dot,
+    // rows (1, -0.5) and (1, 0.5) = 1; the front wheel at (L, 0) moves at (u, L w),
+    // across its rolling direction (cos 0.1, sin 0.1) not at all: (-sin 0.1, cos 0.1) = 0.
+    let (s, c) = 0.1f64.sin_cos();
+    let rowsf = [[1.0, -0.5 * t, rad], [1.0, 0.5 * t, rad], [-s, l * c, 0.0]];
+    let a = DMatrix::from_fn(3, 2, |i, j| rowsf[i][j]);
+    let b = DVector::from_fn(3, |i, _| rowsf[i][2]);
+    let x = a.clone().svd(true, true).solve(&b, 1e-14).unwrap();
+    assert!((eta[0] - x[0]).abs() < 1e-12 && (eta[2] - x[1]).abs() < 1e-12, "{eta:?} {x}");
+    // The normal equations solved by Cramer's rule agree (for L = t = r = 1).
+    let det = (2.0 + s * s) * (0.5 + c * c) - (s * c).powi(2);
+    assert!((x[0] - 2.0 * (0.5 + c * c) / det).abs() < 1e-14, "{x}");
+    assert!((x[1] - 2.0 * s * c / det).abs() < 1e-14, "{x}");
+    // The residual is the misfit at the answer.
+    assert!(((&a * &x - &b).norm() - residual).abs() < 1e-12, "{residual}");
+    assert!((residual - 0.0578).abs() < 1e-4, "{residual}");
+    // The pose after their 0.1 s, on the arc: x = (u / w) sin(w dt), heading w dt.
+    let dt = 0.1;
+    let p = wmr::control::arc_step(&Posture::new(0.0, 0.0, 0.0), eta, dt);
+    let (u, w) = (x[0], x[1]);
+    assert!((p.x - u / w * (w * dt).sin()).abs() < 1e-13, "{p:?}");
+    assert!((p.y - u / w * (1.0 - (w * dt).cos())).abs() < 1e-13, "{p:?}");
+    assert!((p.theta - w * dt).abs() < 1e-15, "{p:?}");
+    // Theirs, from their formulas, passes their own expectations (so it is read right).
+    let (lin, ang) = ros2_tricycle(l, t, rad, 1.0, 1.0, 0.1);
+    assert!((lin - 1.002).abs() < 1e-3 && (ang - 0.1).abs() < 1e-3, "{lin} {ang}");
+    let (tx, th) = (lin / ang * (ang * dt).sin(), ang * dt);
+    assert!((tx - 0.1).abs() < 1e-3 && (th - 0.01).abs() < 1e-3, "{tx} {th}");
+    // Ours against their expectations: x within their 1e-3, the rest not.
+    assert!((p.x - 0.1).abs() < 1e-3, "{p:?}");
+    assert!((eta[0] - 1.002).abs() > 1e-3 && (eta[2] - 0.1).abs() > 1e-3, "{eta:?}");
+    assert!((p.theta - 0.01).abs() > 1e-3, "{p:?}");
+    eprintln!(
+        "tricycle_odometry: ros2_controllers linear {lin:.6} angular {ang:.6} x {tx:.6} heading {th:.6}; \
+         wmr u = {:.6}, v = {:.1e}, omega = {:.6}, x {:.6}, heading {:.6}, residual {residual:.4}",
+        eta[0], eta[1], eta[2], p.x, p.theta
+    );
+}
+
+/// The same file's `tricycle_IK_linear`, `tricycle_IK_left` and `tricycle_IK_right`
+/// (`set_wheel_params(1, 2, 1)`: radius 1, wheelbase 2, track 1; 1 m/s and 0, 0.1, -0.1
+/// rad/s), as consistent readings: their commands with `open_loop` true (the steering
+/// angle atan(w L / v), the rear wheels at v (R +/- t/2) / (R r), R = L / tan(angle): by
+/// hand 1 -/+ w t/2, i.e. 0.95 and 1.05) are what our inverse kinematics gives, they
+/// keep their inequalities (the outer wheel faster, the steering toward the turn), and
+/// both odometries give the twist back: 1 m/s and w (ours within 1e-12, theirs within
+/// rounding). Their left and right cases run with `open_loop` false after
+/// `update_from_position(0, +/-0.2, 1)`, where the rear speeds follow the measured 0.2 rad
+/// and the steering command atan(0.2) = 0.1974 rad: not a consistent set, and not ported.
+#[test]
+fn ros2_controllers_tricycle_commands_read_back() {
+    let (l, t, rad) = (2.0, 1.0, 1.0);
+    let trike = tricycle(l, t, rad);
+    let q = std::f64::consts::FRAC_PI_2;
+    for w in [0.0, 0.1, -0.1] {
+        let v = 1.0;
+        let steer = (w * l / v).atan();
+        let (right, left) =
+            (v / rad * (1.0 + w * t / (2.0 * v)), v / rad * (1.0 - w * t / (2.0 * v)));
+        // Their command formula (steering_odometry.cpp, get_commands, TRICYCLE_CONFIG).
+        if w != 0.0 {
+            let turning = l / steer.tan();
+            let wr = v / rad * (turning + 0.5 * t) / turning;
+            let wl = v / rad * (turning - 0.5 * t) / turning;
+            assert!((wr - right).abs() < 1e-14 && (wl - left).abs() < 1e-14, "{wr} {wl}");
+        }
+        // Their expectations: equal speeds and no steering straight ahead; the outer
+        // wheel faster and the steering toward the turn otherwise.
+        if w == 0.0 {
+            assert!(right == left && right > 0.0 && steer == 0.0);
+        } else {
+            assert!((right - left) * w > 0.0 && left.min(right) > 0.0 && steer * w > 0.0);
+        }
+        // Our inverse kinematics gives the same wheel motions.
+        let sol = trike
+            .inverse(
+                &Posture::new(0.0, 0.0, 0.0),
+                &Velocity::new(v, 0.0, w),
+                &trike.initial_angles(),
+            )
+            .unwrap();
+        let ours = trike.readings(&sol);
+        assert!((ours[0].phi_dot.unwrap() - left).abs() < 1e-12, "{w}: {ours:?}");
+        assert!((ours[1].phi_dot.unwrap() - right).abs() < 1e-12, "{w}: {ours:?}");
+        assert!((ours[2].beta - (q + steer)).abs() < 1e-12, "{w}: {ours:?}");
+        // Both odometries read the twist back.
+        let r = |phi: Option<f64>, beta: f64| WheelReading { phi_dot: phi, beta, beta_dot: None };
+        let readings = [r(Some(left), q), r(Some(right), q), r(None, q + steer)];
+        let (eta, residual) = body(&trike, 0.0, &readings);
+        assert!((eta[0] - v).abs() < 1e-12 && (eta[2] - w).abs() < 1e-12, "{w}: {eta:?}");
+        assert!(eta[1].abs() < 1e-15 && residual < 1e-12, "{w}: {eta:?} {residual}");
+        if w != 0.0 {
+            let (lin, ang) = ros2_tricycle(l, t, rad, right, left, steer);
+            assert!((lin - v).abs() < 1e-12 && (ang - w).abs() < 1e-12, "{w}: {lin} {ang}");
+        }
+    }
+}
+
 #[test]
 fn a_trusted_wheel_outweighs_a_slipping_one() {
     // The forklift's left drive wheel slips (reads 1 rad/s too much): with it trusted a
