@@ -302,3 +302,153 @@ fn a_halt_is_zero_drive_and_held_steering_in_motor_units() {
         assert_eq!(a.steer, b.steer, "the steering position is held");
     }
 }
+
+/// The f32 and f64 twins of the swerve and the car (`float = "f32"`, what a Cortex-M4F
+/// runs), for the conversions.
+mod twins {
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/swerve.yaml")]
+    pub struct Swerve64;
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/swerve.yaml", float = "f32")]
+    pub struct Swerve32;
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/car.yaml")]
+    pub struct Car64;
+    #[derive(wmr::WmrController)]
+    #[wmr(path = "robots/car.yaml", float = "f32")]
+    pub struct Car32;
+}
+
+/// Reads and writes a derived `Motors` struct as a list in file order.
+struct Fields<M64, M32> {
+    get64: fn(&M64) -> Vec<Motor<f64>>,
+    get32: fn(&M32) -> Vec<Motor<f32>>,
+    set32: fn(&[Motor<f32>]) -> M32,
+}
+
+macro_rules! fields {
+    ($m64:ident, $m32:ident; $($w:ident),*) => {
+        Fields::<$m64, $m32> {
+            get64: |m| vec![$(m.$w),*],
+            get32: |m| vec![$(m.$w),*],
+            set32: |v| {
+                let mut it = v.iter().copied();
+                $m32 { $($w: it.next().unwrap()),* }
+            },
+        }
+    };
+}
+
+/// A command in f32 (the kinds of the swerve and the car: fixed and orientable).
+fn to_f32(c: &WheelCommand) -> WheelCommand<f32> {
+    assert!(matches!(c.kind(), WheelKind::Fixed | WheelKind::Orientable), "{c:?}");
+    WheelCommand::rest(c.kind(), c.beta().unwrap_or(0.0) as f32).with_phi_dot(c.phi_dot() as f32)
+}
+
+/// The largest f32-against-f64 difference seen, as a fraction of the size it is judged
+/// by: (to_motors, from_encoders, round trip).
+fn f32_agreement<R: Robot<Float = f64>, S: Robot<Float = f32>>(
+    path: &str,
+    fields: Fields<R::Motors, S::Motors>,
+) -> [f64; 3] {
+    let model = Model::load(path).unwrap();
+    let plan = model.plan.wheels();
+    let mut rng = Rng::new(0xf32a ^ path.len() as u64);
+    let mut worst = [0.0f64; 3];
+    let mut compared = 0;
+    for (commands, rates) in cases(&model, &mut rng, 2000) {
+        let (mut c64, mut c32) = (R::Command::default(), S::Command::default());
+        let (mut s64, mut s32) = (R::Sensed::default(), S::Sensed::default());
+        for (i, c) in commands.iter().enumerate() {
+            assert!(c64.set_wheel(i, *c) && c32.set_wheel(i, to_f32(c)), "{path}");
+            // Steering rates, for the orientable wheels (fixed wheels take none).
+            let steers = R::set_angle(&mut s64, i, rates[i]);
+            assert_eq!(S::set_angle(&mut s32, i, rates[i] as f32), steers);
+        }
+        let (m64, m32) = (R::to_motors(&c64, &s64), S::to_motors(&c32, &s32));
+        let (v64, v32) = ((fields.get64)(&m64), (fields.get32)(&m32));
+        assert_eq!((v64.len(), v32.len()), (plan.len(), plan.len()), "{path}");
+        // Each encoder reading back in f32 (the f64 set-points rounded to f32), and the
+        // f32 round trip.
+        let b64 = R::from_encoders(&m64);
+        let rounded: Vec<Motor<f32>> = v64
+            .iter()
+            .map(|m| Motor {
+                drive: m.drive as f32,
+                steer: m.steer as f32,
+                steer_rate: m.steer_rate as f32,
+            })
+            .collect();
+        let b32 = S::from_encoders(&(fields.set32)(&rounded));
+        let round = S::from_encoders(&m32);
+        for (i, w) in plan.iter().enumerate() {
+            let a = &w.actuator;
+            let c = &commands[i];
+            let rate = if w.spec.kind == WheelKind::Orientable { rates[i] } else { 0.0 };
+            let (phi, beta) = (c.phi_dot(), c.beta().unwrap_or(a.zero));
+            // The sizes: the magnitudes of each conversion's terms.
+            let wheel_size = phi.abs() + (a.coupling * rate).abs();
+            let angle_size = beta.abs() + a.zero.abs();
+            let (x, y) = (v64[i], v32[i]);
+            let mut judge = |k: usize, got: f64, want: f64, size: f64| {
+                if size > 0.0 {
+                    worst[k] = worst[k].max((got - want).abs() / size);
+                } else {
+                    assert_eq!(got, want, "{path} wheel {i}");
+                }
+            };
+            judge(0, y.drive.into(), x.drive, a.drive.abs() * wheel_size);
+            judge(0, y.steer.into(), x.steer, a.steer.abs() * angle_size);
+            judge(0, y.steer_rate.into(), x.steer_rate, (a.steer * rate).abs());
+            let (p64, p32, r32) =
+                (b64.wheel(i).unwrap(), b32.wheel(i).unwrap(), round.wheel(i).unwrap());
+            let drives = a.drive != 0.0;
+            let steers = a.steer != 0.0;
+            if drives {
+                judge(1, p32.phi_dot().into(), p64.phi_dot(), wheel_size);
+                judge(2, r32.phi_dot().into(), phi, wheel_size);
+            }
+            if steers {
+                judge(1, p32.beta().unwrap().into(), p64.beta().unwrap(), angle_size);
+                judge(2, r32.beta().unwrap().into(), beta, angle_size);
+            }
+            // The f64 twin itself reads its set-points back as the command.
+            if drives {
+                assert!(close(p64.phi_dot(), phi), "{path} wheel {i}");
+            }
+            if steers {
+                assert!(close(p64.beta().unwrap(), beta), "{path} wheel {i}");
+            }
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 2000 * plan.len(), "{path}");
+    worst
+}
+
+/// The derived f32 controllers' `to_motors` and `from_encoders` against their f64
+/// twins' on 2 000 random commands and steering rates each, for the swerve (counts,
+/// coupling) and the car (rpm, degrees): within 1e-5 of the size of each conversion's
+/// terms (|k_d| (|phi_dot| + |c beta_dot|), |k_s| (|beta| + |zero|), |k_s beta_dot|), and
+/// the f32 round trip from_encoders(to_motors(c)) gives c back to 1e-5 of the same sizes.
+#[test]
+fn f32_conversions_agree_with_the_f64_twins() {
+    use twins::*;
+    let swerve = f32_agreement::<Swerve64, Swerve32>(
+        "robots/swerve.yaml",
+        fields!(Swerve64Motors, Swerve32Motors; front_left, front_right, rear_left, rear_right),
+    );
+    let car = f32_agreement::<Car64, Car32>(
+        "robots/car.yaml",
+        fields!(Car64Motors, Car32Motors; rear_left, rear_right, front_left, front_right),
+    );
+    println!(
+        "worst relative differences (to_motors, from_encoders, round trip): swerve {swerve:?}, car {car:?}"
+    );
+    for worst in [swerve, car] {
+        assert!(worst.iter().all(|w| *w < 1e-5), "{worst:?}");
+        // f32 rounding shows (the comparison is not between equal numbers).
+        assert!(worst.iter().all(|w| *w > 1e-9), "{worst:?}");
+    }
+}

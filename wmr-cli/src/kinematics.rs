@@ -130,8 +130,13 @@ pub fn fk(
             continue;
         }
         if wheels[i].kind() != WheelKind::Castor {
+            let read = if encoders {
+                "only a castor's or an orientable wheel's steering motor rate is read"
+            } else {
+                "only a castor's steering rate is read (an orientable wheel's follows from its angle)"
+            };
             return Err(format!(
-                "error: --beta-dot {name}=...: wheel `{name}` is {}: only a castor's steering rate is read (an orientable wheel's follows from its angle)",
+                "error: --beta-dot {name}=...: wheel `{name}` is {}: {read}",
                 wheels[i].kind().as_str()
             ));
         }
@@ -139,9 +144,30 @@ pub fn fk(
         motors[i].steer_rate = *rate;
     }
     if encoders {
+        // A reading with no motor or encoder to convert it is not silently zero.
+        let plans = model.plan.wheels();
+        let none = |flag: &str, name: &str, what: &str| {
+            Err(format!(
+                "error: {flag} {name}=...: with --encoders the reading is a motor's, and wheel `{name}` has no {what}: give its motions in rad and rad/s without --encoders"
+            ))
+        };
+        for (name, _) in given.rates {
+            let i = wheel_index(model, "--phi-dot", name)?;
+            if plans[i].actuator.drive == 0.0 {
+                return none("--phi-dot", name, "drive motor (`actuator.drive` is for driven wheels)");
+            }
+        }
+        for (flag, names) in [("--beta", given.betas), ("--beta-dot", given.beta_dots)] {
+            for (name, _) in names {
+                let i = wheel_index(model, flag, name)?;
+                if plans[i].actuator.steer == 0.0 {
+                    return none(flag, name, "steering encoder (`actuator.steer`)");
+                }
+            }
+        }
         // Back to wheel motions by the plan's conversions; what was not given stays
         // unread (and unconverted angles keep the file's initial ones).
-        for (i, (w, r)) in model.plan.wheels().iter().zip(readings.iter_mut()).enumerate() {
+        for (i, (w, r)) in plans.iter().zip(readings.iter_mut()).enumerate() {
             let like = WheelCommand::rest(w.spec.kind, w.spec.initial_angle);
             let c = wmr::eval::reading_of_motor(&w.actuator, &motors[i], like);
             r.phi_dot = r.phi_dot.map(|_| c.phi_dot());

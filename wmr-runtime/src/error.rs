@@ -58,7 +58,8 @@ impl fmt::Debug for WheelName {
 
 impl fmt::Display for WheelName {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+        // `pad`, so that widths and alignment (`{:<14}`) apply as to a `str`.
+        f.pad(self.as_str())
     }
 }
 
@@ -443,6 +444,13 @@ mod tests {
     extern crate std;
     use super::*;
     use std::{format, string::ToString};
+
+    /// A name lines up in a table as a `str` does (`wmr ik --actuators` pads it).
+    #[test]
+    fn names_take_widths_and_alignment() {
+        let n = WheelName::new("left");
+        assert_eq!(format!("{n:<8}|{n:>6}|{n:^8}|"), "left    |  left|  left  |");
+    }
 
     #[test]
     fn names_are_inline_and_cut_on_char_boundaries() {
