@@ -275,7 +275,8 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
     ));
     o.push_str("# Names as in nav2 Jazzy and Kilted: nav2_mppi_controller (optimizer.cpp, motion_models.hpp),\n");
     o.push_str("# nav2_velocity_smoother (velocity_smoother.cpp). Inside these bounds wmr's safety layer scales\n");
-    o.push_str("# nothing down (wmr_urdf::nav2_bounds); a bound the description does not set is left to nav2's default.\n");
+    o.push_str("# nothing down (wmr_urdf::nav2_bounds) but for the limits nav2 has no parameter for (below);\n");
+    o.push_str("# a bound the description does not set is left to nav2's default.\n");
     let (name, why) = match b.model {
         MotionModel::Omni => {
             ("Omni", format!("type {}: (vx, vy, wz) free", model.class.robot_type.number()))
@@ -347,6 +348,19 @@ pub fn nav2(model: &Model) -> Result<String, ExportError> {
     }
     if let Some(t) = d.limits.timeout {
         o.push_str(&format!("    velocity_timeout: {}  # limits.timeout\n", num(t)));
+    }
+    // What nav2 cannot be told: its smoother steps the acceleration, and it knows no
+    // steering rate.
+    let l = &d.limits;
+    for (key, v, unit) in
+        [("linear_jerk", l.linear_jerk, "m/s^3"), ("angular_jerk", l.angular_jerk, "rad/s^3")]
+    {
+        if let Some(j) = v {
+            o.push_str(&format!("# limits.{key} ({} {unit}) has no nav2 parameter: wmr's safety layer scales a step of the acceleration to it (at first, jerk x dt of the acceleration asked for).\n", num(j)));
+        }
+    }
+    if let Some(rate) = l.steering_rate {
+        o.push_str(&format!("# limits.steering_rate ({} rad/s) has no nav2 parameter: where a change of velocity inside these bounds needs steering faster, wmr's safety layer slows the robot until the wheels catch up.\n", num(rate)));
     }
     if d.wheels
         .iter()
