@@ -1827,20 +1827,15 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     let src = dir.join(format!("{prefix}_driver.c"));
     std::fs::write(&src, driver_source::<F>(r, &prefix, helpers)).unwrap();
     let bin = dir.join(format!("{prefix}_driver{}", if sanitize { "_san" } else { "" }));
+    let cxx_bin = dir.join(format!("{prefix}_driver_cxx"));
     let (src_s, bin_s) = (src.to_string_lossy().to_string(), bin.to_string_lossy().to_string());
-    let mut args: Vec<&str> = C_FLAGS.to_vec();
     if sanitize {
+        let mut args: Vec<&str> = C_FLAGS.to_vec();
         args.extend(["-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+        args.extend(["-o", &bin_s, &src_s, "-lm"]);
+        compile(false, &args);
     } else {
-        args.push("-O2");
-    }
-    args.extend(["-o", &bin_s, &src_s, "-lm"]);
-    compile(false, &args);
-    if !sanitize {
-        // The same driver as C++17, and its object without any global or static data.
-        let mut cxx: Vec<&str> = CXX_FLAGS.to_vec();
-        cxx.extend(["-fsyntax-only", "-x", "c++", &src_s]);
-        compile(true, &cxx);
+        // The driver's object, without any global or static data, linked.
         let obj = dir.join(format!("{prefix}.o"));
         let obj_s = obj.to_string_lossy().to_string();
         let mut c: Vec<&str> = C_FLAGS.to_vec();
@@ -1853,6 +1848,16 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
             .map(str::to_string)
             .collect();
         assert!(data.is_empty(), "{prefix}: data symbols {data:?}");
+        compile(false, &["-o", &bin_s, &obj_s, "-lm"]);
+        // The same driver source compiled, linked and run as C++17 (its answers must be
+        // the C driver's, below). It is written in the common subset of C99 and C++17:
+        // no designated initializer, compound literal, implicit conversion from void *
+        // or other C-only construct, so nothing is rewritten for C++ and the header is
+        // included by C++ code exactly as by C code.
+        let cxx_s = cxx_bin.to_string_lossy().to_string();
+        let mut cxx: Vec<&str> = CXX_FLAGS.to_vec();
+        cxx.extend(["-O2", "-o", &cxx_s, "-x", "c++", &src_s, "-x", "none", "-lm"]);
+        compile(true, &cxx);
     }
 
     let model = &r.model;
@@ -1922,17 +1927,26 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     }
     let input_path = dir.join(format!("{prefix}_input.txt"));
     std::fs::write(&input_path, input).unwrap();
-    let out = Command::new(&bin)
-        .stdin(Stdio::from(std::fs::File::open(&input_path).unwrap()))
-        .output()
-        .expect("the driver runs");
-    assert!(
-        out.status.success(),
-        "{prefix} driver: {:?}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).expect("ASCII");
+    let text = run_driver(&bin, &input_path, &prefix);
+    if !sanitize {
+        let cxx_text = run_driver(&cxx_bin, &input_path, &format!("{prefix} (C++)"));
+        // Byte for byte: every status, bit pattern and message (measured identical for
+        // every robot in both types with gcc and g++ 12; the header calls the float
+        // functions by their C names, sinf, sqrtf, so C++'s overloads choose nothing).
+        if text != cxx_text {
+            let (i, (c, cxx)) = text
+                .lines()
+                .zip(cxx_text.lines())
+                .enumerate()
+                .find(|(_, (a, b))| a != b)
+                .unwrap_or((0, ("(a prefix of the other)", "")));
+            panic!(
+                "{prefix}: the C++ driver answers otherwise than the C one, first at line {i}:\nC   {c}\nC++ {cxx}\n({} and {} lines)",
+                text.lines().count(),
+                cxx_text.lines().count()
+            );
+        }
+    }
     let mut lines = text.lines();
 
     // strerror: every class has its message; MISSING_OMEGA's is the Rust one.
@@ -2117,6 +2131,21 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
     tally
 }
 
+/// Runs a driver on the records in `input`; what it prints.
+fn run_driver(bin: &Path, input: &Path, what: &str) -> String {
+    let out = Command::new(bin)
+        .stdin(Stdio::from(std::fs::File::open(input).unwrap()))
+        .output()
+        .expect("the driver runs");
+    assert!(
+        out.status.success(),
+        "{what} driver: {:?}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("ASCII")
+}
+
 /// The driver's robot info lines against the model: the constants, each wheel's
 /// `NAME_wheel_info_of` (false past the last), the wheel index enum.
 fn check_info<'a>(r: &Robot, lines: &mut impl Iterator<Item = &'a str>) {
@@ -2295,8 +2324,8 @@ fn c_controllers_agree_with_the_rust_model() {
 fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
     let dir = scratch("sanitize");
     for r in robots(&dir) {
-        run::<f64>(&r, &dir, true, 2_000);
-        run::<f32>(&r, &dir, true, 1_000);
+        run::<f64>(&r, &dir, true, CASES);
+        run::<f32>(&r, &dir, true, CASES);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
