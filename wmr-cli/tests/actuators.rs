@@ -7,23 +7,11 @@
 #[path = "../../tests/common/mod.rs"]
 mod common;
 
+mod run;
+
+use run::{json, wmr};
 use serde_json::Value;
 use std::f64::consts::{PI, TAU};
-use std::process::{Command, Output};
-
-fn wmr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("wmr runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = wmr(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
 
 fn text(args: &[&str]) -> String {
     let out = wmr(args);

@@ -4,22 +4,11 @@
 #[path = "../../tests/common/mod.rs"]
 mod common;
 
+mod run;
+
+use run::{json, wmr};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn wmr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("wmr runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = wmr(args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use std::process::Output;
 
 #[test]
 fn inspect_json_has_the_documented_shape() {

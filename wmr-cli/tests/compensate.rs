@@ -2,15 +2,9 @@
 //! --cosine-scaling: the forklift's sweep of section V.C with and without the
 //! compensation, and the refusals, each with what is wrong.
 
-use std::process::{Command, Output};
+mod run;
 
-fn wmr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("wmr runs")
-}
+use run::wmr;
 
 const LINE: [&str; 10] = [
     "robots/forklift.yaml",

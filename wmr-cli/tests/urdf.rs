@@ -2,17 +2,11 @@
 //! imported and inspected, an import error, and both exports of catalogue robots checked
 //! against their geometry (derived again here from the files' numbers).
 
+mod run;
+
+use run::wmr;
 use serde_yaml::Value;
 use std::f64::consts::FRAC_PI_4;
-use std::process::{Command, Output};
-
-fn wmr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("wmr runs")
-}
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8(bytes.to_vec()).expect("UTF-8")
