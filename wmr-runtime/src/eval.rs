@@ -26,11 +26,13 @@ pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F
         }
         Omega::OnAxle { constraint, lateral } => {
             check_lateral(constraint, lateral.eval(u, v, F::ZERO), u.abs() + v.abs())?;
-            given.ok_or(IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle)))
+            given.ok_or_else(|| {
+                IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle))
+            })
         }
-        Omega::Given => {
-            given.ok_or(IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle)))
-        }
+        Omega::Given => given.ok_or_else(|| {
+            IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle))
+        }),
     }
 }
 
@@ -38,26 +40,34 @@ pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F
 /// (orientable) or sensed (castor) steering angle.
 #[inline]
 pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelCommand<F> {
+    wheel_summed(motion, u, v, w, angle).0
+}
+
+/// [`wheel`], with the sum of its outputs and of the angle it read (orientable and
+/// castor wheels; 0 for the others), for the one finiteness test.
+#[inline(always)]
+fn wheel_summed<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> (WheelCommand<F>, F) {
     match motion {
-        Motion::Fixed { phi } => WheelCommand::Fixed(FixedCommand { phi_dot: phi.eval(u, v, w) }),
-        Motion::Swedish { phi, roller } => WheelCommand::Swedish(SwedishCommand {
-            phi_dot: phi.eval(u, v, w),
-            roller_phi_dot: roller.eval(u, v, w),
-        }),
-        Motion::Orientable { a, b, inv_radius, branch } => WheelCommand::Orientable(steer(
-            branch,
-            a.eval(u, v, w),
-            b.eval(u, v, w),
-            *inv_radius,
-            angle,
-        )),
+        Motion::Fixed { phi } => {
+            let phi_dot = phi.eval(u, v, w);
+            (WheelCommand::Fixed(FixedCommand { phi_dot }), phi_dot)
+        }
+        Motion::Swedish { phi, roller } => {
+            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, w), roller.eval(u, v, w));
+            (
+                WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot }),
+                phi_dot + roller_phi_dot,
+            )
+        }
+        Motion::Orientable { a, b, inv_radius, branch } => {
+            let c = steer(branch, a.eval(u, v, w), b.eval(u, v, w), *inv_radius, angle);
+            (WheelCommand::Orientable(c), c.phi_dot + c.beta + angle)
+        }
         Motion::Castor { beta_dot, phi } => {
             let sc = angle.sin_cos();
-            WheelCommand::Castor(CastorCommand {
-                beta: angle,
-                beta_dot: beta_dot.eval(sc, u, v, w),
-                phi_dot: phi.eval(sc, u, v, w),
-            })
+            let (beta_dot, phi_dot) = (beta_dot.eval(sc, u, v, w), phi.eval(sc, u, v, w));
+            let c = CastorCommand { beta: angle, beta_dot, phi_dot };
+            (WheelCommand::Castor(c), phi_dot + angle + beta_dot + angle)
         }
     }
 }
@@ -87,7 +97,7 @@ struct Body<F> {
 }
 
 /// [`inverse_into`], with the body velocity.
-#[inline]
+#[inline(always)]
 fn velocity_level<F: Float>(
     plan: &Plan<F>,
     posture: &Posture<F>,
@@ -110,17 +120,16 @@ fn velocity_level<F: Float>(
     if !matches!(plan.omega, Omega::Completed { .. }) {
         sum = sum + w;
     }
-    let mut sensed = F::ZERO;
     for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-        if matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor) {
-            sensed = sensed + angle;
-        }
-        let c = wheel(&wp.motion, u, v, w, angle);
-        sum = sum + c.total();
+        let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
+        sum = sum + total;
         *slot = c;
     }
-    if !(sum + sensed).is_finite() {
-        return Err(non_finite(posture, velocity, sensed.is_finite()));
+    if !sum.is_finite() {
+        let sensed = wheels.iter().zip(angles).all(|(wp, a)| {
+            !matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor) || a.is_finite()
+        });
+        return Err(non_finite(posture, velocity, sensed));
     }
     if plan.flip == Flip::Robot {
         flip(plan, angles, out);
