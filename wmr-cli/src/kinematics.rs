@@ -154,7 +154,11 @@ pub fn fk(
         for (name, _) in given.rates {
             let i = wheel_index(model, "--phi-dot", name)?;
             if plans[i].actuator.drive == 0.0 {
-                return none("--phi-dot", name, "drive motor (`actuator.drive` is for driven wheels)");
+                return none(
+                    "--phi-dot",
+                    name,
+                    "drive motor (`actuator.drive` is for driven wheels)",
+                );
             }
         }
         for (flag, names) in [("--beta", given.betas), ("--beta-dot", given.beta_dots)] {
