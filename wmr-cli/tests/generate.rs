@@ -1,6 +1,7 @@
 //! `wmr generate --lang c` against the Rust generic model. For every catalogue and test
-//! robot and both scalar types, the header compiles as C99 and as C++17 with every
-//! warning an error, and a C driver generated here runs seeded cases through it:
+//! robot and both scalar types, a driver generated here includes the header and is
+//! compiled as C99 and as C++17 with every warning an error; both builds run seeded
+//! cases through it and print the same bytes:
 //! 10 000 inverse, 10 000 acceleration-level and 10 000 forward kinematics cases
 //! (admissible ones and every error class), 5 000 motor and 5 000 encoder conversions,
 //! and direct calls of each runtime helper the header translates. Every answer must be
@@ -12,8 +13,9 @@
 //! ill-conditioned chain amplifies past the tolerance) is excluded only where nudging
 //! one input by a few ulps (or, for a steering rule called directly, turning its contact
 //! direction by a few ulps) gives the Rust model the C answer, and counted.
-//! The drivers also run once under `-fsanitize=address,undefined`. `--lang rust` and the
-//! command line's errors are at the end.
+//! The C drivers also run 10 000 other cases of each kind (and as many conversions and
+//! helper calls) under `-fsanitize=address,undefined`. `--lang rust` and the command
+//! line's errors are at the end.
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -1835,29 +1837,31 @@ fn run<F: Scalar + 'static>(r: &Robot, dir: &Path, sanitize: bool, cases: usize)
         args.extend(["-o", &bin_s, &src_s, "-lm"]);
         compile(false, &args);
     } else {
-        // The driver's object, without any global or static data, linked.
-        let obj = dir.join(format!("{prefix}.o"));
-        let obj_s = obj.to_string_lossy().to_string();
-        let mut c: Vec<&str> = C_FLAGS.to_vec();
-        c.extend(["-O2", "-c", "-o", &obj_s, &src_s]);
-        compile(false, &c);
-        let nm = Command::new("nm").arg(&obj).output().expect("nm runs");
-        let data: Vec<String> = String::from_utf8_lossy(&nm.stdout)
-            .lines()
-            .filter(|l| l.split_whitespace().nth(1).is_some_and(|t| "bBdDcCgGsS".contains(t)))
-            .map(str::to_string)
-            .collect();
-        assert!(data.is_empty(), "{prefix}: data symbols {data:?}");
-        compile(false, &["-o", &bin_s, &obj_s, "-lm"]);
-        // The same driver source compiled, linked and run as C++17 (its answers must be
-        // the C driver's, below). It is written in the common subset of C99 and C++17:
-        // no designated initializer, compound literal, implicit conversion from void *
-        // or other C-only construct, so nothing is rewritten for C++ and the header is
-        // included by C++ code exactly as by C code.
-        let cxx_s = cxx_bin.to_string_lossy().to_string();
-        let mut cxx: Vec<&str> = CXX_FLAGS.to_vec();
-        cxx.extend(["-O2", "-o", &cxx_s, "-x", "c++", &src_s, "-x", "none", "-lm"]);
-        compile(true, &cxx);
+        // The driver's object, without any global or static data, linked; then the
+        // same source as C++17, compiled, checked and linked alike, run below on the
+        // same records (its answers must be the C driver's byte for byte). The driver
+        // is written in the common subset of C99 and C++17 (no designated initializer,
+        // compound literal, implicit conversion from void * or other C-only construct),
+        // so nothing is rewritten for C++: C++ code includes the header and calls its
+        // functions as the C code does.
+        for (cxx, out) in [(false, &bin), (true, &cxx_bin)] {
+            let obj = dir.join(format!("{prefix}{}.o", if cxx { "_cxx" } else { "" }));
+            let (obj_s, out_s) =
+                (obj.to_string_lossy().to_string(), out.to_string_lossy().to_string());
+            let mut args: Vec<&str> = if cxx { CXX_FLAGS } else { C_FLAGS }.to_vec();
+            args.extend(["-O2", "-c", "-o", &obj_s]);
+            args.extend(if cxx { &["-x", "c++"][..] } else { &[] });
+            args.push(&src_s);
+            compile(cxx, &args);
+            let nm = Command::new("nm").arg(&obj).output().expect("nm runs");
+            let data: Vec<String> = String::from_utf8_lossy(&nm.stdout)
+                .lines()
+                .filter(|l| l.split_whitespace().nth(1).is_some_and(|t| "bBdDcCgGsS".contains(t)))
+                .map(str::to_string)
+                .collect();
+            assert!(data.is_empty(), "{prefix} ({}): data symbols {data:?}", compiler(cxx));
+            compile(cxx, &["-o", &out_s, &obj_s, "-lm"]);
+        }
     }
 
     let model = &r.model;
