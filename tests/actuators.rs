@@ -441,7 +441,8 @@ fn f32_conversions_agree_with_the_f64_twins() {
     );
     let car = f32_agreement::<Car64, Car32>(
         "robots/car.yaml",
-        fields!(Car64Motors, Car32Motors; rear_left, rear_right, front_left, front_right),
+        // `<Name>Actuators` is `<Name>Motors` by its other name (the issue's).
+        fields!(Car64Actuators, Car32Actuators; rear_left, rear_right, front_left, front_right),
     );
     println!(
         "worst relative differences (to_motors, from_encoders, round trip): swerve {swerve:?}, car {car:?}"

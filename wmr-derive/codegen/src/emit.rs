@@ -397,12 +397,17 @@ fn motors_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility) -> TokenStre
         n.ident
     );
     let motors = &n.motors;
+    let actuators = format_ident!("{}Actuators", n.ident);
+    let alias = format!(" The actuators' values of `{}`: [`{}`].", n.ident, motors);
     quote! {
         #[doc = #doc]
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         #vis struct #motors {
             #(#fields,)*
         }
+
+        #[doc = #alias]
+        #vis type #actuators = #motors;
     }
 }
 
