@@ -2324,6 +2324,13 @@ fn c_controllers_agree_with_the_rust_model() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The full 10 000 cases of each kind in both types (other seeds than the test above),
+/// under AddressSanitizer and UndefinedBehaviorSanitizer. Measured on the 2-core host
+/// (gcc 12, 19 robots, three runs each, alternated): this test alone took 38-41 s with
+/// 2 000 (double) and 1 000 (float) cases and takes 55-56 s with 10 000; the whole file,
+/// its tests in parallel, 54-62 s before and 63-69 s after, the C++ builds and runs
+/// above included (88-106 s and 104-120 s while other work kept both cores busy):
+/// within the 30 s this was allowed to cost, so the count was not cut.
 #[test]
 fn c_drivers_run_clean_under_address_and_undefined_behaviour_sanitizers() {
     let dir = scratch("sanitize");
