@@ -407,6 +407,7 @@ fn motors_struct(g: &Gen, plan: &Plan, n: &Names, vis: &Visibility) -> TokenStre
         }
 
         #[doc = #alias]
+        #[allow(dead_code)]
         #vis type #actuators = #motors;
     }
 }
