@@ -111,13 +111,28 @@ pub fn fk(
         .collect();
     let mut motors = vec![Motor::default(); wheels.len()];
     let mut positions = vec![false; wheels.len()];
+    // Under --encoders, a reading with no motor or encoder to convert it is refused, not
+    // read as zero.
+    let plans = model.plan.wheels();
+    let convertible = |flag: &str, name: &str, factor: f64, what: &str| {
+        if encoders && factor == 0.0 {
+            return Err(format!(
+                "error: {flag} {name}=...: with --encoders the reading is a motor's, and wheel `{name}` has no {what}: give its motions in rad and rad/s without --encoders"
+            ));
+        }
+        Ok(())
+    };
+    const DRIVE: &str = "drive motor (`actuator.drive` is for driven wheels)";
+    const STEER: &str = "steering encoder (`actuator.steer`)";
     for (name, rate) in given.rates {
         let i = wheel_index(model, "--phi-dot", name)?;
+        convertible("--phi-dot", name, plans[i].actuator.drive, DRIVE)?;
         readings[i].phi_dot = Some(*rate);
         motors[i].drive = *rate;
     }
     for (name, angle) in given.betas {
         let i = steerable_wheel(model, "--beta", name)?;
+        convertible("--beta", name, plans[i].actuator.steer, STEER)?;
         readings[i].beta = *angle;
         motors[i].steer = *angle;
         positions[i] = true;
@@ -126,6 +141,7 @@ pub fn fk(
         let i = wheel_index(model, "--beta-dot", name)?;
         if encoders && wheels[i].kind() == WheelKind::Orientable {
             // The steering motor's rate: only its coupling enters the readings.
+            convertible("--beta-dot", name, plans[i].actuator.steer, STEER)?;
             motors[i].steer_rate = *rate;
             continue;
         }
@@ -140,35 +156,11 @@ pub fn fk(
                 wheels[i].kind().as_str()
             ));
         }
+        convertible("--beta-dot", name, plans[i].actuator.steer, STEER)?;
         readings[i].beta_dot = Some(*rate);
         motors[i].steer_rate = *rate;
     }
     if encoders {
-        // A reading with no motor or encoder to convert it is not silently zero.
-        let plans = model.plan.wheels();
-        let none = |flag: &str, name: &str, what: &str| {
-            Err(format!(
-                "error: {flag} {name}=...: with --encoders the reading is a motor's, and wheel `{name}` has no {what}: give its motions in rad and rad/s without --encoders"
-            ))
-        };
-        for (name, _) in given.rates {
-            let i = wheel_index(model, "--phi-dot", name)?;
-            if plans[i].actuator.drive == 0.0 {
-                return none(
-                    "--phi-dot",
-                    name,
-                    "drive motor (`actuator.drive` is for driven wheels)",
-                );
-            }
-        }
-        for (flag, names) in [("--beta", given.betas), ("--beta-dot", given.beta_dots)] {
-            for (name, _) in names {
-                let i = wheel_index(model, flag, name)?;
-                if plans[i].actuator.steer == 0.0 {
-                    return none(flag, name, "steering encoder (`actuator.steer`)");
-                }
-            }
-        }
         // Back to wheel motions by the plan's conversions; what was not given stays
         // unread (and unconverted angles keep the file's initial ones).
         for (i, (w, r)) in plans.iter().zip(readings.iter_mut()).enumerate() {
