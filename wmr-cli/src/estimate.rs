@@ -179,9 +179,7 @@ pub fn with_icr_factor(model: &Model, chi: f64) -> Result<Model, String> {
     }
     let mut d = model.description.clone();
     d.skid_steer = Some(wmr::model::description::SkidSteer { icr_factor: chi });
-    let class = wmr::model::classify::classify(&d).map_err(|e| e.to_string())?;
-    let plan = Box::new(wmr::model::plan::plan(&d, &class));
-    Ok(Model { description: d, class, plan })
+    rebuilt(d)
 }
 
 /// The model with every position (and castor offset) scaled.
@@ -194,6 +192,11 @@ pub fn scaled(model: &Model, scale: f64) -> Result<Model, String> {
             *offset *= scale;
         }
     }
+    rebuilt(d)
+}
+
+/// A model of an edited description: classified and planned again.
+fn rebuilt(d: wmr::model::Description) -> Result<Model, String> {
     let class = wmr::model::classify::classify(&d).map_err(|e| e.to_string())?;
     let plan = Box::new(wmr::model::plan::plan(&d, &class));
     Ok(Model { description: d, class, plan })
