@@ -11,21 +11,17 @@
 //! (`CC`, default `cc`) the C benchmark says so and is skipped; `CFLAGS` adds flags.
 //! Run: `cargo bench --bench c_forklift`.
 
-use common::{forklift_by_hand, inputs};
+use common::{Forklift, forklift_by_hand, inputs};
 use divan::{Bencher, black_box};
 use std::ffi::{CString, c_void};
 use std::path::PathBuf;
-use wmr::{Posture, Robot, Velocity, WmrController};
+use wmr::{Posture, Robot, Velocity};
 
 mod common;
 
 fn main() {
     divan::main();
 }
-
-#[derive(WmrController)]
-#[wmr(path = "robots/forklift.yaml")]
-struct Forklift;
 
 const N: usize = 1024;
 

@@ -6,35 +6,14 @@
 //! a shared machine is noisier than the ratio it would measure; these counts repeat.
 //! Run alone it only checks that both forms agree.
 
-use common::inputs;
+use common::{Car, Forklift, Mecanum, Swerve, inputs, model};
 use std::hint::black_box;
 use wmr::model::Model;
-use wmr::{Commands, Kinematics, Posture, Robot, Velocity, WheelCommand, WheelKind, WmrController};
-
-#[derive(WmrController)]
-#[wmr(path = "robots/forklift.yaml")]
-struct Forklift;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/car.yaml")]
-struct Car;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/mecanum.yaml")]
-struct Mecanum;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/swerve.yaml")]
-struct Swerve;
+use wmr::{Commands, Kinematics, Posture, Robot, Velocity, WheelCommand, WheelKind};
 
 const N: usize = 10_000;
 
 mod common;
-
-fn model(name: &str) -> Model {
-    Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
-        .expect("catalogue robot")
-}
 
 macro_rules! loops {
     ($robot:ident, $derived:ident, $loaded:ident) => {

@@ -5,10 +5,9 @@
 //! Run: `cargo bench --bench kinematics`. divan's allocation profiler counts heap
 //! allocations per call.
 
-use common::{forklift_by_hand, inputs};
+use common::{Car, Forklift, Mecanum, Swerve, forklift_by_hand, inputs, model};
 use divan::{Bencher, black_box};
-use wmr::model::Model;
-use wmr::{Posture, Robot, Velocity, WmrController};
+use wmr::{Posture, Robot, Velocity};
 
 mod common;
 
@@ -17,27 +16,6 @@ static ALLOC: divan::AllocProfiler = divan::AllocProfiler::system();
 
 fn main() {
     divan::main();
-}
-
-#[derive(WmrController)]
-#[wmr(path = "robots/forklift.yaml")]
-struct Forklift;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/car.yaml")]
-struct Car;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/mecanum.yaml")]
-struct Mecanum;
-
-#[derive(WmrController)]
-#[wmr(path = "robots/swerve.yaml")]
-struct Swerve;
-
-fn model(name: &str) -> Model {
-    Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
-        .expect("catalogue robot")
 }
 
 /// A mecanum platform written by hand from the textbook (X assembly, half wheelbase

@@ -1,8 +1,31 @@
-//! What the benchmarks share: their inputs and the forklift's hand-written floor, so that
-//! every harness times the same calls.
+//! What the benchmarks share: the catalogue robots they derive, their inputs and the
+//! forklift's hand-written floor, so that every harness times the same calls.
 #![allow(dead_code)]
 
-use wmr::{Posture, Robot, Velocity};
+use wmr::model::Model;
+use wmr::{Posture, Robot, Velocity, WmrController};
+
+#[derive(WmrController)]
+#[wmr(path = "robots/forklift.yaml")]
+pub struct Forklift;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/car.yaml")]
+pub struct Car;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/mecanum.yaml")]
+pub struct Mecanum;
+
+#[derive(WmrController)]
+#[wmr(path = "robots/swerve.yaml")]
+pub struct Swerve;
+
+/// A catalogue robot loaded at run time.
+pub fn model(name: &str) -> Model {
+    Model::load(format!("{}/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR")))
+        .expect("catalogue robot")
+}
 
 /// Admissible inputs for robot `R` that vary from call to call, so that nothing is
 /// folded away: full velocities for full maneuverability, (vx, vy) where omega is
