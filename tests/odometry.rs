@@ -19,36 +19,50 @@ use wmr_sim::sim::Rng;
 /// -r phi_dot; a castor's rolling row at its angle; a Swedish wheel's first row), and the
 /// fixed wheels' sliding rows apart.
 fn rows(model: &Model, readings: &[WheelReading]) -> (Vec<(Row, f64)>, Vec<Row>) {
+    let (fitted, fixed) = rows_by_wheel(model, readings);
+    (fitted.into_iter().map(|(_, r, b)| (r, b)).collect(), fixed)
+}
+
+/// [`rows`], each fitted row with the index of its wheel.
+fn rows_by_wheel(model: &Model, readings: &[WheelReading]) -> (Vec<(usize, Row, f64)>, Vec<Row>) {
     let mut fitted = Vec::new();
     let mut fixed = Vec::new();
-    for (w, r) in model.description.wheels.iter().zip(readings) {
+    for (i, (w, r)) in model.description.wheels.iter().zip(readings).enumerate() {
         let (x, y, rad) = (w.x, w.y, w.radius);
         match w.params {
             KindParams::Fixed => {
                 fixed.push(sliding(x, y, w.beta));
                 if let Some(p) = r.phi_dot {
-                    fitted.push((rolling(x, y, w.beta), -rad * p));
+                    fitted.push((i, rolling(x, y, w.beta), -rad * p));
                 }
             }
             KindParams::Orientable { .. } => {
-                fitted.push((sliding(x, y, r.beta), 0.0));
+                fitted.push((i, sliding(x, y, r.beta), 0.0));
                 if let Some(p) = r.phi_dot {
-                    fitted.push((rolling(x, y, r.beta), -rad * p));
+                    fitted.push((i, rolling(x, y, r.beta), -rad * p));
                 }
             }
             KindParams::Castor { delta, .. } => {
                 if let Some(p) = r.phi_dot {
-                    fitted.push((rolling(x, y, r.beta), -rad * delta.cos() * p));
+                    fitted.push((i, rolling(x, y, r.beta), -rad * delta.cos() * p));
                 }
             }
             KindParams::Swedish { gamma, .. } => {
                 if let Some(p) = r.phi_dot {
-                    fitted.push((sliding(x, y, w.beta + gamma), -rad * gamma.sin() * p));
+                    fitted.push((i, sliding(x, y, w.beta + gamma), -rad * gamma.sin() * p));
                 }
             }
         }
     }
     (fitted, fixed)
+}
+
+/// Each wheel's weight in the fit as its description's `odometry_deviation` sets it:
+/// sigma_min / sigma, 1 without deviations.
+fn weights_of(model: &Model) -> Vec<f64> {
+    let wheels = &model.description.wheels;
+    let least = wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
+    wheels.iter().map(|w| w.odometry_deviation.map_or(1.0, |s| least / s)).collect()
 }
 
 /// The misfit |A eta - b| of a body velocity against the fitted rows.
@@ -184,7 +198,13 @@ fn consistent_readings_give_the_unconstrained_answer_and_others_stay_admissible(
             }
             // Minimal misfit among the admissible velocities: none of 2000 random
             // admissible neighbours, near and far, fits better.
-            let (fitted, _) = rows(&model, &noisy);
+            // (Each wheel's rows weighted as its description's deviations ask.)
+            let weights = weights_of(&model);
+            let (fitted, _) = rows_by_wheel(&model, &noisy);
+            let fitted: Vec<(Row, f64)> = fitted
+                .iter()
+                .map(|(i, r, b)| (r.map(|x| weights[*i] * x), weights[*i] * b))
+                .collect();
             let best = misfit(&fitted, eta);
             // The null space of the fixed rows (all parallel: rank 1): two vectors
             // normal to the first, by cross products.
@@ -462,6 +482,155 @@ fn the_car_drifts_less_sideways() {
     let (after, before) = (lateral_drift(true), lateral_drift(false));
     eprintln!(
         "car, 60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
+    );
+    assert!(after < 0.5 * before, "after {after} m, before {before} m");
+}
+
+/// The fit written here independently: the least squares of `weights[wheel]` times each
+/// read no-slip row, over the null space of the fixed wheels' sliding rows (from
+/// nalgebra's SVD), with the weighted misfit's norm.
+fn weighted_fit(model: &Model, readings: &[WheelReading], weights: &[f64]) -> ([f64; 3], f64) {
+    let (fitted, fixed) = rows_by_wheel(model, readings);
+    let null: Vec<[f64; 3]> = if fixed.is_empty() {
+        vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    } else {
+        // C^T C is 3 x 3: its SVD gives all three right singular vectors.
+        let c = DMatrix::from_fn(fixed.len(), 3, |i, j| fixed[i][j]);
+        let svd = (c.transpose() * c).svd(false, true);
+        let vt = svd.v_t.unwrap();
+        let top = svd.singular_values.max();
+        let rank = svd.singular_values.iter().filter(|s| **s > 1e-12 * top).count();
+        (rank..3).map(|k| [vt[(k, 0)], vt[(k, 1)], vt[(k, 2)]]).collect()
+    };
+    let dot = |a: &Row, b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let a = DMatrix::from_fn(fitted.len(), null.len(), |i, j| {
+        weights[fitted[i].0] * dot(&fitted[i].1, &null[j])
+    });
+    let b = DVector::from_fn(fitted.len(), |i, _| weights[fitted[i].0] * fitted[i].2);
+    let z = a.clone().svd(true, true).solve(&b, 1e-12).unwrap();
+    let eta: [f64; 3] = std::array::from_fn(|k| (0..null.len()).map(|j| null[j][k] * z[j]).sum());
+    (eta, (a * z - b).norm())
+}
+
+/// `text` with `odometry_deviation: sigma[i]` after the i-th wheel's `radius:` line
+/// (catalogue files in block style), where `sigma[i]` is given.
+fn with_deviations(text: &str, sigma: &[Option<f64>]) -> String {
+    let mut i = 0;
+    let mut out = String::new();
+    for line in text.lines() {
+        out.push_str(line);
+        out.push('\n');
+        if line.starts_with("    radius:") {
+            if let Some(Some(s)) = sigma.get(i) {
+                out.push_str(&format!("    odometry_deviation: {s}\n"));
+            }
+            i += 1;
+        }
+    }
+    out
+}
+
+#[test]
+fn deviations_in_the_description_weigh_the_fit() {
+    // Every catalogue robot whose rows this file writes (no steered castor, no skid
+    // steer), its read wheels given deviations 0.01, 0.02, ...: the odometry is the
+    // weighted least squares inside the admissible velocities, each wheel's rows times
+    // sigma_min / sigma, and the residual that fit's misfit (m/s of the most trusted
+    // wheel); the API's weights on the plain model give the same.
+    let mut rng = Rng::new(0x519);
+    let mut checked = 0;
+    for (path, plain) in common::catalogue() {
+        let wheels = &plain.description.wheels;
+        let steered_castor =
+            wheels.iter().any(|w| matches!(w.params, KindParams::Castor { steered: true, .. }));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let blocks = text.lines().filter(|l| l.starts_with("    radius:")).count();
+        if steered_castor || plain.class.skid.is_some() || blocks != wheels.len() {
+            continue;
+        }
+        let sigma: Vec<Option<f64>> = wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| w.odometry_reads().then_some(0.01 * (i + 1) as f64))
+            .collect();
+        let trusted = Model::parse("t.yaml", &with_deviations(&text, &sigma))
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let weights = weights_of(&trusted);
+        for _ in 0..50 {
+            let Some((theta, noisy)) = readings(&plain, &mut rng, 0.5, 0.1) else { continue };
+            let (eta, residual) = body(&trusted, theta, &noisy);
+            let (want, misfit) = weighted_fit(&plain, &noisy, &weights);
+            let size = 1.0 + want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let name = path.display();
+            assert!(
+                (0..3).all(|j| (eta[j] - want[j]).abs() < 1e-11 * size),
+                "{name}: {eta:?} {want:?}"
+            );
+            assert!((residual - misfit).abs() < 1e-11 * size, "{name}: {residual} {misfit}");
+            // The same weights through the API, on the plain model.
+            let api = plain.forward_weighted(theta, &noisy, &weights).unwrap();
+            let odo = trusted.forward(theta, &noisy).unwrap();
+            let d = (api.velocity.vx - odo.velocity.vx).abs()
+                + (api.velocity.vy - odo.velocity.vy).abs()
+                + (api.velocity.omega - odo.velocity.omega).abs();
+            assert!(d < 1e-11 * size, "{name}: {api:?} {odo:?}");
+            assert!((api.residual - odo.residual).abs() < 1e-11 * size, "{name}");
+            // Unweighted, the same independent fit gives the plain odometry.
+            let (eta, residual) = body(&plain, theta, &noisy);
+            let (want, misfit) = weighted_fit(&plain, &noisy, &vec![1.0; wheels.len()]);
+            assert!((0..3).all(|j| (eta[j] - want[j]).abs() < 1e-11 * size), "{name}: {eta:?}");
+            assert!((residual - misfit).abs() < 1e-11 * size, "{name}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 400, "{checked}");
+}
+
+/// [`lateral_drift`] with the loop closed on the estimate, as `wmr simulate --odometry
+/// --encoder-noise` closes it: the controller (eq. 5 and the car's heading loop, pole
+/// 1 1/s, 1 ms) tracks a 12 m circle at 2 m/s from its odometry alone; the wheels do
+/// as commanded (ideal low level), the encoders and angle sensors read them with the
+/// same noise; the largest lateral error of the estimate over 60 s.
+fn closed_loop_lateral_drift(constrained: bool) -> f64 {
+    use wmr::control::{Controller, arc_step};
+    use wmr::reference::{Circle, Reference};
+    let car = Model::load("robots/car.yaml").unwrap();
+    let circle =
+        Circle { cx: 0.0, cy: 12.0, radius: 12.0, speed: 2.0, phase: -std::f64::consts::FRAC_PI_2 };
+    let dt = 1e-3;
+    let mut ctl = Controller::new(&car, &[1.0], dt).unwrap();
+    let mut rng = Rng::new(19);
+    let mut truth = Posture::new(0.0, 0.0, 0.0);
+    let mut est = truth;
+    let mut angles = car.initial_angles();
+    let mut worst: f64 = 0.0;
+    for k in 0..60_000 {
+        let out = ctl.step(&circle.sample(k as f64 * dt), &est, &angles).unwrap();
+        let wheels: Vec<WheelCommand> = out.wheels.to_vec();
+        let moved = car.forward_from(0.0, &wheels).unwrap().velocity;
+        truth = arc_step(&truth, [moved.vx, moved.vy, moved.omega], dt);
+        for (a, w) in angles.iter_mut().zip(&wheels) {
+            *a = w.beta().unwrap_or(*a);
+        }
+        let mut r: Vec<WheelReading> =
+            (0..4).map(|i| wmr::eval::reading(&car.wheel(i), &wheels[i])).collect();
+        for x in r.iter_mut() {
+            x.phi_dot = x.phi_dot.map(|p| p + 0.5 * (2.0 * rng.uniform() - 1.0));
+            x.beta += 0.01 * (2.0 * rng.uniform() - 1.0);
+        }
+        let eta = if constrained { body(&car, 0.0, &r).0 } else { unconstrained(&car, &r) };
+        est = arc_step(&est, eta, dt);
+        let (s, c) = truth.theta.sin_cos();
+        worst = worst.max((-(est.x - truth.x) * s + (est.y - truth.y) * c).abs());
+    }
+    worst
+}
+
+#[test]
+fn the_car_drifts_less_sideways_in_closed_loop() {
+    let (after, before) = (closed_loop_lateral_drift(true), closed_loop_lateral_drift(false));
+    eprintln!(
+        "car, closed loop on its odometry, 60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
     );
     assert!(after < 0.5 * before, "after {after} m, before {before} m");
 }

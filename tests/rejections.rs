@@ -1046,3 +1046,61 @@ fn classification_notes_say_why() {
         "its mobility is m = 2: 2 independent actuated motions determine its velocity (the adequate actuation criterion, paper section III.B)"
     );
 }
+
+#[test]
+fn odometry_deviations() {
+    let wheel = |name: &str, y: &str, extra: &str| {
+        format!(
+            "  - {{name: {name}, kind: fixed, position: {{x: 0, y: {y}}}, beta: 1.5707963267948966, radius: 0.1{extra}}}\n"
+        )
+    };
+    let file = |a: &str, b: &str, c: &str| format!("name: t\nwheels:\n{a}{b}{c}");
+    // Not positive, and not a number.
+    for (value, says) in [
+        (
+            "0",
+            "must be positive, found 0; give the standard deviation of the wheel's readings in m/s (encoder noise times the radius, plus slip), e.g. `odometry_deviation: 0.02`",
+        ),
+        (
+            "-0.1",
+            "must be positive, found -0.1; give the standard deviation of the wheel's readings in m/s (encoder noise times the radius, plus slip), e.g. `odometry_deviation: 0.02`",
+        ),
+        (".nan", "must be a finite number, found .nan"),
+        ("fast", "must be a number, found the text `fast`"),
+    ] {
+        let extra = format!(", odometry_deviation: {value}");
+        let t = file(&wheel("a", "0.3", &extra), &wheel("b", "-0.3", &extra), "");
+        let first = errors(&t).remove(0);
+        // The value's column: just after the key and its colon.
+        let col = t.lines().nth(2).unwrap().find("odometry_deviation: ").unwrap() + 21;
+        assert_eq!(first, format!("x.yaml:3:{col}: wheel \"a\": `odometry_deviation` {says}"));
+    }
+    // On one drive wheel only: the other is named, with the line of the one that has it.
+    let t = file(&wheel("a", "0.3", ", odometry_deviation: 0.01"), &wheel("b", "-0.3", ""), "");
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"b\": this wheel has no `odometry_deviation`, but wheel \"a\" has one (line 3): the odometry weighs every wheel it reads by the inverse of its deviation, so give each of them one, or none",
+            at(&t, 4, "{name: b")
+        )
+    );
+    // On a wheel the odometry reads nothing of (a passive castor): the key is named.
+    let castor = "  - {name: c, kind: castor, position: {x: -0.4, y: 0}, offset: 0.04, radius: 0.03, odometry_deviation: 0.01}\n";
+    let d = ", odometry_deviation: 0.01";
+    let t = file(&wheel("a", "0.3", d), &wheel("b", "-0.3", d), castor);
+    assert_eq!(
+        error(&t),
+        format!(
+            "{}: wheel \"c\": `odometry_deviation` weighs a wheel's readings in the odometry, but this wheel is neither driven nor steered, so the odometry reads nothing of it; remove the key",
+            at(&t, 5, "odometry_deviation")
+        )
+    );
+    // Every read wheel with one, the passive castor without: accepted, values kept.
+    let castor =
+        "  - {name: c, kind: castor, position: {x: -0.4, y: 0}, offset: 0.04, radius: 0.03}\n";
+    let t = file(&wheel("a", "0.3", d), &wheel("b", "-0.3", ", odometry_deviation: 0.05"), castor);
+    let m = Model::parse("x.yaml", &t).unwrap();
+    let sigmas: Vec<Option<f64>> =
+        m.description.wheels.iter().map(|w| w.odometry_deviation).collect();
+    assert_eq!(sigmas, [Some(0.01), Some(0.05), None]);
+}

@@ -197,7 +197,5 @@ pub fn scaled(model: &Model, scale: f64) -> Result<Model, String> {
 
 /// A model of an edited description: classified and planned again.
 fn rebuilt(d: wmr::model::Description) -> Result<Model, String> {
-    let class = wmr::model::classify::classify(&d).map_err(|e| e.to_string())?;
-    let plan = Box::new(wmr::model::plan::plan(&d, &class));
-    Ok(Model { description: d, class, plan })
+    Model::from_description(d).map_err(|e| e.to_string())
 }

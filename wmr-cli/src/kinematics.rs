@@ -177,6 +177,38 @@ pub fn fk(
     Ok(if json { render::to_json(&odometry) } else { render::fk(&odometry) })
 }
 
+/// `wmr fk --deviation`: the model with these wheels' `odometry_deviation` replaced, each
+/// a positive speed (m/s) on a wheel the odometry reads; then every such wheel must have
+/// one, as the description's rule asks.
+pub fn with_deviations(model: Model, given: &[(String, f64)]) -> Result<Model, String> {
+    if given.is_empty() {
+        return Ok(model);
+    }
+    let mut d = model.description.clone();
+    for (name, sigma) in given {
+        let i = wheel_index(&model, "--deviation", name)?;
+        if !(sigma.is_finite() && *sigma > 0.0) {
+            return Err(format!(
+                "error: --deviation {name}={sigma}: a deviation is a positive speed in m/s (the wheel's readings' standard deviation), e.g. --deviation {name}=0.02"
+            ));
+        }
+        if !d.wheels[i].odometry_reads() {
+            return Err(format!(
+                "error: --deviation {name}=...: wheel `{name}` is neither driven nor steered, so the odometry reads nothing of it"
+            ));
+        }
+        d.wheels[i].odometry_deviation = Some(*sigma);
+    }
+    if let Some(w) = d.wheels.iter().find(|w| w.odometry_reads() && w.odometry_deviation.is_none())
+    {
+        return Err(format!(
+            "error: --deviation: wheel `{}` has no deviation (in the description or by --deviation); the odometry weighs every wheel it reads by the inverse of its deviation, so give each of them one: --deviation {}=SIGMA",
+            w.name, w.name
+        ));
+    }
+    Model::from_description(d).map_err(|e| format!("error: {e}"))
+}
+
 /// The index of the wheel a `FLAG NAME=...` argument names.
 fn wheel_index(model: &Model, flag: &str, name: &str) -> Result<usize, String> {
     let wheels = &model.description.wheels;

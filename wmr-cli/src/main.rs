@@ -93,6 +93,10 @@ enum Command {
         /// units (the description's `actuator`): drive rate, steering position and rate.
         #[arg(long)]
         encoders: bool,
+        /// A wheel's odometry deviation for this run, WHEEL=SIGMA (m/s), in place of the
+        /// description's `odometry_deviation`: the fit weighs each wheel by its inverse.
+        #[arg(long = "deviation", allow_hyphen_values = true, value_parser = parse_named)]
+        deviations: Vec<(String, f64)>,
         /// Print JSON instead of a line.
         #[arg(long)]
         json: bool,
@@ -268,9 +272,10 @@ fn execute(command: Command) -> Result<String, String> {
             let acc = acceleration.as_ref();
             kinematics::ik(&load(&file)?, &posture, &velocity, acc, &betas, rates, json)
         }
-        Command::Fk { file, theta, rates, betas, beta_dots, encoders, json } => {
+        Command::Fk { file, theta, rates, betas, beta_dots, encoders, deviations, json } => {
             let read = kinematics::Readings { rates: &rates, betas: &betas, beta_dots: &beta_dots };
-            kinematics::fk(&load(&file)?, theta, &read, encoders, json)
+            let model = kinematics::with_deviations(load(&file)?, &deviations)?;
+            kinematics::fk(&model, theta, &read, encoders, json)
         }
         Command::Simulate { file, run, poles, plan_stops, csv, svg, estimator } => {
             simulate::simulate(

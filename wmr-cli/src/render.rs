@@ -141,6 +141,22 @@ pub fn inspect(model: &Model) -> String {
     if !motors.is_empty() {
         let _ = writeln!(out, "\nmotors and encoders:\n{}", motors.join("\n"));
     }
+    let least = d.wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
+    let trust: Vec<String> = d
+        .wheels
+        .iter()
+        .filter_map(|w| {
+            let s = w.odometry_deviation?;
+            Some(format!("  {}: {s} m/s, weight {:.4}", w.name, least / s))
+        })
+        .collect();
+    if !trust.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nodometry deviations (each wheel's rows weighted sigma_min / sigma):\n{}",
+            trust.join("\n")
+        );
+    }
     out
 }
 

@@ -218,6 +218,11 @@ fn wheel_key(key: &str) -> Option<Value> {
             json!({"type": "boolean", "default": false, "description": "Castor: whether its steering is actuated (default false)."})
         }
         "actuator" => json!({"$ref": "#/definitions/actuator"}),
+        "odometry_deviation" => json!({
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "description": "The standard deviation of the wheel's readings in the odometry (m/s: encoder noise times the radius, plus slip); the odometry weighs each wheel by its inverse. Every wheel the odometry reads (driven, orientable, steered castor) has one, or none does."
+        }),
         _ => return None,
     })
 }

@@ -687,3 +687,65 @@ fn fk_keeps_the_fixed_axle_from_sliding() {
     assert!(v["velocity"]["vy"].as_f64().unwrap().abs() < 1e-15, "{v}");
     assert!(v["residual"].as_f64().unwrap() > 0.05, "{v}");
 }
+
+#[test]
+fn fk_deviations_weigh_the_wheels() {
+    // The readings, the front angles trusted 10^4 times less than the rear
+    // encoders: the fit tends to what the rear axle alone says, u = r (10 + 10.5) / 2
+    // and omega = r (10.5 - 10) / track (r = 0.31 m, track 1.5 m), to (1e-4)^2 of the
+    // front rows' pull.
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "fk",
+            "robots/car.yaml",
+            "--phi-dot",
+            "rear_left=10",
+            "--phi-dot",
+            "rear_right=10.5",
+            "--beta",
+            "front_left=1.8",
+            "--beta",
+            "front_right=1.75",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let trusted = [
+        "--deviation",
+        "rear_left=0.01",
+        "--deviation",
+        "rear_right=0.01",
+        "--deviation",
+        "front_left=100",
+        "--deviation",
+        "front_right=100",
+    ];
+    let v = json(&args(&trusted));
+    let (u, omega) = (0.31 * 10.25, 0.31 * 0.5 / 1.5);
+    assert!((v["velocity"]["vx"].as_f64().unwrap() - u).abs() < 1e-6, "{v}");
+    assert!((v["velocity"]["omega"].as_f64().unwrap() - omega).abs() < 1e-6, "{v}");
+    assert!(v["velocity"]["vy"].as_f64().unwrap().abs() < 1e-15, "{v}");
+    // Unweighted, the front angles pull omega far from it (0.24 rad/s).
+    let plain = json(&args(&[]));
+    assert!((plain["velocity"]["omega"].as_f64().unwrap() - omega).abs() > 0.1, "{plain}");
+    // Refusals: a wheel left without one, a deviation that is not positive, a wheel the
+    // odometry reads nothing of.
+    let err = |extra: &[&'static str]| String::from_utf8(wmr(&args(extra)).stderr).unwrap();
+    assert_eq!(
+        err(&["--deviation", "rear_left=0.01"]),
+        "error: --deviation: wheel `rear_right` has no deviation (in the description or by --deviation); the odometry weighs every wheel it reads by the inverse of its deviation, so give each of them one: --deviation rear_right=SIGMA\n"
+    );
+    assert_eq!(
+        err(&["--deviation", "rear_left=-1"]),
+        "error: --deviation rear_left=-1: a deviation is a positive speed in m/s (the wheel's readings' standard deviation), e.g. --deviation rear_left=0.02\n"
+    );
+    let castor = String::from_utf8(
+        wmr(&["fk", "robots/differential_drive.yaml", "--deviation", "caster=0.1"]).stderr,
+    )
+    .unwrap();
+    assert_eq!(
+        castor,
+        "error: --deviation caster=...: wheel `caster` is neither driven nor steered, so the odometry reads nothing of it\n"
+    );
+}

@@ -94,6 +94,10 @@ pub struct Wheel {
     /// How the wheel's motors and encoders see its motions (`actuator:`, version 1.1);
     /// `Actuator::default()` when the wheel has no `actuator` block.
     pub actuator: Actuator,
+    /// The standard deviation of the wheel's no-slip rows as the odometry reads them
+    /// (`odometry_deviation`, m/s: encoder noise times the radius, plus slip); `None`
+    /// when the file gives none. The odometry weighs each wheel by its inverse.
+    pub odometry_deviation: Option<f64>,
     /// Where the wheel's entry stands in the file.
     pub at: (usize, usize),
 }
@@ -142,6 +146,12 @@ impl Wheel {
         (self.x.hypot(self.y), self.y.atan2(self.x))
     }
 
+    /// Whether the odometry reads any of its motions into a no-slip row: a driven
+    /// wheel's rotation, an orientable wheel's angle, a steered castor's rate.
+    pub fn odometry_reads(&self) -> bool {
+        odometry_reads(&self.params, self.driven)
+    }
+
     /// Whether its steering angle is actuated (every orientable wheel; steered castors).
     pub fn steering_actuated(&self) -> bool {
         match self.params {
@@ -150,6 +160,15 @@ impl Wheel {
             KindParams::Fixed | KindParams::Swedish { .. } => false,
         }
     }
+}
+
+/// [`Wheel::odometry_reads`] of a wheel's parameters.
+fn odometry_reads(params: &KindParams, driven: bool) -> bool {
+    driven
+        || matches!(
+            params,
+            KindParams::Orientable { .. } | KindParams::Castor { steered: true, .. }
+        )
 }
 
 /// The keys of `limits`, each a positive number in SI units: the runtime's one table.
@@ -315,6 +334,7 @@ impl<'a> Checker<'a> {
                 let wheels: Vec<Option<Wheel>> =
                     list.iter().enumerate().map(|(i, w)| self.wheel(i, w)).collect();
                 self.duplicate_names(list);
+                self.deviations_all_or_none(&wheels);
                 if map.contains_key("skid_steer") {
                     self.check_skid_steer_kinds(list);
                     self.check_skid_steer_axles(list);
@@ -383,6 +403,33 @@ impl<'a> Checker<'a> {
             out.set(limit, Some(x));
         }
         out
+    }
+
+    /// `odometry_deviation` on every wheel the odometry reads, or on none: the odometry
+    /// weighs each by the inverse of its deviation, and a wheel without one would weigh
+    /// nothing or everything.
+    fn deviations_all_or_none(&mut self, wheels: &[Option<Wheel>]) {
+        let Some((j, first)) = wheels.iter().enumerate().find_map(|(j, w)| {
+            w.as_ref().filter(|w| w.odometry_deviation.is_some()).map(|w| (j, w))
+        }) else {
+            return;
+        };
+        let key = [Seg::Key("wheels"), Seg::Index(j), Seg::Key("odometry_deviation")];
+        let (line, _) = self.position_of(&key, Target::Key);
+        for (i, w) in wheels.iter().enumerate() {
+            let Some(w) = w else { continue };
+            if w.odometry_reads() && w.odometry_deviation.is_none() {
+                self.report(
+                    vec![Seg::Key("wheels"), Seg::Index(i)],
+                    Target::Value,
+                    Some(&format!("wheel \"{}\"", w.name)),
+                    format!(
+                        "this wheel has no `odometry_deviation`, but wheel \"{}\" has one (line {line}): the odometry weighs every wheel it reads by the inverse of its deviation, so give each of them one, or none",
+                        first.name
+                    ),
+                );
+            }
+        }
     }
 
     /// Names are checked on the raw entries, so that a duplicate is reported even when
@@ -473,7 +520,7 @@ mod tests {
             assert!(DRIVE_KEYS.contains(&key) && STEER_KEYS.contains(&key), "{key}");
         }
         assert_eq!(TOP_KEYS.last(), Some(&"skid_steer"));
-        assert_eq!(WHEEL_KEYS.last(), Some(&"actuator"));
+        assert_eq!(WHEEL_KEYS.last(), Some(&"odometry_deviation"));
     }
 
     /// Each conversion is the formula of docs/description.md, and the two directions invert.

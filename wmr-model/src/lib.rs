@@ -41,7 +41,12 @@ impl Model {
     /// Parses, validates, classifies and plans a description. `file` names it in
     /// diagnostics.
     pub fn parse(file: &str, text: &str) -> Result<Model, Errors> {
-        let description = description::parse(file, text)?;
+        Model::from_description(description::parse(file, text)?)
+    }
+
+    /// Classifies and plans a description (one parsed and then edited: a calibrated
+    /// scale, other deviations); the parser's rules are the caller's to keep.
+    pub fn from_description(description: Description) -> Result<Model, Errors> {
         let class = classify::classify(&description)?;
         let plan = Box::new(plan::plan(&description, &class));
         Ok(Model { description, class, plan })

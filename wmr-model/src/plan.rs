@@ -435,6 +435,24 @@ fn forward(d: &Description, class: &Classification) -> ForwardPlan {
         }
     }
 
+    // Each wheel's trust (`odometry_deviation`): its rows weighted by sigma_min / sigma,
+    // so that the most trusted wheel's rows count as they are and the residual stays in
+    // its m/s. One weight for all of a wheel's rows keeps a rotation of rows a rotation
+    // (the fold below holds with weights too).
+    let least = d.wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
+    for r in &mut raw {
+        let Some(sigma) = d.wheels[r.wheel].odometry_deviation else { continue };
+        let q = least / sigma;
+        r.coef = r.coef.map(|t| Trig { k: q * t.k, s: q * t.s, c: q * t.c });
+        r.phi *= q;
+        r.beta_dot *= q;
+        if let Some((row, term)) = &mut r.fold {
+            *row = row.map(|x| q * x);
+            if let Some((k, _)) = term {
+                *k *= q;
+            }
+        }
+    }
     if let Some(axle) = &class.skid {
         constraints.push(axle.sliding);
     }

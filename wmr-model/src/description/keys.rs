@@ -23,6 +23,7 @@ pub const WHEEL_KEYS: &[&str] = &[
     "driven",
     "steered",
     "actuator",
+    "odometry_deviation",
 ];
 
 /// The kinds of wheel, in the order of docs/description.md; `kind` spells each as

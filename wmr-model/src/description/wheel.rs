@@ -96,6 +96,7 @@ impl Checker<'_> {
             _ => None,
         };
         let actuator = self.actuator(&w, kind, driven);
+        let odometry_deviation = self.odometry_deviation(&w, params, driven);
 
         let (x, y) = position?;
         let at = self.position_of(&w.at(), Target::Value);
@@ -108,8 +109,47 @@ impl Checker<'_> {
             driven: driven?,
             params: params?,
             actuator: actuator?,
+            odometry_deviation: odometry_deviation?,
             at,
         })
+    }
+
+    /// `odometry_deviation`: a positive speed (m/s), on a wheel the odometry reads.
+    /// `Some(None)` where it is absent, `None` where it is wrong.
+    fn odometry_deviation(
+        &mut self,
+        w: &WheelCx,
+        params: Option<KindParams>,
+        driven: Option<bool>,
+    ) -> Option<Option<f64>> {
+        const KEY: &str = "odometry_deviation";
+        let Some(v) = w.get(KEY) else { return Some(None) };
+        let sigma = self.number(v, w.here(KEY), w.subject(), KEY)?;
+        if sigma <= 0.0 {
+            self.report(
+                w.here(KEY),
+                Target::Value,
+                w.subject(),
+                format!(
+                    "`{KEY}` must be positive, found {sigma}; give the standard deviation of the wheel's readings in m/s (encoder noise times the radius, plus slip), e.g. `{KEY}: 0.02`"
+                ),
+            );
+            return None;
+        }
+        if !super::odometry_reads(&params?, driven?) {
+            let mut p = w.at();
+            p.push(Seg::Key(KEY));
+            self.report(
+                p,
+                Target::Key,
+                w.subject(),
+                format!(
+                    "`{KEY}` weighs a wheel's readings in the odometry, but this wheel is neither driven nor steered, so the odometry reads nothing of it; remove the key"
+                ),
+            );
+            return None;
+        }
+        Some(Some(sigma))
     }
 
     fn wheel_name(&mut self, w: &WheelCx) -> Option<String> {
