@@ -67,7 +67,7 @@ impl Visit for Agreement {
         self.robots += 1;
         let mut rng = Rng::new(0xf32 ^ path.len() as u64);
         let (s64, s32) = (R::Sensed::default(), S::Sensed::default());
-        for _ in 0..5000 {
+        for _ in 0..20_000 {
             let d: [f64; 4] = std::array::from_fn(|_| 2.0 * rng.uniform() - 1.0);
             let theta = 7.0 * d[0];
             let (a, b, w) = (2.0 * d[1], 2.0 * d[2], d[3]);
@@ -94,7 +94,14 @@ impl Visit for Agreement {
                 if slow || edge || cx.reorient() != cy.reorient() {
                     continue;
                 }
-                let rate = |k: usize| (nx[k] - ny[k]).abs() <= 1e-5 * (size / 1e-2 + nx[k].abs());
+                // Rates within 1e-5 of the wheel's largest rate or of the input's size.
+                // The f32 input is itself rounded (theta up to 7 rad to 4e-7 rad, a and b
+                // to 6e-8 relative), and a wheel's geometry amplifies that: the worst
+                // measured is 4.5e-6 of the size (a roller rate of tests/robots/
+                // many_wheels.yaml, 2.3e-5 of its own 1.04 rad/s), so a rate relative to
+                // itself alone cannot hold 1e-5 near zero or on such wheels.
+                let peak = [0, 2, 3].iter().fold(0.0f64, |m, &k| m.max(nx[k].abs()));
+                let rate = |k: usize| (nx[k] - ny[k]).abs() <= 1e-5 * (peak + size);
                 assert!(rate(0) && rate(2) && rate(3), "{path} wheel {i}: {nx:?} vs {ny:?}");
                 let angle = (nx[1] - ny[1]).abs();
                 assert!(angle <= 1e-5 * (1.0 + nx[1].abs()), "{path} wheel {i}: {nx:?} vs {ny:?}");
@@ -118,7 +125,7 @@ fn single_and_double_precision_agree_on_every_robot() {
     let mut a = Agreement::default();
     each(&mut a);
     assert!(a.robots >= 16, "{}", a.robots);
-    assert!(a.compared > a.robots * 4000, "{} compared", a.compared);
+    assert!(a.compared > a.robots * 16_000, "{} compared", a.compared);
     assert!(a.refused_both > 1000, "{} refused", a.refused_both);
 }
 

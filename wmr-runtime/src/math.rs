@@ -36,6 +36,13 @@ pub trait Float:
     /// Absolute tolerance of steering-range membership (rad): 1e-12 in `f64`, 100
     /// epsilons (1.2e-5) in `f32`, above the rounding of an angle within a few turns.
     const ANGLE_TOLERANCE: Self;
+    /// Relative rounding of a value computed against a bound it was computed to meet
+    /// (the safety layer's limits): 1e-12 in `f64`, 64 epsilons (7.6e-6) in `f32`.
+    const ROUNDING: Self;
+    /// How far a steering range's end, read from a file and converted, may be from the
+    /// exact quarter turn and still be the paper's two-quadrant range: 1e-12 in `f64`,
+    /// 4 epsilons (4.8e-7) in `f32`.
+    const RANGE_END: Self;
     /// Converts an `f64` literal (rounding for `f32`).
     fn from_f64(x: f64) -> Self;
     /// Widens to `f64`.
@@ -70,6 +77,8 @@ macro_rules! impl_float {
             const TOLERANCE: Self = max_const(1.0e-9, 64.0 * <$t>::EPSILON as f64) as $t;
             const STANDSTILL: Self = max_const(1.0e-9, 256.0 * <$t>::EPSILON as f64) as $t;
             const ANGLE_TOLERANCE: Self = max_const(1.0e-12, 100.0 * <$t>::EPSILON as f64) as $t;
+            const ROUNDING: Self = max_const(1.0e-12, 64.0 * <$t>::EPSILON as f64) as $t;
+            const RANGE_END: Self = max_const(1.0e-12, 4.0 * <$t>::EPSILON as f64) as $t;
             #[inline]
             fn from_f64(x: f64) -> Self {
                 x as $t

@@ -514,10 +514,7 @@ impl<F: Float> MotionDerivative<F> {
 /// nothing ([`Branch::TwoQuadrant`]).
 pub fn two_quadrant<F: Float>((lo, hi): (F, F)) -> bool {
     let half = F::PI / F::from_f64(2.0);
-    // 1e-12 in f64; a few ulps where the float type cannot hold that.
-    let (fine, ulps) = (F::from_f64(1.0e-12), F::from_f64(4.0) * F::EPSILON);
-    let eps = if fine > ulps { fine } else { ulps };
-    (lo + half).abs() <= eps && (hi - half).abs() <= eps
+    (lo + half).abs() <= F::RANGE_END && (hi - half).abs() <= F::RANGE_END
 }
 
 /// Whether a steering range reaches at most one of the branches beta, beta +/- pi: it

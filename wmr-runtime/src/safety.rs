@@ -495,7 +495,7 @@ impl<K: Kinematics> Safe<K> {
         // A bound within rounding of the one asked for is that one: exactly on a limit
         // (a command at nav2's exported bounds), the frame rotations and the inverse
         // kinematics round either way, and a scale of 1 - 1e-14 is no limit reached.
-        let slack = rounding::<K::Float>();
+        let slack = K::Float::ROUNDING;
         if hi < upper && hi >= upper - slack * upper {
             hi = upper;
         }
@@ -619,12 +619,6 @@ impl<K: Kinematics> Safe<K> {
         self.halted = false;
         self.output(status, Some(estimate.theta))
     }
-}
-
-/// The relative rounding a limit check allows: 1e-12 in f64, 64 ulps where the float
-/// type cannot hold that (7.6e-6 in f32).
-fn rounding<F: Float>() -> F {
-    max(F::from_f64(1e-12), F::from_f64(64.0) * F::EPSILON)
 }
 
 /// Why these inputs must not reach a wheel, if they must not.
