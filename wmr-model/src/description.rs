@@ -391,13 +391,8 @@ impl<'a> Checker<'a> {
             let key = limit.name();
             let path = vec![Seg::Key("limits"), Seg::Key(key)];
             let Some(x) = self.number(value, path.clone(), None, key) else { continue };
-            if x <= 0.0 {
-                self.report(
-                    path,
-                    Target::Value,
-                    None,
-                    format!("limit `{key}` must be positive, found {x}; omit it for no limit"),
-                );
+            if let Err(e) = limit.check(x) {
+                self.report(path, Target::Value, None, e.to_string());
                 continue;
             }
             out.set(limit, Some(x));

@@ -153,6 +153,15 @@ impl fmt::Display for LimitError {
 
 impl core::error::Error for LimitError {}
 
+impl LimitKey {
+    /// The one rule of a limit's value, for the description's parser and for limits
+    /// given at run time alike: a positive finite number (a zero, negative, NaN or
+    /// infinite limit would disable a check or stall the robot).
+    pub fn check(self, value: f64) -> Result<(), LimitError> {
+        if value.is_finite() && value > 0.0 { Ok(()) } else { Err(LimitError { key: self, value }) }
+    }
+}
+
 impl<F: Float> Limits<F> {
     /// No limit at all.
     pub const NONE: Limits<F> = Limits {
@@ -217,15 +226,12 @@ impl<F: Float> Limits<F> {
         out
     }
 
-    /// Checks that every limit given is a positive finite number (the rule the
-    /// description's parser applies, with the same message): a zero, negative, NaN or
-    /// infinite limit would disable a check or stall the robot.
+    /// Checks every limit given by [`LimitKey::check`], the rule the description's
+    /// parser applies.
     pub fn validate(&self) -> Result<(), LimitError> {
         for key in LimitKey::ALL {
-            if let Some(v) = self.get(key)
-                && !(v.is_finite() && v > F::ZERO)
-            {
-                return Err(LimitError { key, value: v.to_f64() });
+            if let Some(v) = self.get(key) {
+                key.check(v.to_f64())?;
             }
         }
         Ok(())
