@@ -2649,3 +2649,188 @@ fn generate_reports_bad_arguments() {
     assert!(h.contains("typedef float swerve_real;") && h.contains("#define SWERVE_WHEELS 4"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Whether `text` calls a function named `name` (the name alone, not inside a longer
+/// identifier such as `steer_free`, followed by `(`).
+fn calls_named(text: &str, name: &str) -> bool {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    text.match_indices(name).any(|(at, _)| {
+        let before = text[..at].chars().next_back().is_none_or(|c| !ident(c));
+        let after = &text[at + name.len()..];
+        before && !after.starts_with(ident) && after.trim_start().starts_with('(')
+    })
+}
+
+/// A cycle of calls in a call graph, if there is one (depth-first search with the path
+/// on a stack).
+fn cycle(graph: &[(String, Vec<String>)]) -> Option<Vec<String>> {
+    fn visit(
+        f: &str,
+        graph: &[(String, Vec<String>)],
+        path: &mut Vec<String>,
+        done: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        if done.iter().any(|d| d == f) {
+            return None;
+        }
+        if path.iter().any(|p| p == f) {
+            path.push(f.to_string());
+            return Some(path.clone());
+        }
+        path.push(f.to_string());
+        for (_, called) in graph.iter().filter(|(n, _)| n == f) {
+            for c in called {
+                if let Some(found) = visit(c, graph, path, done) {
+                    return Some(found);
+                }
+            }
+        }
+        path.pop();
+        done.push(f.to_string());
+        None
+    }
+    let mut done = Vec::new();
+    graph.iter().find_map(|(f, _)| visit(f, graph, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn the_call_graph_finds_recursion() {
+    let direct = "static inline int p_a(int x)\n{\n    return x ? p_a(x - 1) : 0;\n}\n";
+    assert_eq!(cycle(&call_graph(direct, "p")), Some(vec!["p_a".to_string(), "p_a".to_string()]));
+    let mutual = "static inline int p_b(void);\nstatic inline int p_a(void)\n{\n    return p_b();\n}\nP_RARE int p_b(void)\n{\n    return p_a() + p_steer_free(1);\n}\n";
+    let graph = call_graph(mutual, "p");
+    let s = |x: &str| x.to_string();
+    assert_eq!(graph, [(s("p_a"), vec![s("p_b")]), (s("p_b"), vec![s("p_a")])]);
+    assert!(cycle(&graph).is_some());
+    let chain = "static inline int p_a(void)\n{\n    return p_b();\n}\nstatic inline int p_b(void)\n{\n    return 1;\n}\n";
+    assert_eq!(cycle(&call_graph(chain, "p")), None);
+    assert!(calls_named("x = free (p);", "free") && !calls_named("p_steer_free(a)", "free"));
+}
+
+/// The functions a header defines (a line opening with `static inline` or the header's
+/// `RARE` macro, the name its first `PREFIX_...(`), each with the header's functions
+/// its body calls (up to the closing `}` in column 0).
+fn call_graph(header: &str, prefix: &str) -> Vec<(String, Vec<String>)> {
+    let rare = format!("{}_RARE", prefix.to_uppercase());
+    // Every `prefix_name(` in a text, in order.
+    let calls = |text: &str| -> Vec<String> {
+        let mut out = Vec::new();
+        let mut rest = text;
+        while let Some(at) = rest.find(&format!("{prefix}_")) {
+            let tail = &rest[at..];
+            let end =
+                tail.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(tail.len());
+            let before = rest[..at].chars().next_back();
+            let ident_start = before.is_none_or(|c| !(c.is_ascii_alphanumeric() || c == '_'));
+            if ident_start && tail[end..].trim_start().starts_with('(') {
+                out.push(tail[..end].to_string());
+            }
+            rest = &tail[end..];
+        }
+        out
+    };
+    let mut functions: Vec<(String, String)> = Vec::new();
+    let mut current: Option<(String, String)> = None;
+    for line in header.lines() {
+        if let Some((_, body)) = &mut current {
+            body.push_str(line);
+            body.push('\n');
+            if line == "}" {
+                functions.push(current.take().unwrap());
+            }
+        } else if (line.starts_with("static inline ") || line.starts_with(&rare))
+            && !line.trim_end().ends_with(';')
+        {
+            // A definition (a prototype ends with `;`).
+            if let Some(name) = calls(line).into_iter().next() {
+                current = Some((name, String::new()));
+            }
+        }
+    }
+    let names: Vec<String> = functions.iter().map(|(n, _)| n.clone()).collect();
+    functions
+        .into_iter()
+        .map(|(n, body)| {
+            let mut called: Vec<String> =
+                calls(&body).into_iter().filter(|c| names.contains(c)).collect();
+            called.sort();
+            called.dedup();
+            (n, called)
+        })
+        .collect()
+}
+
+/// The header's promise, checked on every robot in both float types: no allocation,
+/// no recursion, no state (reentrant). Its text names no allocator and includes only
+/// <math.h>, <stdbool.h> and <stdint.h>; its functions' call graph has no cycle (a
+/// depth-first search); and compiled with every function kept (their addresses taken),
+/// the object's only undefined symbols are the C library's math functions and it has
+/// no data symbol.
+#[test]
+fn c_headers_allocate_nothing_keep_no_state_and_never_recurse() {
+    let dir = scratch("promise");
+    let math = [
+        "sin", "cos", "sincos", "atan2", "atan", "sqrt", "hypot", "fabs", "floor", "sinf", "cosf",
+        "sincosf", "atan2f", "atanf", "sqrtf", "hypotf", "fabsf", "floorf",
+    ];
+    let mut edges = 0;
+    for r in robots(&dir) {
+        for float in ["double", "float"] {
+            let prefix = format!("{}_{}", r.stem, float);
+            let header = generate(&r, float, &prefix, &dir);
+            for f in ["malloc", "calloc", "realloc", "free", "alloca"] {
+                assert!(!calls_named(&header, f), "{prefix}: calls `{f}`");
+            }
+            for word in ["static int", "static double", "static float"] {
+                assert!(!header.contains(word), "{prefix}: `{word}`");
+            }
+            let includes: Vec<&str> =
+                header.lines().filter(|l| l.starts_with("#include")).collect();
+            assert_eq!(
+                includes,
+                ["#include <math.h>", "#include <stdbool.h>", "#include <stdint.h>"],
+                "{prefix}"
+            );
+            // No cycle: depth-first search with the path on a stack.
+            let graph = call_graph(&header, &prefix);
+            assert!(graph.len() >= 5, "{prefix}: {} functions", graph.len());
+            assert_eq!(cycle(&graph), None, "{prefix}: recursion");
+            edges += graph.iter().map(|(_, c)| c.len()).sum::<usize>();
+            // Every function kept: a table of their addresses.
+            let table: Vec<String> =
+                graph.iter().map(|(f, _)| format!("(void (*)(void)){f}")).collect();
+            let src = dir.join(format!("{prefix}_all.c"));
+            let obj = dir.join(format!("{prefix}_all.o"));
+            std::fs::write(
+                &src,
+                format!(
+                    "#include \"{prefix}.h\"\nvoid (*const {prefix}_every_function[])(void) = {{\n    {}\n}};\n",
+                    table.join(",\n    ")
+                ),
+            )
+            .unwrap();
+            let (src_s, obj_s) =
+                (src.to_string_lossy().to_string(), obj.to_string_lossy().to_string());
+            compile(false, &["-std=c99", "-O2", "-c", "-o", &obj_s, &src_s]);
+            let nm = Command::new("nm").arg(&obj).output().expect("nm runs");
+            let symbols = String::from_utf8_lossy(&nm.stdout).to_string();
+            for l in symbols.lines() {
+                let mut parts = l.split_whitespace().rev();
+                let (name, kind) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+                match kind {
+                    "U" => assert!(math.contains(&name), "{prefix}: calls `{name}`"),
+                    // The address table itself is the one datum, read-only.
+                    "R" | "r" => assert!(
+                        name.ends_with("every_function") || name.starts_with('.'),
+                        "{prefix}: {l}"
+                    ),
+                    k if "bBdDcCgGsS".contains(k) && !k.is_empty() => {
+                        assert!(name.ends_with("every_function"), "{prefix}: data symbol {l}")
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    assert!(edges > 200, "{edges} calls between the headers' functions");
+}
