@@ -61,6 +61,12 @@ pub fn simulate(
             low.steering
         ));
     }
+    if run.cosine_scaling {
+        out.push_str("cosine scaling: each drive rate times the cosine of its wheel's steering error (the plant senses the angles)\n");
+    }
+    if run.discretize {
+        out.push_str("discretized: each command the constant twist that reaches the pose the velocity asks for over the step\n");
+    }
     Ok(out)
 }
 

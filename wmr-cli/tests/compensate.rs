@@ -102,3 +102,67 @@ fn refusals_say_what_would_do() {
         "driven castor",
     );
 }
+
+/// `--cosine-scaling` (WPILib's cosineScale) scales each drive rate by the cosine of its
+/// wheel's steering error (tests/wpilib.rs checks the law itself). With the steering
+/// lagging (1.5 s settling) the swerve's drives wait for their modules, so its lateral
+/// error decays more slowly than the plain run's on the same line (rms 1.26 times);
+/// with an ideal low level the modules are a step behind at most and the runs nearly
+/// agree (x's rms within 1 %). The summary says it scales.
+#[test]
+fn cosine_scaling_waits_for_the_steering() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "robots/swerve.yaml",
+            "--reference",
+            "line:0.5,1.5707963267948966",
+            "--start",
+            "0.3,0,0",
+            "--duration=10",
+            "--poles",
+            "1",
+        ];
+        args.extend(extra);
+        let out = wmr(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let said = "cosine scaling: each drive rate times the cosine of its wheel's steering error (the plant senses the angles)\n";
+    // An error's rms, the summary's fifth column.
+    let rms = |text: &str, c: &str| -> f64 {
+        let row = text.lines().find(|l| l.starts_with(c)).unwrap();
+        row.split_whitespace().nth(4).unwrap().parse().unwrap()
+    };
+    let (ideal, scaled) = (run(&[]), run(&["--cosine-scaling"]));
+    assert!(scaled.ends_with(said) && !ideal.contains("cosine"), "{scaled}");
+    assert!((rms(&scaled, "x ") / rms(&ideal, "x ") - 1.0).abs() < 0.01, "{scaled}\n{ideal}");
+    let lag = ["--steer-settling", "1.5"];
+    let plain = run(&lag);
+    let scaled = run(&[&lag[..], &["--cosine-scaling"]].concat());
+    assert!(scaled.ends_with(said), "{scaled}");
+    assert!(rms(&scaled, "y ") > 1.1 * rms(&plain, "y "), "{scaled}\n{plain}");
+}
+
+/// `--discretize` says so in the summary; on a straight line without turning the twist
+/// is the velocity itself (exp of a pure translation), so the errors are the plain run's.
+#[test]
+fn discretized_runs_say_so() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "robots/mecanum.yaml",
+            "--reference",
+            "line:0.5,0",
+            "--start",
+            "0,0.2,0",
+            "--duration=5",
+        ];
+        args.extend(extra);
+        let out = wmr(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let said = "discretized: each command the constant twist that reaches the pose the velocity asks for over the step\n";
+    assert_eq!(run(&["--discretize"]), format!("{}{said}", run(&[])));
+}
