@@ -447,6 +447,18 @@ fn a_trusted_wheel_outweighs_a_slipping_one() {
     assert!(fork.forward_weighted(0.0, &slipped, &[0.0, 1.0, 1.0]).is_err());
 }
 
+/// What the car's encoders and angle sensors read of its wheels' commands: rates within
+/// 0.5 rad/s, angles within 0.01 rad (uniform).
+fn noisy(car: &Model, wheels: &[WheelCommand], rng: &mut Rng) -> Vec<WheelReading> {
+    let mut r: Vec<WheelReading> =
+        (0..4).map(|i| wmr::eval::reading(&car.wheel(i), &wheels[i])).collect();
+    for x in r.iter_mut() {
+        x.phi_dot = x.phi_dot.map(|p| p + 0.5 * (2.0 * rng.uniform() - 1.0));
+        x.beta += 0.01 * (2.0 * rng.uniform() - 1.0);
+    }
+    r
+}
+
 /// The car's odometry from noisy encoders and angle sensors while it drives a circle:
 /// the largest lateral drift of the estimate (across the true heading) with the
 /// constrained fit, and with the unconstrained one of before.
@@ -462,12 +474,7 @@ fn lateral_drift(constrained: bool) -> f64 {
     let mut out = vec![WheelCommand::rest(wmr::WheelKind::Fixed, 0.0); 4];
     for _ in 0..steps {
         car.inverse_into(&truth, &v(truth.theta), &car.initial_angles(), &mut out).unwrap();
-        let mut r: Vec<WheelReading> =
-            (0..4).map(|i| wmr::eval::reading(&car.wheel(i), &out[i])).collect();
-        for x in r.iter_mut() {
-            x.phi_dot = x.phi_dot.map(|p| p + 0.5 * (2.0 * rng.uniform() - 1.0));
-            x.beta += 0.01 * (2.0 * rng.uniform() - 1.0);
-        }
+        let r = noisy(&car, &out, &mut rng);
         let eta = if constrained { body(&car, est.theta, &r).0 } else { unconstrained(&car, &r) };
         est = wmr::control::arc_step(&est, eta, dt);
         truth = wmr::control::arc_step(&truth, [speed, 0.0, speed / radius], dt);
@@ -612,12 +619,7 @@ fn closed_loop_lateral_drift(constrained: bool) -> f64 {
         for (a, w) in angles.iter_mut().zip(&wheels) {
             *a = w.beta().unwrap_or(*a);
         }
-        let mut r: Vec<WheelReading> =
-            (0..4).map(|i| wmr::eval::reading(&car.wheel(i), &wheels[i])).collect();
-        for x in r.iter_mut() {
-            x.phi_dot = x.phi_dot.map(|p| p + 0.5 * (2.0 * rng.uniform() - 1.0));
-            x.beta += 0.01 * (2.0 * rng.uniform() - 1.0);
-        }
+        let r = noisy(&car, &wheels, &mut rng);
         let eta = if constrained { body(&car, 0.0, &r).0 } else { unconstrained(&car, &r) };
         est = arc_step(&est, eta, dt);
         let (s, c) = truth.theta.sin_cos();

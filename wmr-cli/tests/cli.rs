@@ -665,24 +665,28 @@ fn calibrate_finds_the_icr_factor_of_a_skid_steer_base() {
     }
 }
 
+/// `wmr fk` on the car with readings that disagree (the odometry issue's command): rear
+/// encoders 10 and 10.5 rad/s, front angles that are not Ackermann's.
+const CAR_READINGS: [&str; 11] = [
+    "fk",
+    "robots/car.yaml",
+    "--phi-dot",
+    "rear_left=10",
+    "--phi-dot",
+    "rear_right=10.5",
+    "--beta",
+    "front_left=1.8",
+    "--beta",
+    "front_right=1.75",
+    "--json",
+];
+
 /// The car's odometry keeps its rear axle from sliding whatever the readings (the
 /// fixed wheels' sliding constraint holds exactly): the command of the issue prints a
 /// zero lateral speed, and the residual shows the readings' disagreement.
 #[test]
 fn fk_keeps_the_fixed_axle_from_sliding() {
-    let v = json(&[
-        "fk",
-        "robots/car.yaml",
-        "--phi-dot",
-        "rear_left=10",
-        "--phi-dot",
-        "rear_right=10.5",
-        "--beta",
-        "front_left=1.8",
-        "--beta",
-        "front_right=1.75",
-        "--json",
-    ]);
+    let v = json(&CAR_READINGS);
     // At theta = 0 the velocity in G is the robot's own: vy is the lateral speed.
     assert!(v["velocity"]["vy"].as_f64().unwrap().abs() < 1e-15, "{v}");
     assert!(v["residual"].as_f64().unwrap() > 0.05, "{v}");
@@ -694,23 +698,7 @@ fn fk_deviations_weigh_the_wheels() {
     // encoders: the fit tends to what the rear axle alone says, u = r (10 + 10.5) / 2
     // and omega = r (10.5 - 10) / track (r = 0.31 m, track 1.5 m), to (1e-4)^2 of the
     // front rows' pull.
-    let args = |extra: &[&'static str]| {
-        let mut a = vec![
-            "fk",
-            "robots/car.yaml",
-            "--phi-dot",
-            "rear_left=10",
-            "--phi-dot",
-            "rear_right=10.5",
-            "--beta",
-            "front_left=1.8",
-            "--beta",
-            "front_right=1.75",
-            "--json",
-        ];
-        a.extend_from_slice(extra);
-        a
-    };
+    let args = |extra: &[&'static str]| [&CAR_READINGS[..], extra].concat();
     let trusted = [
         "--deviation",
         "rear_left=0.01",

@@ -19,6 +19,13 @@ const LINE: [&str; 10] = [
     "--duration=60",
 ];
 
+/// `wmr simulate` with these arguments: its summary (it must succeed).
+fn simulate(args: &[&str]) -> String {
+    let out = wmr(&[&["simulate"][..], args].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
 fn sweep(extra: &[&str]) -> String {
     let mut args = vec!["sweep"];
     args.extend(LINE);
@@ -49,13 +56,7 @@ fn the_sweep_with_and_without_compensation() {
 #[test]
 fn simulate_compensated() {
     let run = |extra: &[&str]| {
-        let mut args = vec!["simulate"];
-        args.extend(LINE);
-        args.extend(["--poles", "2"]);
-        args.extend(extra);
-        let out = wmr(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let text = String::from_utf8(out.stdout).unwrap();
+        let text = simulate(&[&LINE[..], &["--poles", "2"], extra].concat());
         let said = "compensating the low level: steering tau 0.3750 s, traction wn 2.2109 rad/s";
         assert_eq!(text.contains(said), !extra.is_empty(), "{text}");
         // The final errors, the summary's fourth column.
@@ -112,21 +113,10 @@ fn refusals_say_what_would_do() {
 #[test]
 fn cosine_scaling_waits_for_the_steering() {
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "simulate",
-            "robots/swerve.yaml",
-            "--reference",
-            "line:0.5,1.5707963267948966",
-            "--start",
-            "0.3,0,0",
-            "--duration=10",
-            "--poles",
-            "1",
-        ];
-        args.extend(extra);
-        let out = wmr(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        String::from_utf8(out.stdout).unwrap()
+        let args = ["robots/swerve.yaml", "--reference", "line:0.5,1.5707963267948966"];
+        simulate(
+            &[&args[..], &["--start", "0.3,0,0", "--duration=10", "--poles", "1"], extra].concat(),
+        )
     };
     let said = "cosine scaling: each drive rate times the cosine of its wheel's steering error (the plant senses the angles)\n";
     // An error's rms, the summary's fifth column.
@@ -149,19 +139,8 @@ fn cosine_scaling_waits_for_the_steering() {
 #[test]
 fn discretized_runs_say_so() {
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "simulate",
-            "robots/mecanum.yaml",
-            "--reference",
-            "line:0.5,0",
-            "--start",
-            "0,0.2,0",
-            "--duration=5",
-        ];
-        args.extend(extra);
-        let out = wmr(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        String::from_utf8(out.stdout).unwrap()
+        let args = ["robots/mecanum.yaml", "--reference", "line:0.5,0", "--start", "0,0.2,0"];
+        simulate(&[&args[..], &["--duration=5"], extra].concat())
     };
     let said = "discretized: each command the constant twist that reaches the pose the velocity asks for over the step\n";
     assert_eq!(run(&["--discretize"]), format!("{}{said}", run(&[])));
