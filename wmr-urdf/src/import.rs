@@ -1084,9 +1084,12 @@ impl Robot {
             match w.kind {
                 Kind::Swedish { gamma } => {
                     o.push_str(&format!("    gamma: {}\n", emit::angle(gamma)));
+                    // A URDF has no roller geometry: the radius is assumed, and said so.
+                    // Only the roller's own rate depends on it (eq. 20), not the wheel's.
                     o.push_str(&format!(
-                        "    roller_radius: {}\n",
-                        emit::length(w.radius * self.roller_fraction)
+                        "    roller_radius: {}  # assumed: {} of the wheel radius (the URDF has no rollers); only the roller's rate depends on it\n",
+                        emit::length(w.radius * self.roller_fraction),
+                        self.roller_fraction
                     ));
                 }
                 Kind::Castor { offset, delta } => {

@@ -304,6 +304,12 @@ fn mecanum_wheels_on_a_rocker_with_gamma() {
     close(num(&fl["position"]["y"]), 0.25, "fl y");
     close(num(&fl["gamma"]), FRAC_PI_4, "fl gamma");
     close(num(&fl["roller_radius"]), 0.05 * wmr_urdf::DEFAULT_ROLLER_FRACTION, "roller radius");
+    // The assumed radius is said where it is written.
+    let said = "  # assumed: 0.25 of the wheel radius (the URDF has no rollers); only the roller's rate depends on it";
+    assert_eq!(
+        out.yaml.lines().filter(|l| l.contains("roller_radius:") && l.ends_with(said)).count(),
+        4
+    );
     close(num(&wheel(&t, "rr_wheel")["position"]["x"]), -0.3, "rr x");
     let m = round_trip("mecanum.yaml", &out.yaml);
     assert_eq!(m.class.robot_type.number(), 1);
