@@ -464,3 +464,52 @@ fn steering_joints_follow_the_typed_actuator() {
     let text = ros2_control(&parse(&diff)).unwrap();
     assert!(text.contains("# Note: `left`'s drive motor turns 12.5 times its wheel, in rpm: the controller commands the wheel joint in rad/s, the hardware interface converts.\n"), "{text}");
 }
+
+/// The two steering controllers with one steered wheel, from descriptions without URDF
+/// joints (each joint named after its wheel, `<name>_steering` for steering): a bicycle
+/// (one rear traction wheel, wheelbase 1.1 m, r = 0.33 m) is
+/// `bicycle_steering_controller`; a tricycle with two rear traction wheels (track 0.8 m,
+/// wheelbase 1.2 m, r = 0.15 m) is `tricycle_steering_controller`, its traction joints
+/// right then left. The origin of R ahead of the axle is said in a note.
+#[test]
+fn one_steered_wheel_is_bicycle_or_tricycle_steering_controller() {
+    let bicycle = parse(
+        "name: b\nangles: degrees\nwheels:
+  - {name: rear, kind: fixed, position: {x: -0.5, y: 0}, beta: 90, radius: 0.33}
+  - {name: front, kind: orientable, position: {x: 0.6, y: 0}, beta: 90, radius: 0.33, driven: false}
+",
+    );
+    let text = ros2_control(&bicycle).unwrap();
+    let t = tree(&text);
+    assert_eq!(
+        t["controller_manager"]["ros__parameters"]["bicycle_steering_controller"]["type"].as_str(),
+        Some("bicycle_steering_controller/BicycleSteeringController")
+    );
+    let p = &t["bicycle_steering_controller"]["ros__parameters"];
+    let list = |v: &serde_yaml::Value| -> Vec<String> {
+        v.as_sequence().unwrap().iter().map(|x| x.as_str().unwrap().to_string()).collect()
+    };
+    assert_eq!(list(&p["traction_joints_names"]), ["rear"]);
+    assert_eq!(list(&p["steering_joints_names"]), ["front_steering"]);
+    close(num(&p["wheelbase"]), 1.1, "bicycle wheelbase");
+    close(num(&p["traction_wheel_radius"]), 0.33, "bicycle radius");
+    assert!(
+        text.contains("# Note: the origin of R is 0.5 m ahead of the fixed axle's midpoint"),
+        "{text}"
+    );
+
+    let tricycle = parse(
+        "name: t\nangles: degrees\nwheels:
+  - {name: rl, kind: fixed, position: {x: 0, y: 0.4}, beta: 90, radius: 0.15}
+  - {name: rr, kind: fixed, position: {x: 0, y: -0.4}, beta: 90, radius: 0.15}
+  - {name: front, kind: orientable, position: {x: 1.2, y: 0}, beta: 90, radius: 0.2, driven: false}
+",
+    );
+    let t = tree(&ros2_control(&tricycle).unwrap());
+    let p = &t["tricycle_steering_controller"]["ros__parameters"];
+    assert_eq!(list(&p["traction_joints_names"]), ["rr", "rl"]);
+    assert_eq!(list(&p["steering_joints_names"]), ["front_steering"]);
+    close(num(&p["traction_track_width"]), 0.8, "tricycle track");
+    close(num(&p["wheelbase"]), 1.2, "tricycle wheelbase");
+    close(num(&p["traction_wheels_radius"]), 0.15, "tricycle radius");
+}
