@@ -567,3 +567,21 @@ fn an_axle_a_hair_off_a_quarter_turn_is_kept_and_said() {
     assert!(e.starts_with("car.urdf: the imported wheels make no robot wmr accepts: wheel \"rear_right_wheel_joint\": this fixed wheel's axle is not the axle of fixed wheel \"rear_left_wheel_joint\""), "{e}");
     assert!(e.contains("(import notes: the axle of joint \"rear_left_wheel_joint\" is 0.001 rad off a quarter turn"), "{e}");
 }
+
+/// Gazebo's hint: wheels whose links have no friction along their first direction
+/// (`<mu1>0</mu1>`, how Gazebo models mecanum rollers) make a base of parallel fixed
+/// wheels a question about roller angles, as the word "mecanum" does; with friction it
+/// stays a skid-steer base.
+#[test]
+fn frictionless_wheels_in_gazebo_ask_for_roller_angles() {
+    let with = |mu: &str| {
+        fixture("skid").replace(
+            "</robot>",
+            &format!("  <gazebo reference=\"fl\"><mu1>{mu}</mu1></gazebo>\n  <gazebo reference=\"rr\"><mu1>{mu}</mu1></gazebo>\n</robot>"),
+        )
+    };
+    let e = import("skid.urdf", &with("0"), &ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("parallel axles, and their links are frictionless in Gazebo (mu1 = 0: fl, rr): URDF cannot express a roller angle"), "{e}");
+    let skid = import("skid.urdf", &with("0.8"), &ImportOptions::default()).unwrap();
+    assert!(skid.yaml.contains("skid_steer:"), "{}", skid.yaml);
+}
