@@ -855,4 +855,42 @@ fn calibration_recovers_radius_and_track() {
     let ratio = g.radius[0] / g.radius[1];
     assert!((ratio / 1.02 - 1.0).abs() < 1e-3, "{g:?}");
     assert!(g.before > 10.0 * g.after, "{g:?}");
+    // A noisy log: positions read with 5 mm and headings with 2 mrad of noise (a fix's
+    // noise, Gaussian), wheel rates with 0.05 rad/s. The noise averages out over the
+    // run's 63 windows: the same values within 0.5 % (measured: 0.13 % and 0.20 % off;
+    // the misfit falls 33-fold).
+    let mut rng = Rng::new(0xca1);
+    let header: Vec<String> = csv.lines().next().unwrap().split(',').map(str::to_string).collect();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (cx, cy, ct) = (at("x"), at("y"), at("theta"));
+    // The drive encoders (the castor's rate is not read).
+    let rates = [at("left_phi_dot"), at("right_phi_dot")];
+    let noisy: String = csv
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let mut cells: Vec<String> = l.split(',').map(str::to_string).collect();
+            let mut add = |c: usize, sigma: f64| {
+                let v: f64 = cells[c].parse().unwrap();
+                cells[c] = format!("{:?}", v + sigma * rng.normal());
+            };
+            add(cx, 5e-3);
+            add(cy, 5e-3);
+            add(ct, 2e-3);
+            for &c in &rates {
+                add(c, 0.05);
+            }
+            format!("{}\n", cells.join(","))
+        })
+        .collect();
+    let log = Log::parse(&nominal, &noisy).unwrap();
+    let n = calibrate(&log, 2.0, |s| scaled(&nominal, s)).unwrap();
+    println!("{n:?}");
+    assert!((n.radius[0] / 1.02 - 1.0).abs() < 5e-3, "{n:?}");
+    assert!((n.radius[1] - 1.0).abs() < 5e-3, "{n:?}");
+    assert!((n.geometry / 1.05 - 1.0).abs() < 5e-3, "{n:?}");
+    assert!(n.before > 3.0 * n.after, "{n:?}");
 }
