@@ -589,6 +589,17 @@ fn simulate_on_the_estimator_reports_its_error() {
     assert!(fused[0] < alone[0] / 3.0 && fused[1] < alone[1], "{fused:?} vs {alone:?}");
     assert!(text.contains("fixes: 149 applied at their time stamps, 0 refused"), "{text}");
     assert_eq!(run(&fixes).0, fused);
+    // The SVG draws the estimate (a dashed magenta path, in the legend) and one green
+    // dot per fix applied (r = 2 px; the legend's is 3 px).
+    let svg = std::env::temp_dir().join(format!("wmr-estimate-{}.svg", std::process::id()));
+    let svg_arg = svg.to_string_lossy().to_string();
+    run(&[&fixes[..], &["--svg", &svg_arg]].concat());
+    let drawn = std::fs::read_to_string(&svg).unwrap();
+    let legend = |word: &str| drawn.lines().any(|l| l == word);
+    assert!(legend("estimate") && legend("fixes"), "the legend names the estimate and the fixes");
+    let dots = drawn.matches("r=\"2\" opacity=\"0.6\" fill=\"#00FF00\"").count();
+    assert_eq!(dots, 149);
+    assert!(drawn.matches("stroke=\"#FF00FF\"").count() > 50, "the estimate's dashes");
     let out = wmr(&[
         "simulate",
         "robots/differential_drive.yaml",
