@@ -2,6 +2,11 @@
 //! `tests/robots/*.yaml`) for the tests: each file becomes one derived controller in
 //! `$OUT_DIR/catalogue.rs`, so that adding a description puts it under every derive
 //! test without editing test code. Outside this repository the list is empty.
+//!
+//! It also copies the pages of `docs/` for `wmr::docs`, each link to another page
+//! (`](conventions.md#...)`) made a rustdoc link to that page's module
+//! (`](crate::docs::conventions#...)`), so that the links work in the rendered docs as they do
+//! in the repository.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -32,9 +37,29 @@ fn main() {
         }
     }
     out.push_str("}\n");
-    let dest =
-        Path::new(&std::env::var("OUT_DIR").unwrap_or_else(|_| ".".into())).join("catalogue.rs");
+    let out_dir = std::env::var("OUT_DIR").unwrap_or_else(|_| ".".into());
+    let dest = Path::new(&out_dir).join("catalogue.rs");
     if let Err(e) = std::fs::write(&dest, out) {
         println!("cargo::warning=cannot write {}: {e}", dest.display());
+    }
+    docs(Path::new(&out_dir));
+}
+
+/// The pages of `docs/` for rustdoc, their links to each other as rustdoc links.
+fn docs(out_dir: &Path) {
+    const PAGES: [&str; 3] = ["description", "conventions", "equations"];
+    println!("cargo::rerun-if-changed=docs");
+    for page in PAGES {
+        let Ok(mut text) = std::fs::read_to_string(format!("docs/{page}.md")) else {
+            println!("cargo::warning=cannot read docs/{page}.md");
+            continue;
+        };
+        for other in PAGES {
+            text = text.replace(&format!("]({other}.md"), &format!("](crate::docs::{other}"));
+        }
+        let dest = out_dir.join(format!("{page}.md"));
+        if let Err(e) = std::fs::write(&dest, text) {
+            println!("cargo::warning=cannot write {}: {e}", dest.display());
+        }
     }
 }

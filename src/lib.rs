@@ -83,15 +83,16 @@ pub use wmr_derive::WmrController;
 pub use wmr_model as model;
 
 /// The user documentation: the pages of the repository's `docs/`, checked against the
-/// code by its tests (`tests/docs.rs`, `wmr-cli/tests/docs.rs`). Links between the
-/// pages name their files (`conventions.md`), as the repository shows them.
+/// code by its tests (`tests/docs.rs`, `wmr-cli/tests/docs.rs`), each link to another
+/// page a link to its module here (the build script rewrites `conventions.md` to
+/// `crate::docs::conventions`).
 pub mod docs {
-    #[doc = include_str!("../docs/description.md")]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/description.md"))]
     pub mod description {}
 
-    #[doc = include_str!("../docs/conventions.md")]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/conventions.md"))]
     pub mod conventions {}
 
-    #[doc = include_str!("../docs/equations.md")]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/equations.md"))]
     pub mod equations {}
 }

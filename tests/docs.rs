@@ -787,3 +787,23 @@ fn nothing_cites_files_outside_the_repository() {
     assert!(found.is_empty(), "{}", found.join("\n"));
     assert!(seen > 100, "{seen} files read");
 }
+
+/// `wmr::docs` renders the pages with their links to each other made rustdoc links to
+/// the pages' modules (the build script's copies; `cargo doc -D warnings` in CI checks
+/// they resolve): undone, each copy is its page byte for byte, and all six links moved.
+#[test]
+fn the_rendered_pages_link_each_other_as_modules() {
+    let pages = ["description", "conventions", "equations"];
+    let mut moved = 0;
+    for page in pages {
+        let rendered = std::fs::read_to_string(format!("{}/{page}.md", env!("OUT_DIR"))).unwrap();
+        let mut undone = rendered.clone();
+        for other in pages {
+            moved += rendered.matches(&format!("](crate::docs::{other}")).count();
+            undone = undone.replace(&format!("](crate::docs::{other}"), &format!("]({other}.md"));
+        }
+        assert_eq!(undone, markdown::page(&format!("{page}.md")), "{page}");
+        assert!(pages.iter().all(|o| !rendered.contains(&format!("]({o}.md"))), "{page}");
+    }
+    assert_eq!(moved, 6);
+}
