@@ -49,6 +49,9 @@ fn main() {
 fn docs(out_dir: &Path) {
     const PAGES: [&str; 3] = ["description", "conventions", "equations"];
     println!("cargo::rerun-if-changed=docs");
+    if let Err(e) = std::fs::create_dir_all(out_dir.join("docs")) {
+        println!("cargo::warning=cannot create {}/docs: {e}", out_dir.display());
+    }
     for page in PAGES {
         let Ok(mut text) = std::fs::read_to_string(format!("docs/{page}.md")) else {
             println!("cargo::warning=cannot read docs/{page}.md");
@@ -57,7 +60,7 @@ fn docs(out_dir: &Path) {
         for other in PAGES {
             text = text.replace(&format!("]({other}.md"), &format!("](crate::docs::{other}"));
         }
-        let dest = out_dir.join(format!("{page}.md"));
+        let dest = out_dir.join("docs").join(format!("{page}.md"));
         if let Err(e) = std::fs::write(&dest, text) {
             println!("cargo::warning=cannot write {}: {e}", dest.display());
         }

@@ -87,12 +87,12 @@ pub use wmr_model as model;
 /// page a link to its module here (the build script rewrites `conventions.md` to
 /// `crate::docs::conventions`).
 pub mod docs {
-    #[doc = include_str!(concat!(env!("OUT_DIR"), "/description.md"))]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/docs/description.md"))]
     pub mod description {}
 
-    #[doc = include_str!(concat!(env!("OUT_DIR"), "/conventions.md"))]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/docs/conventions.md"))]
     pub mod conventions {}
 
-    #[doc = include_str!(concat!(env!("OUT_DIR"), "/equations.md"))]
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/docs/equations.md"))]
     pub mod equations {}
 }

@@ -796,7 +796,8 @@ fn the_rendered_pages_link_each_other_as_modules() {
     let pages = ["description", "conventions", "equations"];
     let mut moved = 0;
     for page in pages {
-        let rendered = std::fs::read_to_string(format!("{}/{page}.md", env!("OUT_DIR"))).unwrap();
+        let rendered =
+            std::fs::read_to_string(format!("{}/docs/{page}.md", env!("OUT_DIR"))).unwrap();
         let mut undone = rendered.clone();
         for other in pages {
             moved += rendered.matches(&format!("](crate::docs::{other}")).count();
