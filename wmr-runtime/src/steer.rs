@@ -26,7 +26,7 @@ fn speed<F: Float>(a: F, b: F) -> F {
 }
 
 /// Any rule, for the evaluator.
-#[inline]
+#[inline(always)]
 pub fn steer<F: Float>(
     branch: &Branch<F>,
     a: F,
