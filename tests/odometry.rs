@@ -636,3 +636,90 @@ fn the_car_drifts_less_sideways_in_closed_loop() {
     );
     assert!(after < 0.5 * before, "after {after} m, before {before} m");
 }
+
+/// A named field of a wheel's command and how to set it.
+type Field = (&'static str, fn(&mut WheelCommand, f64));
+
+/// Each field a robot's odometry reads, independently of the plan: a driven wheel's rate,
+/// an orientable wheel's or a castor's angle, a steered castor's rate (as the
+/// description's keys say); and a handle to set it in a command.
+fn read_fields(model: &Model, i: usize) -> Vec<Field> {
+    let w = &model.description.wheels[i];
+    let mut out: Vec<Field> = Vec::new();
+    if w.driven {
+        out.push(("phi_dot", |c, x| match c {
+            WheelCommand::Fixed(f) => f.phi_dot = x,
+            WheelCommand::Orientable(o) => o.phi_dot = x,
+            WheelCommand::Castor(k) => k.phi_dot = x,
+            WheelCommand::Swedish(s) => s.phi_dot = x,
+        }));
+    }
+    match w.params {
+        KindParams::Orientable { .. } | KindParams::Castor { .. } => {
+            out.push(("beta", |c, x| match c {
+                WheelCommand::Orientable(o) => o.beta = x,
+                WheelCommand::Castor(k) => k.beta = x,
+                _ => {}
+            }))
+        }
+        _ => {}
+    }
+    if matches!(w.params, KindParams::Castor { steered: true, .. }) {
+        out.push(("beta_dot", |c, x| {
+            if let WheelCommand::Castor(k) = c {
+                k.beta_dot = x
+            }
+        }));
+    }
+    out
+}
+
+#[test]
+fn every_field_the_odometry_reads_is_tested_finite() {
+    // The loaded model's folded odometry skips its own test of the readings where its
+    // plan says every read field enters the sums; a field the sums leave out would let a
+    // NaN through as a finite answer. Each field of each wheel of every robot, NaN and
+    // both infinities, must be refused naming the readings; a field no robot reads (an
+    // undriven wheel's rate) changes nothing.
+    let (mut folded_without_test, mut cases) = (0, 0);
+    for (path, m) in common::catalogue() {
+        let name = path.display();
+        let theta = 0.4;
+        let p = Posture::new(0.1, -0.2, theta);
+        let v = common::admissible(&m, theta, 0.6, 0.2, 0.3);
+        let good: Vec<WheelCommand> = m
+            .inverse(&p, &v, &common::angles(&m, 0.3))
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .wheels
+            .iter()
+            .map(|w| w.command)
+            .collect();
+        let reference = m.forward_from(theta, &good).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if m.plan.forward.folded.is_some_and(|f| f.reads_in_terms) {
+            folded_without_test += 1;
+        }
+        for i in 0..good.len() {
+            for (field, set) in read_fields(&m, i) {
+                for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut bad = good.clone();
+                    set(&mut bad[i], x);
+                    assert_eq!(
+                        m.forward_from(theta, &bad),
+                        Err(wmr::FkError::NonFinite("a wheel reading")),
+                        "{name}: wheel {i}'s {field} = {x}"
+                    );
+                    cases += 1;
+                }
+            }
+            if !m.description.wheels[i].driven {
+                let mut unread = good.clone();
+                let WheelCommand::Fixed(f) = &mut unread[i] else { continue };
+                f.phi_dot = f64::NAN;
+                assert_eq!(m.forward_from(theta, &unread), Ok(reference), "{name}: wheel {i}");
+            }
+        }
+    }
+    // The forklift, mecanum, omni and swerve among them: the path is taken.
+    assert!(folded_without_test >= 4, "{folded_without_test} robots skip the test");
+    assert!(cases >= 250, "{cases} cases");
+}

@@ -574,9 +574,24 @@ fn fold(d: &Description, raw: &[RawRow], null: &[[f64; 3]], scale: f64) -> Optio
             residual_rows.push(row.iter().copied().collect());
         }
     }
+    // Every field the robot reads enters a term: a driven wheel's rate, a steering angle
+    // (through a driven orientable wheel's sin/cos terms; a steered castor's rate never).
+    let reads_in_terms = d.wheels.iter().enumerate().all(|(i, w)| {
+        let idx = i as u8;
+        let rate = !w.driven || terms.iter().any(|t| t.wheel() == i);
+        let angle = match w.params {
+            KindParams::Orientable { .. } | KindParams::Castor { steered: false, .. } => {
+                terms.contains(&Term::SinPhi(idx)) || terms.contains(&Term::CosPhi(idx))
+            }
+            KindParams::Castor { steered: true, .. } => false,
+            _ => true,
+        };
+        rate && angle
+    });
     let mut out = Folded {
         terms: [Term::Phi(0); MAX_ROWS],
         n_terms: nt as u8,
+        reads_in_terms,
         velocity: [[0.0; MAX_ROWS]; 3],
         residual: [[0.0; MAX_ROWS]; MAX_ROWS],
         n_residual: residual_rows.len().min(MAX_ROWS) as u8,

@@ -19,6 +19,7 @@ pub struct Rates<F = f64> {
 
 /// Command of a fixed wheel (eq. 10 with beta constant).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct FixedCommand<F = f64> {
     /// Rotation rate (rad/s).
     pub phi_dot: F,
@@ -26,28 +27,31 @@ pub struct FixedCommand<F = f64> {
 
 /// Command of a centred orientable wheel (eqs. 8, 10 or their particular forms).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct OrientableCommand<F = f64> {
-    /// Steering angle (rad).
-    pub beta: F,
     /// Rotation rate (rad/s).
     pub phi_dot: F,
+    /// Steering angle (rad).
+    pub beta: F,
     /// The angle is outside the steering range: stop and reorient this wheel.
     pub reorient: bool,
 }
 
 /// Command of a castor wheel (eqs. 17, 18), for the sensed angle `beta`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct CastorCommand<F = f64> {
+    /// Rotation rate (rad/s).
+    pub phi_dot: F,
     /// The sensed steering angle the motion was computed for (rad).
     pub beta: F,
     /// Steering rate (rad/s).
     pub beta_dot: F,
-    /// Rotation rate (rad/s).
-    pub phi_dot: F,
 }
 
 /// Command of a Swedish wheel (eqs. 19, 20).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct SwedishCommand<F = f64> {
     /// Rotation rate (rad/s).
     pub phi_dot: F,
@@ -70,7 +74,9 @@ pub struct Motor<F = f64> {
     pub steer_rate: F,
 }
 
-/// Any wheel's command, for reading wheels generically.
+/// Any wheel's command, for reading wheels generically. Every kind's rotation rate
+/// comes first in its command (`#[repr(C)]`), so that reading it from any kind is one load,
+/// not a match: the loaded model's odometry reads it once per wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WheelCommand<F = f64> {
     /// A fixed wheel.

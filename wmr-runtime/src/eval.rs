@@ -332,16 +332,25 @@ pub fn forward_from<F: Float>(
         return solve_rows(plan, theta, |i| reading(&specs[i].spec, &wheels[i]), |_| F::ONE);
     };
     // Every field a robot reads is tested, also those the fold leaves out (a castor's
-    // angle on a differential drive): one sum, as the derived code tests them.
+    // angle on a differential drive): one sum, as the derived code tests them. Where
+    // every read field enters the fold's sums, their result shows a non-finite reading.
     let mut sum = theta;
-    for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
-        if c.kind() != wp.spec.kind {
+    if folded.reads_in_terms {
+        if let Some(i) = specs.iter().zip(wheels).position(|(wp, c)| c.kind() != wp.spec.kind) {
             return Err(FkError::WrongKind { wheel: i });
         }
-        sum = sum + read_sum(&wp.spec, c);
+    } else {
+        for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
+            if c.kind() != wp.spec.kind {
+                return Err(FkError::WrongKind { wheel: i });
+            }
+            sum = sum + read_sum(&wp.spec, c);
+        }
     }
     // Most robots leave few residual components: a small accumulator for them.
-    let sums = if folded.n_residual <= 4 {
+    let sums = if folded.n_residual <= 1 {
+        folded_sums::<F, 1>(folded, wheels)
+    } else if folded.n_residual <= 4 {
         folded_sums::<F, 4>(folded, wheels)
     } else {
         folded_sums::<F, MAX_ROWS>(folded, wheels)
@@ -482,9 +491,8 @@ fn check_readings<F: Float>(theta: F, readings: &[WheelReading<F>]) -> Result<()
 
 /// (u, v, w, residual) of a folded plan: one pass over its reading terms, accumulating
 /// the velocity and the residual's components (at most `R` of them). The terms of one
-/// orientable wheel come in pairs: one sin_cos per wheel. Every reading the robot reads
-/// enters a term, so a NaN or an infinity among them shows in the result, which the
-/// caller tests once.
+/// orientable wheel come in pairs: one sin_cos per wheel. A NaN or an infinity among
+/// the terms' readings shows in the result, which the caller tests once.
 #[inline]
 fn folded_sums<F: Float, const R: usize>(folded: &Folded<F>, wheels: &[WheelCommand<F>]) -> [F; 4] {
     let nt = usize::from(folded.n_terms).min(MAX_ROWS);
@@ -508,7 +516,10 @@ fn folded_sums<F: Float, const R: usize>(folded: &Folded<F>, wheels: &[WheelComm
         for (a, row) in acc.iter_mut().zip(&folded.velocity) {
             *a = *a + row[k] * x;
         }
-        for (rj, row) in r[..nr].iter_mut().zip(&folded.residual[..nr]) {
+        // A small accumulator in full, a fixed width the compiler unrolls (components
+        // past `nr` are ignored): no branch per component.
+        let width = if R <= 4 { R } else { nr };
+        for (rj, row) in r[..width].iter_mut().zip(&folded.residual[..width]) {
             *rj = *rj + row[k] * x;
         }
     }

@@ -709,6 +709,10 @@ pub struct Folded<F = f64> {
     pub terms: [Term; MAX_ROWS],
     /// How many terms.
     pub n_terms: u8,
+    /// Every field the robot reads (see `eval::reading`) enters a term, so a NaN or an
+    /// infinity among the readings shows in the sums: no castor's angle left out, no
+    /// undriven steered wheel's angle.
+    pub reads_in_terms: bool,
     /// (u, v, w) = `velocity[j] . terms`.
     pub velocity: [[F; MAX_ROWS]; 3],
     /// An orthonormal projection of the residual: its norm is the no-slip residual's
@@ -917,6 +921,7 @@ impl<F: Float> Plan<F> {
         let folded = fw.folded.map(|f| Folded {
             terms: f.terms,
             n_terms: f.n_terms,
+            reads_in_terms: f.reads_in_terms,
             velocity: f.velocity.map(|row| row.map(c)),
             residual: f.residual.map(|row| row.map(c)),
             n_residual: f.n_residual,
