@@ -60,6 +60,7 @@ struct Agreement {
     robots: usize,
     compared: usize,
     refused_both: usize,
+    worst_angle: f64,
 }
 
 impl Visit for Agreement {
@@ -103,8 +104,10 @@ impl Visit for Agreement {
                 let peak = [0, 2, 3].iter().fold(0.0f64, |m, &k| m.max(nx[k].abs()));
                 let rate = |k: usize| (nx[k] - ny[k]).abs() <= 1e-5 * (peak + size);
                 assert!(rate(0) && rate(2) && rate(3), "{path} wheel {i}: {nx:?} vs {ny:?}");
+                // Angles within 1e-5 rad, as the issue asks.
                 let angle = (nx[1] - ny[1]).abs();
-                assert!(angle <= 1e-5 * (1.0 + nx[1].abs()), "{path} wheel {i}: {nx:?} vs {ny:?}");
+                assert!(angle <= 1e-5, "{path} wheel {i}: {nx:?} vs {ny:?}");
+                self.worst_angle = self.worst_angle.max(angle);
             }
             self.compared += 1;
             // Inadmissible: a lateral velocity of 1e-3 of the speed on the axle, far
@@ -127,6 +130,10 @@ fn single_and_double_precision_agree_on_every_robot() {
     assert!(a.robots >= 16, "{}", a.robots);
     assert!(a.compared > a.robots * 16_000, "{} compared", a.compared);
     assert!(a.refused_both > 1000, "{} refused", a.refused_both);
+    eprintln!(
+        "{} robots, {} inputs compared, worst angle {:.2e} rad",
+        a.robots, a.compared, a.worst_angle
+    );
 }
 
 /// The issue's case: an f32 differential drive at (0, 0, th) driving along its heading
