@@ -1,5 +1,5 @@
-//! Zero heap allocations: a counting global allocator over 100 000 `inverse` and
-//! `forward` calls of every catalogue robot.
+//! Zero heap allocations: a counting global allocator over 100 000 `inverse`,
+//! `forward` and motor conversion calls of every catalogue robot, derived and loaded.
 
 #[path = "common/counting.rs"]
 mod counting;
@@ -25,8 +25,8 @@ impl Visit for NoAllocation {
     }
 }
 
-/// Runs 100 000 inverse + forward pairs; returns the allocations they made and how
-/// many pairs succeeded.
+/// Runs 100 000 inverse + forward pairs, each with the conversion to motor units and
+/// back; returns the allocations they made and how many pairs succeeded.
 fn calls<R: Robot<Float = f64>>() -> (usize, usize) {
     let sensed = R::Sensed::default();
     let full = R::INFO.robot_type.full_maneuverability() || R::INFO.axle == wmr::AxleCase::OnAxle;
@@ -46,7 +46,10 @@ fn calls<R: Robot<Float = f64>>() -> (usize, usize) {
         if let Ok(sol) = R::inverse(&p, &v, &sensed)
             && let Ok(odo) = R::forward(p.theta, &sol.command)
         {
-            checksum += odo.velocity.vx;
+            // The motors' units both ways (the description's `actuator`).
+            let motors = R::to_motors(&sol.command, &sensed);
+            let read = R::from_encoders(&motors);
+            checksum += odo.velocity.vx + R::forward(p.theta, &read).map_or(0.0, |o| o.residual);
             solved += 1;
         }
     }

@@ -116,3 +116,34 @@ pub extern "C" fn round_trip(theta: f64, vx: f64, vy: f64, omega: f64) -> f64 {
             ),
         )
 }
+
+/// A drive motor's set-point (counts/s) and the wheel rate read back from it (rad/s).
+#[repr(C)]
+pub struct DriveReading {
+    /// The set-point, in the motor's units.
+    pub set_point: f64,
+    /// The wheel's rotation rate that set-point reads as.
+    pub read_back: f64,
+}
+
+/// The swerve's front-left drive for a velocity, from the description's actuator (gear
+/// ratio, encoder counts, the steering's coupling), and read back: the motor conversions
+/// without std or an allocator. NaN if rejected.
+#[unsafe(no_mangle)]
+pub extern "C" fn swerve_front_left_drive(
+    theta: f64,
+    vx: f64,
+    vy: f64,
+    omega: f64,
+) -> DriveReading {
+    let sensed = SwerveSensed::default();
+    match Swerve::inverse(&Posture::new(0.0, 0.0, theta), &Velocity::new(vx, vy, omega), &sensed) {
+        Ok(s) => {
+            // Steering rates of zero: no coupling term.
+            let motors = Swerve::to_motors(&s.command, &SwerveSensed::default());
+            let read = Swerve::from_encoders(&motors);
+            DriveReading { set_point: motors.front_left.drive, read_back: read.front_left.phi_dot }
+        }
+        Err(_) => DriveReading { set_point: f64::NAN, read_back: f64::NAN },
+    }
+}
