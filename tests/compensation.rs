@@ -1,6 +1,6 @@
 //! Compensating the low level (issue 14, part 2): the forklift's stability threshold
 //! with and without it on the same plant (section V.C), a model 20 % off, posture
-//! noise, Fig. 7's corner and Fig. 8's circle; ideal loops change no command; the
+//! and encoder noise, Fig. 7's corner and Fig. 8's circle; ideal loops change no command; the
 //! feed-forward through the simulator's exact loops against bounds derived for a held
 //! command; the model's and the robot's refusals.
 
@@ -449,4 +449,49 @@ fn single_precision_compensates_as_double_does() {
     let wn = low.traction.unwrap().natural_frequency;
     assert!(kinematic < 1e-5 && angles < 1e-5, "{kinematic} {angles}");
     assert!(sent < 2.0 / (wn * wn * DT) * 1e-5, "{sent}");
+}
+
+/// Encoder noise reaches the loop only through dead reckoning (the compensation reads no
+/// encoder): localized by odometry (`wmr simulate --odometry --encoder-noise`) at twice
+/// the plain threshold, the compensated loop's error as the controller sees it (the
+/// reference against the estimate) still converges to a sub-millimetre floor, while the
+/// estimate itself drifts as a random walk of the encoders' noise, so in proportion to
+/// it: the same seed's noise at 0.01 and at 0.05 rad/s drifts five times as far (4.5 to
+/// 5.5: the feedback moves the path a little). The plain loop diverges there, noise or
+/// not.
+#[test]
+fn encoder_noise_enters_only_through_dead_reckoning() {
+    let m = forklift();
+    let a = 2.0 * 2.283;
+    let r = Line { x0: 0.0, y0: 0.0, heading: FRAC_PI_2, speed: 0.5, duration: 60.0 };
+    let closed = |sigma: f64, compensated: bool| {
+        let noise = Noise { seed: 1, position: 0.0, angle: 0.0, encoder: sigma };
+        let act = Actuators { noise: Some(noise), ..Actuators::PAPER_FORKLIFT };
+        let mut ctrl = Controller::new(&m, &[a], DT).unwrap();
+        if compensated {
+            ctrl = ctrl.with_compensation(act.low_level()).unwrap();
+        }
+        let mut plant = Plant::new(&m, act, Posture::new(0.3, 0.0, 0.0)).with_odometry();
+        let mut t = run(&mut ctrl, &mut plant, &r, 60.0, 10, |_| {}).unwrap();
+        let drift = t.drift.expect("localized by odometry");
+        // The errors the controller acts on: the reference against its estimate.
+        for rec in &mut t.records {
+            let e = rec.estimate.expect("localized by odometry");
+            rec.errors =
+                [rec.reference.x - e.x, rec.reference.y - e.y, rec.reference.theta - e.theta];
+        }
+        (t.verdict(10.0, false), drift)
+    };
+    let (seen, drift) = closed(0.05, true);
+    assert!(seen.converges && seen.late_peak < 1e-3, "{seen:?}");
+    assert!(drift > 1e-3, "drift {drift} m");
+    let (_, small) = closed(0.01, true);
+    assert!((4.5..5.5).contains(&(drift / small)), "drift {drift} m against {small} m");
+    let (plain, _) = closed(0.05, false);
+    assert!(!plain.converges, "{plain:?}");
+    eprintln!(
+        "encoder noise 0.05 rad/s, a = {a}: seen late peak {:.2e} m, drift {drift:.3e} m ({:.2}x that of 0.01 rad/s)",
+        seen.late_peak,
+        drift / small
+    );
 }
