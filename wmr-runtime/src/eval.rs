@@ -120,11 +120,20 @@ fn velocity_level<F: Float>(
     if !matches!(plan.omega, Omega::Completed { .. }) {
         sum = sum + w;
     }
-    for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-        let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
-        sum = sum + total;
-        *slot = c;
-    }
+    // The usual wheel counts with the loop unrolled (the count a constant): no loop
+    // control, and the sum kept in a register across the wheels' dispatch.
+    sum = match n {
+        3 => wheels_n::<F, 3>(wheels, angles, out, (u, v, w), sum),
+        4 => wheels_n::<F, 4>(wheels, angles, out, (u, v, w), sum),
+        _ => {
+            for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
+                let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
+                sum = sum + total;
+                *slot = c;
+            }
+            sum
+        }
+    };
     if !sum.is_finite() {
         let sensed = wheels.iter().zip(angles).all(|(wp, a)| {
             !matches!(wp.spec.kind, WheelKind::Orientable | WheelKind::Castor) || a.is_finite()
@@ -135,6 +144,28 @@ fn velocity_level<F: Float>(
         flip(plan, angles, out);
     }
     Ok((Rates { vx: velocity.vx, vy: velocity.vy, omega: w }, Body { sin_cos, u, v, w }))
+}
+
+/// [`wheel_summed`] for the first `N` wheels, unrolled; returns `sum` plus their totals.
+#[inline(always)]
+fn wheels_n<F: Float, const N: usize>(
+    wheels: &[crate::plan::WheelPlan<F>],
+    angles: &[F],
+    out: &mut [WheelCommand<F>],
+    (u, v, w): (F, F, F),
+    mut sum: F,
+) -> F {
+    let (Some(wheels), Some(angles), Some(out)) =
+        (wheels.first_chunk::<N>(), angles.first_chunk::<N>(), out.first_chunk_mut::<N>())
+    else {
+        return F::from_f64(f64::NAN);
+    };
+    for i in 0..N {
+        let (c, total) = wheel_summed(&wheels[i].motion, u, v, w, angles[i]);
+        sum = sum + total;
+        out[i] = c;
+    }
+    sum
 }
 
 /// The robot-wide flip decision ([`crate::steer::flip_robot`]) over the wheels that may
