@@ -431,6 +431,46 @@ fn constant_twist_reaches_the_arc_end() {
     }
 }
 
+/// The estimator's odometry weighs the wheels as the forward kinematics does (issue 19:
+/// the description's `odometry_deviation` reaches it through the plan): on readings that
+/// disagree (the rear encoders against the slipping front wheel), its step is the arc of
+/// the weighted fit's twist, and not of the unweighted one, which the same file without
+/// the deviations gives.
+#[test]
+fn the_estimator_weighs_the_wheels_as_the_odometry_does() {
+    let trusted = robot("trusted_tricycle");
+    let path = common::repo_root().join("tests/robots/trusted_tricycle.yaml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let plain_text =
+        text.replace(", odometry_deviation: 0.01", "").replace(", odometry_deviation: 0.04", "");
+    assert_ne!(plain_text, text);
+    let plain = Model::parse("untrusted.yaml", &plain_text).unwrap();
+    assert!(plain.description.wheels.iter().all(|w| w.odometry_deviation.is_none()));
+    let read = vec![
+        WheelCommand::rest(wmr::WheelKind::Fixed, 0.0).with_phi_dot(10.0),
+        WheelCommand::rest(wmr::WheelKind::Fixed, 0.0).with_phi_dot(10.5),
+        WheelCommand::rest(wmr::WheelKind::Orientable, 1.75).with_phi_dot(8.0),
+    ];
+    let (start, dt) = (Posture::new(0.0, 0.0, 0.0), 0.01);
+    let step = |m: &Model| {
+        let mut est: Estimator<f64, 8> = Estimator::new(start, 0.0);
+        est.update(m, &read, None, dt).unwrap();
+        let o = m.forward_from(start.theta, &read).unwrap().velocity;
+        (est.posture(), arc_end(start, [o.vx, o.vy, o.omega], dt))
+    };
+    let (weighted, weighted_arc) = step(&trusted);
+    let (unweighted, unweighted_arc) = step(&plain);
+    let gap = |a: Posture, b: Posture| (a.x - b.x).hypot(a.y - b.y).max((a.theta - b.theta).abs());
+    assert!(gap(weighted, weighted_arc) < 1e-15, "{weighted:?} vs {weighted_arc:?}");
+    assert!(gap(unweighted, unweighted_arc) < 1e-15, "{unweighted:?} vs {unweighted_arc:?}");
+    eprintln!(
+        "weighted step {weighted:?}, unweighted {unweighted:?}: {:.3e} apart",
+        gap(weighted, unweighted)
+    );
+    // The weights move the step by far more than rounding.
+    assert!(gap(weighted, unweighted) > 1e-4, "{weighted:?} vs {unweighted:?}");
+}
+
 /// A time step that is NaN, infinite, zero or negative is an error and leaves the dead
 /// reckoning as it was (it used to integrate and poison the posture).
 #[test]
