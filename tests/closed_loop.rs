@@ -217,8 +217,8 @@ fn stability_sweep(m: &Model, poles: &[f64], duration: f64, window: f64, dt: f64
 /// a wn^2: stable for a < 2 zeta wn = 8 / T_s = 2.286 1/s (Routh-Hurwitz); the
 /// controller's zero-order hold, a delay of T / 2, lowers it to 8 / (T_s + 4 T) to first
 /// order in T. The sweep finds its threshold where the envelope's decay rate reaches
-/// zero at that closed form, the same for 60 s runs judged on 10 s windows and for
-/// 120 s runs on 20 s windows.
+/// zero at that closed form (within 0.01 at T = 1, 2, 5 and 10 ms), the same for 60 s
+/// runs judged on 10 s windows and for 120 s runs on 20 s windows.
 #[test]
 fn forklift_stability_threshold() {
     let (_, fork) =
@@ -229,7 +229,14 @@ fn forklift_stability_threshold() {
     let poles: Vec<f64> = (0..6).map(|k| 2.1 + 0.05 * k as f64).collect();
     let closed_form = |dt: f64| 8.0 / (3.5 + 4.0 * dt);
     let mut crossings = Vec::new();
-    for (duration, window, dt) in [(60.0, 10.0, 1e-3), (120.0, 20.0, 1e-3), (60.0, 10.0, 1e-2)] {
+    let runs = [
+        (60.0, 10.0, 1e-3),
+        (120.0, 20.0, 1e-3),
+        (60.0, 10.0, 2e-3),
+        (60.0, 10.0, 5e-3),
+        (60.0, 10.0, 1e-2),
+    ];
+    for (duration, window, dt) in runs {
         let Threshold::At { pole, below, crossing: Some(c) } =
             stability_sweep(&fork, &poles, duration, window, dt)
         else {
@@ -242,8 +249,11 @@ fn forklift_stability_threshold() {
     // The verdict does not depend on how long one looks ...
     let ((p60, c60), (p120, c120)) = (crossings[0], crossings[1]);
     assert!((p60 - p120).abs() < 0.05 + 1e-9 && (c60 - c120).abs() < 0.05, "{crossings:?}");
-    // ... and a longer sample time lowers the threshold, as the hold's delay does.
-    assert!(crossings[2].1 < c60 - 0.015, "{crossings:?}");
+    // ... and a longer sample time lowers the threshold, as the hold's delay does (1, 2,
+    // 5 and 10 ms: 2.283, 2.281, 2.273, 2.260 by the closed form).
+    let by_dt = [c60, crossings[2].1, crossings[3].1, crossings[4].1];
+    assert!(by_dt.windows(2).all(|p| p[1] < p[0]), "{crossings:?}");
+    assert!(crossings[4].1 < c60 - 0.015, "{crossings:?}");
     // Every pole of a range converging, or none: the threshold is outside it.
     let fast = stability_sweep(&fork, &[2.4, 2.5], 60.0, 10.0, 1e-2);
     assert_eq!(fast, Threshold::BelowRange { first: 2.4 });
