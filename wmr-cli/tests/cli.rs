@@ -110,6 +110,34 @@ fn ik_flags_reorientation() {
     assert!(steer["beta"].as_f64().unwrap().abs() <= std::f64::consts::FRAC_PI_2);
 }
 
+/// Issue 11's case: with no steering range a module turns no further than it must
+/// (WPILib's "optimize"). Diagonally at 1 m/s every swerve wheel (r = 0.05 m) rolls
+/// along 45 degrees: its axle at 135 degrees with phi_dot = +20 rad/s, or at -45 with
+/// -20. A module already at 135 keeps it and rolls forward (the negative branch was
+/// once always taken); one at -45 keeps -45 and rolls backward; the others, at the
+/// file's 90, take 135, 45 degrees away rather than 135.
+#[test]
+fn ik_turns_each_module_no_further_than_needed() {
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let (ahead, behind) = (3.0 * std::f64::consts::FRAC_PI_4, -std::f64::consts::FRAC_PI_4);
+    let out = json(&[
+        "ik",
+        "robots/swerve.yaml",
+        "--velocity",
+        &format!("{h},{h},0"),
+        "--beta",
+        &format!("front_left={ahead}"),
+        "--beta",
+        &format!("front_right={behind}"),
+        "--json",
+    ]);
+    let expected = [(20.0, ahead), (-20.0, behind), (20.0, ahead), (20.0, ahead)];
+    for (w, (phi_dot, beta)) in out["wheels"].as_array().unwrap().iter().zip(expected) {
+        assert!((w["phi_dot"].as_f64().unwrap() - phi_dot).abs() < 1e-9, "{w}");
+        assert!((w["beta"].as_f64().unwrap() - beta).abs() < 1e-9, "{w}");
+    }
+}
+
 #[test]
 fn ik_posture_defaults_to_the_origin() {
     // Without --posture, G and R coincide: the velocity is the robot's own.
