@@ -125,14 +125,7 @@ fn velocity_level<F: Float>(
     sum = match n {
         3 => wheels_n::<F, 3>(wheels, angles, out, (u, v, w), sum),
         4 => wheels_n::<F, 4>(wheels, angles, out, (u, v, w), sum),
-        _ => {
-            for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-                let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
-                sum = sum + total;
-                *slot = c;
-            }
-            sum
-        }
+        _ => wheels_summed(wheels, angles, out, (u, v, w), sum),
     };
     if !sum.is_finite() {
         let sensed = wheels.iter().zip(angles).all(|(wp, a)| {
@@ -146,7 +139,25 @@ fn velocity_level<F: Float>(
     Ok((Rates { vx: velocity.vx, vy: velocity.vy, omega: w }, Body { sin_cos, u, v, w }))
 }
 
-/// [`wheel_summed`] for the first `N` wheels, unrolled; returns `sum` plus their totals.
+/// Every wheel's command into `out` ([`wheel_summed`]); returns `sum` plus their totals.
+#[inline(always)]
+fn wheels_summed<F: Float>(
+    wheels: &[crate::plan::WheelPlan<F>],
+    angles: &[F],
+    out: &mut [WheelCommand<F>],
+    (u, v, w): (F, F, F),
+    mut sum: F,
+) -> F {
+    for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
+        let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
+        sum = sum + total;
+        *slot = c;
+    }
+    sum
+}
+
+/// [`wheels_summed`] over the first `N` wheels, `N` a constant so that the loop unrolls
+/// (indexed: the zipped loop over the arrays unrolls less well).
 #[inline(always)]
 fn wheels_n<F: Float, const N: usize>(
     wheels: &[crate::plan::WheelPlan<F>],
@@ -158,7 +169,8 @@ fn wheels_n<F: Float, const N: usize>(
     let (Some(wheels), Some(angles), Some(out)) =
         (wheels.first_chunk::<N>(), angles.first_chunk::<N>(), out.first_chunk_mut::<N>())
     else {
-        return F::from_f64(f64::NAN);
+        // The caller checked the lengths: not reached.
+        return wheels_summed(wheels, angles, out, (u, v, w), sum);
     };
     for i in 0..N {
         let (c, total) = wheel_summed(&wheels[i].motion, u, v, w, angles[i]);
@@ -366,15 +378,11 @@ pub fn forward_from<F: Float>(
     // angle on a differential drive): one sum, as the derived code tests them. Where
     // every read field enters the fold's sums, their result shows a non-finite reading.
     let mut sum = theta;
-    if folded.reads_in_terms {
-        if let Some(i) = specs.iter().zip(wheels).position(|(wp, c)| c.kind() != wp.spec.kind) {
+    for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
+        if c.kind() != wp.spec.kind {
             return Err(FkError::WrongKind { wheel: i });
         }
-    } else {
-        for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
-            if c.kind() != wp.spec.kind {
-                return Err(FkError::WrongKind { wheel: i });
-            }
+        if !folded.reads_in_terms {
             sum = sum + read_sum(&wp.spec, c);
         }
     }
