@@ -141,13 +141,12 @@ pub fn inspect(model: &Model) -> String {
     if !motors.is_empty() {
         let _ = writeln!(out, "\nmotors and encoders:\n{}", motors.join("\n"));
     }
-    let least = d.wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
     let trust: Vec<String> = d
         .wheels
         .iter()
-        .filter_map(|w| {
-            let s = w.odometry_deviation?;
-            Some(format!("  {}: {s} m/s, weight {:.4}", w.name, least / s))
+        .zip(d.odometry_weights())
+        .filter_map(|(w, q)| {
+            Some(format!("  {}: {} m/s, weight {:.4}", w.name, w.odometry_deviation?, q?))
         })
         .collect();
     if !trust.is_empty() {

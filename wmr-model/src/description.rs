@@ -72,6 +72,17 @@ pub struct Description {
     pub text: String,
 }
 
+impl Description {
+    /// Each wheel's weight in the odometry, sigma_min / sigma from its
+    /// `odometry_deviation` (the most trusted wheel 1, the residual in its m/s); `None`
+    /// for a wheel without one.
+    pub fn odometry_weights(&self) -> Vec<Option<f64>> {
+        let least =
+            self.wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
+        self.wheels.iter().map(|w| w.odometry_deviation.map(|sigma| least / sigma)).collect()
+    }
+}
+
 /// One wheel, every angle in radians.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wheel {

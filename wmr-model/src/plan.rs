@@ -439,10 +439,9 @@ fn forward(d: &Description, class: &Classification) -> ForwardPlan {
     // so that the most trusted wheel's rows count as they are and the residual stays in
     // its m/s. One weight for all of a wheel's rows keeps a rotation of rows a rotation
     // (the fold below holds with weights too).
-    let least = d.wheels.iter().filter_map(|w| w.odometry_deviation).fold(f64::INFINITY, f64::min);
+    let weights = d.odometry_weights();
     for r in &mut raw {
-        let Some(sigma) = d.wheels[r.wheel].odometry_deviation else { continue };
-        let q = least / sigma;
+        let Some(q) = weights[r.wheel] else { continue };
         r.coef = r.coef.map(|t| Trig { k: q * t.k, s: q * t.s, c: q * t.c });
         r.phi *= q;
         r.beta_dot *= q;
