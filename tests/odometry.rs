@@ -459,6 +459,25 @@ fn noisy(car: &Model, wheels: &[WheelCommand], rng: &mut Rng) -> Vec<WheelReadin
     r
 }
 
+/// One step of dead reckoning on `readings`: the estimate moved along the arc of the
+/// constrained fit's body twist, or of the unconstrained one of before.
+fn dead_reckon(
+    car: &Model,
+    est: &Posture,
+    readings: &[WheelReading],
+    constrained: bool,
+    dt: f64,
+) -> Posture {
+    let eta = if constrained { body(car, 0.0, readings).0 } else { unconstrained(car, readings) };
+    wmr::control::arc_step(est, eta, dt)
+}
+
+/// How far the estimate is from the truth across the true heading.
+fn lateral(est: &Posture, truth: &Posture) -> f64 {
+    let (s, c) = truth.theta.sin_cos();
+    (-(est.x - truth.x) * s + (est.y - truth.y) * c).abs()
+}
+
 /// The car's odometry from noisy encoders and angle sensors while it drives a circle:
 /// the largest lateral drift of the estimate (across the true heading) with the
 /// constrained fit, and with the unconstrained one of before.
@@ -474,12 +493,9 @@ fn lateral_drift(constrained: bool) -> f64 {
     let mut out = vec![WheelCommand::rest(wmr::WheelKind::Fixed, 0.0); 4];
     for _ in 0..steps {
         car.inverse_into(&truth, &v(truth.theta), &car.initial_angles(), &mut out).unwrap();
-        let r = noisy(&car, &out, &mut rng);
-        let eta = if constrained { body(&car, est.theta, &r).0 } else { unconstrained(&car, &r) };
-        est = wmr::control::arc_step(&est, eta, dt);
+        est = dead_reckon(&car, &est, &noisy(&car, &out, &mut rng), constrained, dt);
         truth = wmr::control::arc_step(&truth, [speed, 0.0, speed / radius], dt);
-        let (s, c) = truth.theta.sin_cos();
-        worst = worst.max((-(est.x - truth.x) * s + (est.y - truth.y) * c).abs());
+        worst = worst.max(lateral(&est, &truth));
     }
     worst
 }
@@ -619,11 +635,8 @@ fn closed_loop_lateral_drift(constrained: bool) -> f64 {
         for (a, w) in angles.iter_mut().zip(&wheels) {
             *a = w.beta().unwrap_or(*a);
         }
-        let r = noisy(&car, &wheels, &mut rng);
-        let eta = if constrained { body(&car, 0.0, &r).0 } else { unconstrained(&car, &r) };
-        est = arc_step(&est, eta, dt);
-        let (s, c) = truth.theta.sin_cos();
-        worst = worst.max((-(est.x - truth.x) * s + (est.y - truth.y) * c).abs());
+        est = dead_reckon(&car, &est, &noisy(&car, &wheels, &mut rng), constrained, dt);
+        worst = worst.max(lateral(&est, &truth));
     }
     worst
 }
