@@ -500,13 +500,19 @@ fn lateral_drift(constrained: bool) -> f64 {
     worst
 }
 
-#[test]
-fn the_car_drifts_less_sideways() {
-    let (after, before) = (lateral_drift(true), lateral_drift(false));
+/// The constrained fit's lateral drift, `drift(true)`, is less than half the
+/// unconstrained one's, `drift(false)`; both print with `--nocapture`.
+fn drifts_half_as_far(drift: fn(bool) -> f64, run: &str) {
+    let (after, before) = (drift(true), drift(false));
     eprintln!(
-        "car, 60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
+        "car, {run}60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
     );
     assert!(after < 0.5 * before, "after {after} m, before {before} m");
+}
+
+#[test]
+fn the_car_drifts_less_sideways() {
+    drifts_half_as_far(lateral_drift, "");
 }
 
 /// The fit written here independently: the least squares of `weights[wheel]` times each
@@ -643,11 +649,7 @@ fn closed_loop_lateral_drift(constrained: bool) -> f64 {
 
 #[test]
 fn the_car_drifts_less_sideways_in_closed_loop() {
-    let (after, before) = (closed_loop_lateral_drift(true), closed_loop_lateral_drift(false));
-    eprintln!(
-        "car, closed loop on its odometry, 60 s on a 12 m circle, noisy encoders and angles: lateral drift {before:.4} m before, {after:.4} m after"
-    );
-    assert!(after < 0.5 * before, "after {after} m, before {before} m");
+    drifts_half_as_far(closed_loop_lateral_drift, "closed loop on its odometry, ");
 }
 
 /// A named field of a wheel's command and how to set it.
