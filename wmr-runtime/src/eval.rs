@@ -40,34 +40,44 @@ pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F
 /// (orientable) or sensed (castor) steering angle.
 #[inline]
 pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelCommand<F> {
-    wheel_summed(motion, u, v, w, angle).0
+    let mut c = WheelCommand::Fixed(FixedCommand { phi_dot: F::ZERO });
+    wheel_into(motion, u, v, w, angle, &mut c);
+    c
 }
 
-/// [`wheel`], with the sum of its outputs and of the angle it read (orientable and
-/// castor wheels; 0 for the others), for the one finiteness test.
+/// [`wheel`] into `slot` (written in each kind's arm: one store of that kind's fields),
+/// returning the sum of its outputs and of the angle it read (orientable and castor
+/// wheels; 0 for the others), for the one finiteness test.
 #[inline(always)]
-fn wheel_summed<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> (WheelCommand<F>, F) {
+fn wheel_into<F: Float>(
+    motion: &Motion<F>,
+    u: F,
+    v: F,
+    w: F,
+    angle: F,
+    slot: &mut WheelCommand<F>,
+) -> F {
     match motion {
         Motion::Fixed { phi } => {
             let phi_dot = phi.eval(u, v, w);
-            (WheelCommand::Fixed(FixedCommand { phi_dot }), phi_dot)
+            *slot = WheelCommand::Fixed(FixedCommand { phi_dot });
+            phi_dot
         }
         Motion::Swedish { phi, roller } => {
             let (phi_dot, roller_phi_dot) = (phi.eval(u, v, w), roller.eval(u, v, w));
-            (
-                WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot }),
-                phi_dot + roller_phi_dot,
-            )
+            *slot = WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot });
+            phi_dot + roller_phi_dot
         }
         Motion::Orientable { a, b, inv_radius, branch } => {
             let c = steer(branch, a.eval(u, v, w), b.eval(u, v, w), *inv_radius, angle);
-            (WheelCommand::Orientable(c), c.phi_dot + c.beta + angle)
+            *slot = WheelCommand::Orientable(c);
+            c.phi_dot + c.beta + angle
         }
         Motion::Castor { beta_dot, phi } => {
             let sc = angle.sin_cos();
             let (beta_dot, phi_dot) = (beta_dot.eval(sc, u, v, w), phi.eval(sc, u, v, w));
-            let c = CastorCommand { beta: angle, beta_dot, phi_dot };
-            (WheelCommand::Castor(c), phi_dot + angle + beta_dot + angle)
+            *slot = WheelCommand::Castor(CastorCommand { beta: angle, beta_dot, phi_dot });
+            phi_dot + angle + beta_dot + angle
         }
     }
 }
@@ -139,7 +149,7 @@ fn velocity_level<F: Float>(
     Ok((Rates { vx: velocity.vx, vy: velocity.vy, omega: w }, Body { sin_cos, u, v, w }))
 }
 
-/// Every wheel's command into `out` ([`wheel_summed`]); returns `sum` plus their totals.
+/// Every wheel's command into `out` ([`wheel_into`]); returns `sum` plus their totals.
 #[inline(always)]
 fn wheels_summed<F: Float>(
     wheels: &[crate::plan::WheelPlan<F>],
@@ -149,15 +159,12 @@ fn wheels_summed<F: Float>(
     mut sum: F,
 ) -> F {
     for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-        let (c, total) = wheel_summed(&wp.motion, u, v, w, angle);
-        sum = sum + total;
-        *slot = c;
+        sum = sum + wheel_into(&wp.motion, u, v, w, angle, slot);
     }
     sum
 }
 
-/// [`wheels_summed`] over the first `N` wheels, `N` a constant so that the loop unrolls
-/// (indexed: the zipped loop over the arrays unrolls less well).
+/// [`wheels_summed`] over the first `N` wheels (`N` at most 4), unrolled.
 #[inline(always)]
 fn wheels_n<F: Float, const N: usize>(
     wheels: &[crate::plan::WheelPlan<F>],
@@ -166,17 +173,25 @@ fn wheels_n<F: Float, const N: usize>(
     (u, v, w): (F, F, F),
     mut sum: F,
 ) -> F {
+    const { assert!(N <= 4, "each! below unrolls four wheels") };
     let (Some(wheels), Some(angles), Some(out)) =
         (wheels.first_chunk::<N>(), angles.first_chunk::<N>(), out.first_chunk_mut::<N>())
     else {
         // The caller checked the lengths: not reached.
         return wheels_summed(wheels, angles, out, (u, v, w), sum);
     };
-    for i in 0..N {
-        let (c, total) = wheel_summed(&wheels[i].motion, u, v, w, angles[i]);
-        sum = sum + total;
-        out[i] = c;
+    // Unrolled by hand (the compiler keeps a loop over the wheels' dispatch, the sum
+    // spilled to the stack): `get` on the arrays with a constant index folds away.
+    macro_rules! each {
+        ($($i:literal)*) => {$(
+            if let (Some(wp), Some(&angle), Some(slot)) =
+                (wheels.get($i), angles.get($i), out.get_mut($i))
+            {
+                sum = sum + wheel_into(&wp.motion, u, v, w, angle, slot);
+            }
+        )*};
     }
+    each!(0 1 2 3);
     sum
 }
 
