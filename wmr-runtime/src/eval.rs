@@ -358,7 +358,10 @@ pub fn reading<F: Float>(
 }
 
 /// Forward kinematics from wheel motions given as commands, read as every robot reads
-/// them (see [`reading`]): the folded plan where there is one.
+/// them (see [`reading`]): the folded plan where there is one. Inlined into its caller,
+/// as the derived code's forward kinematics is: the call and the result returned through
+/// memory were 24-38 instructions of it.
+#[inline(always)]
 pub fn forward_from<F: Float>(
     plan: &Plan<F>,
     theta: F,
