@@ -8,9 +8,9 @@ use crate::constraints::{Row, rolling, sliding};
 use crate::description::{Description, KindParams, Wheel};
 use nalgebra::{DMatrix, SymmetricEigen};
 use wmr_runtime::plan::{
-    ActuatorPlan, Branch, Condition, Equation, FkRow, Flip, Folded, ForwardPlan, Lin, MAX_ROWS,
-    Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan, narrow,
-    two_quadrant,
+    ActuatorPlan, Branch, Condition, Equation, FOLDED_OUTPUTS, FkRow, Flip, Folded, ForwardPlan,
+    Lin, MAX_ROWS, Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
+    narrow, two_quadrant,
 };
 use wmr_runtime::{AxleCase, Constraint, RobotType, WheelKind, WheelName, WheelSpec};
 
@@ -591,21 +591,18 @@ fn fold(d: &Description, raw: &[RawRow], null: &[[f64; 3]], scale: f64) -> Optio
         terms: [Term::Phi(0); MAX_ROWS],
         n_terms: nt as u8,
         reads_in_terms,
-        velocity: [[0.0; MAX_ROWS]; 3],
-        residual: [[0.0; MAX_ROWS]; MAX_ROWS],
+        columns: [[0.0; FOLDED_OUTPUTS]; MAX_ROWS],
         n_residual: residual_rows.len().min(MAX_ROWS) as u8,
     };
     out.terms[..nt].copy_from_slice(&terms);
     let top = velocity.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-    for j in 0..3 {
-        for t in 0..nt {
-            out.velocity[j][t] = clean(velocity[(j, t)], top);
+    let top_residual = residual_rows.iter().flatten().fold(0.0, |m: f64, x| m.max(x.abs()));
+    for (t, column) in out.columns[..nt].iter_mut().enumerate() {
+        for j in 0..3 {
+            column[j] = clean(velocity[(j, t)], top);
         }
-    }
-    let top = residual_rows.iter().flatten().fold(0.0, |m: f64, x| m.max(x.abs()));
-    for (slot, row) in out.residual.iter_mut().zip(&residual_rows) {
-        for t in 0..nt {
-            slot[t] = clean(row[t], top);
+        for (slot, row) in column[3..].iter_mut().zip(&residual_rows) {
+            *slot = clean(row[t], top_residual);
         }
     }
     Some(out)

@@ -405,12 +405,12 @@ pub fn forward_from<F: Float>(
         }
     }
     // Most robots leave few residual components: a small accumulator for them.
-    let sums = if folded.n_residual <= 1 {
-        folded_sums::<F, 1>(folded, wheels)
-    } else if folded.n_residual <= 4 {
-        folded_sums::<F, 4>(folded, wheels)
-    } else {
-        folded_sums::<F, MAX_ROWS>(folded, wheels)
+    let sums = match folded.n_residual {
+        0..=1 => folded_sums::<F, 1>(folded, wheels),
+        2 => folded_sums::<F, 2>(folded, wheels),
+        3..=5 => folded_sums::<F, 5>(folded, wheels),
+        6..=8 => folded_sums::<F, 8>(folded, wheels),
+        _ => folded_sums::<F, MAX_ROWS>(folded, wheels),
     };
     let result = finish(theta, sums);
     if result.is_err() || !sum.is_finite() {
@@ -546,10 +546,11 @@ fn check_readings<F: Float>(theta: F, readings: &[WheelReading<F>]) -> Result<()
     Ok(())
 }
 
-/// (u, v, w, residual) of a folded plan: one pass over its reading terms, accumulating
-/// the velocity and the residual's components (at most `R` of them). The terms of one
-/// orientable wheel come in pairs: one sin_cos per wheel. A NaN or an infinity among
-/// the terms' readings shows in the result, which the caller tests once.
+/// (u, v, w, residual) of a folded plan: one pass over its reading terms, each term's
+/// coefficients read together ([`Folded::columns`]), accumulating the velocity and the
+/// residual's components (at most `R` of them). The terms of one orientable wheel come
+/// in pairs: one sin_cos per wheel. A NaN or an infinity among the terms' readings
+/// shows in the result, which the caller tests once.
 #[inline]
 fn folded_sums<F: Float, const R: usize>(folded: &Folded<F>, wheels: &[WheelCommand<F>]) -> [F; 4] {
     let nt = usize::from(folded.n_terms).min(MAX_ROWS);
@@ -557,27 +558,28 @@ fn folded_sums<F: Float, const R: usize>(folded: &Folded<F>, wheels: &[WheelComm
     let mut acc = [F::ZERO; 3];
     let mut r = [F::ZERO; R];
     let mut trig: (usize, (F, F)) = (usize::MAX, (F::ZERO, F::ONE));
-    for (k, term) in folded.terms[..nt].iter().enumerate() {
+    for (term, column) in folded.terms[..nt].iter().zip(&folded.columns[..nt]) {
         let i = term.wheel();
-        let Some(c) = wheels.get(i) else { continue };
+        // A term's wheel is one of the plan's, which the caller checked `wheels` holds:
+        // read as zero otherwise, without a branch around the sums.
+        let c = wheels.get(i);
+        let phi = c.map_or(F::ZERO, |c| c.phi_dot());
         let x = match term {
-            Term::Phi(_) => c.phi_dot(),
+            Term::Phi(_) => phi,
             Term::SinPhi(_) | Term::CosPhi(_) => {
                 if trig.0 != i {
-                    trig = (i, c.beta().unwrap_or(F::ZERO).sin_cos());
+                    trig = (i, c.and_then(|c| c.beta()).unwrap_or(F::ZERO).sin_cos());
                 }
                 let (s, co) = trig.1;
-                if matches!(term, Term::SinPhi(_)) { s * c.phi_dot() } else { co * c.phi_dot() }
+                if matches!(term, Term::SinPhi(_)) { s * phi } else { co * phi }
             }
         };
-        for (a, row) in acc.iter_mut().zip(&folded.velocity) {
-            *a = *a + row[k] * x;
-        }
+        acc = [acc[0] + column[0] * x, acc[1] + column[1] * x, acc[2] + column[2] * x];
         // A small accumulator in full, a fixed width the compiler unrolls (components
         // past `nr` are ignored): no branch per component.
-        let width = if R <= 4 { R } else { nr };
-        for (rj, row) in r[..width].iter_mut().zip(&folded.residual[..width]) {
-            *rj = *rj + row[k] * x;
+        let width = if R <= 8 { R } else { nr };
+        for (rj, k) in r[..width].iter_mut().zip(&column[3..]) {
+            *rj = *rj + *k * x;
         }
     }
     [acc[0], acc[1], acc[2], norm(&r[..nr])]

@@ -713,13 +713,30 @@ pub struct Folded<F = f64> {
     /// infinity among the readings shows in the sums: no castor's angle left out, no
     /// undriven steered wheel's angle.
     pub reads_in_terms: bool,
-    /// (u, v, w) = `velocity[j] . terms`.
-    pub velocity: [[F; MAX_ROWS]; 3],
-    /// An orthonormal projection of the residual: its norm is the no-slip residual's
-    /// (rows that measure the same disagreement are merged).
-    pub residual: [[F; MAX_ROWS]; MAX_ROWS],
+    /// Per reading term k, its coefficients: in (u, v, w) (entries 0 to 2), then in each
+    /// component of an orthonormal projection of the residual, whose norm is the no-slip
+    /// residual's (rows that measure the same disagreement are merged). Stored by term,
+    /// so that the evaluator reads one term's coefficients together; [`Folded::row`]
+    /// gives one output's across the terms, as the printers write it.
+    pub columns: [[F; FOLDED_OUTPUTS]; MAX_ROWS],
     /// How many residual components.
     pub n_residual: u8,
+}
+
+/// The outputs of a folded forward kinematics: u, v, w and at most [`MAX_ROWS`]
+/// residual components.
+pub const FOLDED_OUTPUTS: usize = 3 + MAX_ROWS;
+
+impl<F: Float> Folded<F> {
+    /// Output `j`'s coefficients over the terms (0 to 2: u, v, w; 3 + i: the residual's
+    /// component i): `output_j = row(j) . terms`.
+    pub fn row(&self, j: usize) -> [F; MAX_ROWS] {
+        let mut row = [F::ZERO; MAX_ROWS];
+        for (r, col) in row.iter_mut().zip(&self.columns) {
+            *r = col.get(j).copied().unwrap_or(F::ZERO);
+        }
+        row
+    }
 }
 
 /// The forward kinematics (odometry): a least squares over every read no-slip row, in
@@ -922,8 +939,7 @@ impl<F: Float> Plan<F> {
             terms: f.terms,
             n_terms: f.n_terms,
             reads_in_terms: f.reads_in_terms,
-            velocity: f.velocity.map(|row| row.map(c)),
-            residual: f.residual.map(|row| row.map(c)),
+            columns: f.columns.map(|col| col.map(c)),
             n_residual: f.n_residual,
         });
         Plan {

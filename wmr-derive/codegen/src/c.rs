@@ -1598,14 +1598,14 @@ static inline {p}_status {p}_forward(
         let mut s = String::from(
             "    /* The folded least squares: (u, v, w) and an orthonormal projection of the\n     * no-slip residual, constant combinations of the readings. */\n",
         );
-        for (name, row) in ["u", "v", "w"].iter().zip(&folded.velocity) {
-            let _ = writeln!(s, "    const {ty} {name} = {};", combine(row));
+        for (j, name) in ["u", "v", "w"].iter().enumerate() {
+            let _ = writeln!(s, "    const {ty} {name} = {};", combine(&folded.row(j)));
         }
         let nr = usize::from(folded.n_residual);
         if nr == 0 {
             let _ = writeln!(s, "    const {ty} residual = {};", self.mag(0.0));
         } else {
-            let parts: Vec<String> = folded.residual[..nr].iter().map(|r| combine(r)).collect();
+            let parts: Vec<String> = (0..nr).map(|i| combine(&folded.row(3 + i))).collect();
             let _ = write!(
                 s,
                 "    const {ty} r[{nr}] = {{\n        {}\n    }};\n    /* The norm rescales where the squares overflow (huge finite readings). */\n    const {ty} residual = {p}_norm(r, {nr});\n",

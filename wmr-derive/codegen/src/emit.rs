@@ -1212,11 +1212,10 @@ fn folded_code(g: &Gen, folded: &Folded, n: &Names) -> TokenStream {
             row[..nt].iter().zip(&terms).map(|(c, t)| (*c, Some(t.clone()))).collect();
         g.sum(&parts)
     };
-    let (u, v, w) =
-        (combine(&folded.velocity[0]), combine(&folded.velocity[1]), combine(&folded.velocity[2]));
+    let (u, v, w) = (combine(&folded.row(0)), combine(&folded.row(1)), combine(&folded.row(2)));
     let nr = usize::from(folded.n_residual);
     let names: Vec<Ident> = (0..nr).map(|i| format_ident!("r_{}", i)).collect();
-    let residuals = folded.residual[..nr].iter().map(|row| combine(row));
+    let residuals = (0..nr).map(|i| combine(&folded.row(3 + i)));
     let residual = if nr == 0 {
         g.lit(0.0)
     } else {
