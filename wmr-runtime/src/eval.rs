@@ -21,11 +21,11 @@ use crate::types::{Posture, Velocity, WheelKind, to_global, to_robot};
 pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F, IkError> {
     match plan.omega {
         Omega::Completed { constraint, form, inv_scale } => {
-            let required = form.eval(u, v, F::ZERO);
+            let required = form.eval_uv(u, v);
             check_omega(constraint, given, required, (u.abs() + v.abs()) * inv_scale)
         }
         Omega::OnAxle { constraint, lateral } => {
-            check_lateral(constraint, lateral.eval(u, v, F::ZERO), u.abs() + v.abs())?;
+            check_lateral(constraint, lateral.eval_uv(u, v), u.abs() + v.abs())?;
             given.ok_or_else(|| {
                 IkError::MissingOmega(missing_omega_message(plan.robot_type, plan.axle))
             })
@@ -41,35 +41,37 @@ pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F
 #[inline]
 pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelCommand<F> {
     let mut c = WheelCommand::Fixed(FixedCommand { phi_dot: F::ZERO });
-    wheel_into(motion, u, v, w, angle, &mut c);
+    wheel_into(motion, (u, v, w), w, angle, &mut c);
     c
 }
 
 /// [`wheel`] into `slot` (written in each kind's arm: one store of that kind's fields),
 /// returning the sum of its outputs and of the angle it read (orientable and castor
-/// wheels; 0 for the others), for the one finiteness test.
+/// wheels; 0 for the others), for the one finiteness test. The linear forms take omega
+/// as `w_forms`: zero where the plan substituted it (eq. 12: their w coefficients are
+/// zero), so that they need not wait for it; a castor's forms take `w`.
 #[inline(always)]
 fn wheel_into<F: Float>(
     motion: &Motion<F>,
-    u: F,
-    v: F,
-    w: F,
+    (u, v, w): (F, F, F),
+    w_forms: F,
     angle: F,
     slot: &mut WheelCommand<F>,
 ) -> F {
+    let lin = w_forms;
     match motion {
         Motion::Fixed { phi } => {
-            let phi_dot = phi.eval(u, v, w);
+            let phi_dot = phi.eval(u, v, lin);
             *slot = WheelCommand::Fixed(FixedCommand { phi_dot });
             phi_dot
         }
         Motion::Swedish { phi, roller } => {
-            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, w), roller.eval(u, v, w));
+            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, lin), roller.eval(u, v, lin));
             *slot = WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot });
             phi_dot + roller_phi_dot
         }
         Motion::Orientable { a, b, inv_radius, branch } => {
-            let c = steer(branch, a.eval(u, v, w), b.eval(u, v, w), *inv_radius, angle);
+            let c = steer(branch, a.eval(u, v, lin), b.eval(u, v, lin), *inv_radius, angle);
             *slot = WheelCommand::Orientable(c);
             c.phi_dot + c.beta + angle
         }
@@ -132,10 +134,12 @@ fn velocity_level<F: Float>(
     }
     // The usual wheel counts with the loop unrolled (the count a constant): no loop
     // control, and the sum kept in a register across the wheels' dispatch.
+    let w_forms = if matches!(plan.omega, Omega::Completed { .. }) { F::ZERO } else { w };
+    let body = ((u, v, w), w_forms);
     sum = match n {
-        3 => wheels_n::<F, 3>(wheels, angles, out, (u, v, w), sum),
-        4 => wheels_n::<F, 4>(wheels, angles, out, (u, v, w), sum),
-        _ => wheels_summed(wheels, angles, out, (u, v, w), sum),
+        3 => wheels_n::<F, 3>(wheels, angles, out, body, sum),
+        4 => wheels_n::<F, 4>(wheels, angles, out, body, sum),
+        _ => wheels_summed(wheels, angles, out, body, sum),
     };
     if !sum.is_finite() {
         let sensed = wheels.iter().zip(angles).all(|(wp, a)| {
@@ -155,11 +159,11 @@ fn wheels_summed<F: Float>(
     wheels: &[crate::plan::WheelPlan<F>],
     angles: &[F],
     out: &mut [WheelCommand<F>],
-    (u, v, w): (F, F, F),
+    (uvw, w_forms): ((F, F, F), F),
     mut sum: F,
 ) -> F {
     for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
-        sum = sum + wheel_into(&wp.motion, u, v, w, angle, slot);
+        sum = sum + wheel_into(&wp.motion, uvw, w_forms, angle, slot);
     }
     sum
 }
@@ -170,7 +174,7 @@ fn wheels_n<F: Float, const N: usize>(
     wheels: &[crate::plan::WheelPlan<F>],
     angles: &[F],
     out: &mut [WheelCommand<F>],
-    (u, v, w): (F, F, F),
+    (uvw, w_forms): ((F, F, F), F),
     mut sum: F,
 ) -> F {
     const { assert!(N <= 4, "each! below unrolls four wheels") };
@@ -178,7 +182,7 @@ fn wheels_n<F: Float, const N: usize>(
         (wheels.first_chunk::<N>(), angles.first_chunk::<N>(), out.first_chunk_mut::<N>())
     else {
         // The caller checked the lengths: not reached.
-        return wheels_summed(wheels, angles, out, (u, v, w), sum);
+        return wheels_summed(wheels, angles, out, (uvw, w_forms), sum);
     };
     // Unrolled by hand (the compiler keeps a loop over the wheels' dispatch, the sum
     // spilled to the stack): `get` on the arrays with a constant index folds away.
@@ -187,7 +191,7 @@ fn wheels_n<F: Float, const N: usize>(
             if let (Some(wp), Some(&angle), Some(slot)) =
                 (wheels.get($i), angles.get($i), out.get_mut($i))
             {
-                sum = sum + wheel_into(&wp.motion, u, v, w, angle, slot);
+                sum = sum + wheel_into(&wp.motion, uvw, w_forms, angle, slot);
             }
         )*};
     }
@@ -235,10 +239,10 @@ pub fn alpha<F: Float>(
     let missing = || IkError::MissingAlpha(missing_alpha_message(plan.robot_type, plan.axle));
     match plan.omega {
         Omega::Completed { constraint, form, inv_scale } => {
-            check_alpha(constraint, given, form.eval(ud, vd, F::ZERO), size * inv_scale)
+            check_alpha(constraint, given, form.eval_uv(ud, vd), size * inv_scale)
         }
         Omega::OnAxle { constraint, lateral } => {
-            check_lateral_acceleration(constraint, lateral.eval(ud, vd, F::ZERO), size)?;
+            check_lateral_acceleration(constraint, lateral.eval_uv(ud, vd), size)?;
             given.ok_or_else(missing)
         }
         Omega::Given => given.ok_or_else(missing),

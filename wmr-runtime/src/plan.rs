@@ -141,6 +141,13 @@ impl<F: Float> Lin<F> {
         self.u * u + self.v * v + self.w * w
     }
 
+    /// The form at (u, v, 0), for the rules that read no omega (eqs. 11, 12): no product
+    /// with a zero the compiler cannot drop (0 w is not 0 for every float).
+    #[inline(always)]
+    pub fn eval_uv(&self, u: F, v: F) -> F {
+        self.u * u + self.v * v
+    }
+
     /// The form in another float type.
     pub fn cast<G: Float>(&self) -> Lin<G> {
         let c = |x: F| G::from_f64(x.to_f64());
