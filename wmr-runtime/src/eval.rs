@@ -58,20 +58,19 @@ fn wheel_into<F: Float>(
     angle: F,
     slot: &mut WheelCommand<F>,
 ) -> F {
-    let lin = w_forms;
     match motion {
         Motion::Fixed { phi } => {
-            let phi_dot = phi.eval(u, v, lin);
+            let phi_dot = phi.eval(u, v, w_forms);
             *slot = WheelCommand::Fixed(FixedCommand { phi_dot });
             phi_dot
         }
         Motion::Swedish { phi, roller } => {
-            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, lin), roller.eval(u, v, lin));
+            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, w_forms), roller.eval(u, v, w_forms));
             *slot = WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot });
             phi_dot + roller_phi_dot
         }
         Motion::Orientable { a, b, inv_radius, branch } => {
-            let c = steer(branch, a.eval(u, v, lin), b.eval(u, v, lin), *inv_radius, angle);
+            let c = steer(branch, a.eval(u, v, w_forms), b.eval(u, v, w_forms), *inv_radius, angle);
             *slot = WheelCommand::Orientable(c);
             c.phi_dot + c.beta + angle
         }
@@ -132,10 +131,11 @@ fn velocity_level<F: Float>(
     if !matches!(plan.omega, Omega::Completed { .. }) {
         sum = sum + w;
     }
-    // The usual wheel counts with the loop unrolled (the count a constant): no loop
-    // control, and the sum kept in a register across the wheels' dispatch.
+    // Omega for the linear forms: zero where they have it substituted (see `wheel_into`).
     let w_forms = if matches!(plan.omega, Omega::Completed { .. }) { F::ZERO } else { w };
     let body = ((u, v, w), w_forms);
+    // The usual wheel counts with the loop unrolled (the count a constant): no loop
+    // control, and the sum kept in a register across the wheels' dispatch.
     sum = match n {
         3 => wheels_n::<F, 3>(wheels, angles, out, body, sum),
         4 => wheels_n::<F, 4>(wheels, angles, out, body, sum),
