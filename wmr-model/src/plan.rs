@@ -9,8 +9,8 @@ use crate::description::{Description, KindParams, Wheel};
 use nalgebra::{DMatrix, SymmetricEigen};
 use wmr_runtime::plan::{
     ActuatorPlan, Branch, Condition, Equation, FOLDED_OUTPUTS, FkRow, Flip, Folded, ForwardPlan,
-    Lin, MAX_ROWS, Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin, WheelPlan,
-    narrow, two_quadrant,
+    Lin, Lin2, MAX_ROWS, Manoeuvre, Motion, Needs, Omega, Plan, Term, Tracking, Trig, TrigLin,
+    WheelPlan, narrow, two_quadrant,
 };
 use wmr_runtime::{AxleCase, Constraint, RobotType, WheelKind, WheelName, WheelSpec};
 
@@ -116,8 +116,8 @@ fn clean_trig_lin(l: TrigLin) -> TrigLin {
 fn clean_motion(m: Motion) -> Motion {
     match m {
         Motion::Fixed { phi } => Motion::Fixed { phi: clean_lin(phi) },
-        Motion::Swedish { phi, roller } => {
-            Motion::Swedish { phi: clean_lin(phi), roller: clean_lin(roller) }
+        Motion::Swedish { forms } => {
+            Motion::Swedish { forms: Lin2::new(clean_lin(forms.form(0)), clean_lin(forms.form(1))) }
         }
         Motion::Orientable { a, b, inv_radius, branch } => {
             Motion::Orientable { a: clean_lin(a), b: clean_lin(b), inv_radius, branch }
@@ -189,12 +189,11 @@ fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
         }
         KindParams::Swedish { gamma, roller_radius } => {
             let sg = gamma.sin();
-            Motion::Swedish {
-                // Eq. (19), from the first row of (3).
-                phi: substitute(lin(sliding(x, y, w.beta + gamma), -1.0 / (r * sg)), omega),
-                // Eq. (20) (with the roller radius, where the paper prints r).
-                roller: substitute(lin(sliding(x, y, w.beta), 1.0 / (roller_radius * sg)), omega),
-            }
+            // Eq. (19), from the first row of (3).
+            let phi = substitute(lin(sliding(x, y, w.beta + gamma), -1.0 / (r * sg)), omega);
+            // Eq. (20) (with the roller radius, where the paper prints r).
+            let roller = substitute(lin(sliding(x, y, w.beta), 1.0 / (roller_radius * sg)), omega);
+            Motion::Swedish { forms: Lin2::new(phi, roller) }
         }
         KindParams::Orientable { steering_range } => {
             // Eq. (7): the contact point moves at (-a, b) in R.

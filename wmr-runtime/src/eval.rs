@@ -64,8 +64,8 @@ fn wheel_into<F: Float>(
             *slot = WheelCommand::Fixed(FixedCommand { phi_dot });
             phi_dot
         }
-        Motion::Swedish { phi, roller } => {
-            let (phi_dot, roller_phi_dot) = (phi.eval(u, v, w_forms), roller.eval(u, v, w_forms));
+        Motion::Swedish { forms } => {
+            let [phi_dot, roller_phi_dot] = forms.eval(u, v, w_forms);
             *slot = WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot });
             phi_dot + roller_phi_dot
         }

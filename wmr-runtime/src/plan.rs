@@ -155,6 +155,46 @@ impl<F: Float> Lin<F> {
     }
 }
 
+/// Two linear forms of (u, v, w) stored coefficient by coefficient (`u[k]` is form k's
+/// coefficient of u), so that an evaluator computes both with one multiply per
+/// coordinate instead of pairing their coefficients first.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lin2<F = f64> {
+    /// The coefficients of u.
+    pub u: [F; 2],
+    /// The coefficients of v.
+    pub v: [F; 2],
+    /// The coefficients of w.
+    pub w: [F; 2],
+}
+
+impl<F: Float> Lin2<F> {
+    /// The pair (`first`, `second`).
+    pub fn new(first: Lin<F>, second: Lin<F>) -> Lin2<F> {
+        Lin2 { u: [first.u, second.u], v: [first.v, second.v], w: [first.w, second.w] }
+    }
+
+    /// Form `k` (0 or 1; the second for any other).
+    pub fn form(&self, k: usize) -> Lin<F> {
+        let k = usize::from(k != 0);
+        Lin { u: self.u[k], v: self.v[k], w: self.w[k] }
+    }
+
+    /// Both forms at (u, v, w).
+    #[inline(always)]
+    pub fn eval(&self, u: F, v: F, w: F) -> [F; 2] {
+        [
+            self.u[0] * u + self.v[0] * v + self.w[0] * w,
+            self.u[1] * u + self.v[1] * v + self.w[1] * w,
+        ]
+    }
+
+    /// The pair in another float type.
+    pub fn cast<G: Float>(&self) -> Lin2<G> {
+        Lin2::new(self.form(0).cast(), self.form(1).cast())
+    }
+}
+
 /// A coefficient `k + s sin(beta) + c cos(beta)` in a wheel's steering angle beta.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Trig<F = f64> {
@@ -357,10 +397,8 @@ pub enum Motion<F = f64> {
     },
     /// Swedish wheel: eqs. (19), (20).
     Swedish {
-        /// Rotation rate.
-        phi: Lin<F>,
-        /// Roller rotation rate.
-        roller: Lin<F>,
+        /// The rotation rate's form (0, eq. 19) and the roller's (1, eq. 20).
+        forms: Lin2<F>,
     },
     /// Centred orientable wheel: its contact point moves at (-a, b) in R (eq. 7); the
     /// branch rule picks beta, and phi_dot = -/+ sqrt(a^2 + b^2) / r (eqs. 8, 10, 43).
@@ -397,9 +435,7 @@ impl<F: Float> Motion<F> {
     fn cast<G: Float>(&self) -> Motion<G> {
         match *self {
             Motion::Fixed { phi } => Motion::Fixed { phi: phi.cast() },
-            Motion::Swedish { phi, roller } => {
-                Motion::Swedish { phi: phi.cast(), roller: roller.cast() }
-            }
+            Motion::Swedish { forms } => Motion::Swedish { forms: forms.cast() },
             Motion::Orientable { a, b, inv_radius, branch } => Motion::Orientable {
                 a: a.cast(),
                 b: b.cast(),
@@ -471,7 +507,9 @@ impl<F: Float> Motion<F> {
     pub fn derivative(&self) -> MotionDerivative<F> {
         match *self {
             Motion::Fixed { phi } => MotionDerivative::Fixed { phi },
-            Motion::Swedish { phi, roller } => MotionDerivative::Swedish { phi, roller },
+            Motion::Swedish { forms } => {
+                MotionDerivative::Swedish { phi: forms.form(0), roller: forms.form(1) }
+            }
             Motion::Orientable { a, b, inv_radius, branch } => {
                 let mid = match branch {
                     Branch::Narrow { mid, .. } => mid,

@@ -1419,10 +1419,10 @@ static inline const char *{p}_strerror({p}_status status)
             Motion::Fixed { phi } => {
                 format!("    command.{f}.phi_dot = {};\n", wrap(&self.lin(phi), 24 + f.len(), 8))
             }
-            Motion::Swedish { phi, roller } => format!(
+            Motion::Swedish { forms } => format!(
                 "    command.{f}.phi_dot = {};\n    command.{f}.roller_phi_dot = {};\n",
-                wrap(&self.lin(phi), 24 + f.len(), 8),
-                wrap(&self.lin(roller), 31 + f.len(), 8)
+                wrap(&self.lin(&forms.form(0)), 24 + f.len(), 8),
+                wrap(&self.lin(&forms.form(1)), 31 + f.len(), 8)
             ),
             Motion::Orientable { a, b, inv_radius, branch } => {
                 let inv_r = self.lit(*inv_radius);

@@ -796,8 +796,8 @@ fn motion_code(g: &Gen, w: &WheelPlan, field: &Ident) -> TokenStream {
             let phi = g.lin(phi);
             quote!(#rt::FixedCommand { phi_dot: #phi })
         }
-        Motion::Swedish { phi, roller } => {
-            let (phi, roller) = (g.lin(phi), g.lin(roller));
+        Motion::Swedish { forms } => {
+            let (phi, roller) = (g.lin(&forms.form(0)), g.lin(&forms.form(1)));
             quote!(#rt::SwedishCommand { phi_dot: #phi, roller_phi_dot: #roller })
         }
         Motion::Orientable { a, b, inv_radius, branch } => {
