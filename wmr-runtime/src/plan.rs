@@ -175,18 +175,16 @@ impl<F: Float> Lin2<F> {
     }
 
     /// Form `k` (0 or 1; the second for any other).
+    #[inline(always)]
     pub fn form(&self, k: usize) -> Lin<F> {
         let k = usize::from(k != 0);
         Lin { u: self.u[k], v: self.v[k], w: self.w[k] }
     }
 
-    /// Both forms at (u, v, w).
+    /// Both forms at (u, v, w) ([`Lin::eval`] each).
     #[inline(always)]
     pub fn eval(&self, u: F, v: F, w: F) -> [F; 2] {
-        [
-            self.u[0] * u + self.v[0] * v + self.w[0] * w,
-            self.u[1] * u + self.v[1] * v + self.w[1] * w,
-        ]
+        [self.form(0).eval(u, v, w), self.form(1).eval(u, v, w)]
     }
 
     /// The pair in another float type.
