@@ -823,8 +823,9 @@ fn issue_5313_one_flip_decision_for_the_robot() {
         .iter()
         .zip(&prev)
         .map(|(w, &prev)| match w.motion {
-            wmr::plan::Motion::Orientable { a, b, inv_radius, branch } => {
+            wmr::plan::Motion::Orientable { forms, inv_radius, branch } => {
                 let (u, vv) = (v.vx, v.vy);
+                let (a, b) = (forms.form(0), forms.form(1));
                 let c = wmr::steer::steer(
                     &branch,
                     a.eval(u, vv, 0.0),
@@ -922,10 +923,11 @@ fn the_robot_wide_decision_keeps_every_no_slip_row() {
             // How often the wheels' own rules alone would have turned them both ways.
             let mut own = (false, false);
             for ((w, prev), c) in m.plan.wheels().iter().zip(&angles).zip(&cmds) {
-                if let wmr::plan::Motion::Orientable { a, b, inv_radius, branch } = w.motion
+                if let wmr::plan::Motion::Orientable { forms, inv_radius, branch } = w.motion
                     && branch.may_flip()
                     && !c.reorient()
                 {
+                    let (a, b) = (forms.form(0), forms.form(1));
                     let o = wmr::steer::steer(
                         &branch,
                         a.eval(eta[0], eta[1], eta[2]),

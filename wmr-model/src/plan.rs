@@ -119,9 +119,11 @@ fn clean_motion(m: Motion) -> Motion {
         Motion::Swedish { forms } => {
             Motion::Swedish { forms: Lin2::new(clean_lin(forms.form(0)), clean_lin(forms.form(1))) }
         }
-        Motion::Orientable { a, b, inv_radius, branch } => {
-            Motion::Orientable { a: clean_lin(a), b: clean_lin(b), inv_radius, branch }
-        }
+        Motion::Orientable { forms, inv_radius, branch } => Motion::Orientable {
+            forms: Lin2::new(clean_lin(forms.form(0)), clean_lin(forms.form(1))),
+            inv_radius,
+            branch,
+        },
         Motion::Castor { beta_dot, phi } => {
             Motion::Castor { beta_dot: clean_trig_lin(beta_dot), phi: clean_trig_lin(phi) }
         }
@@ -199,12 +201,12 @@ fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
             // Eq. (7): the contact point moves at (-a, b) in R.
             let a = substitute(Lin { u: -1.0, v: 0.0, w: y }, omega);
             let b = substitute(Lin { u: 0.0, v: 1.0, w: x }, omega);
-            let inv_radius = 1.0 / r;
+            let (forms, inv_radius) = (Lin2::new(a, b), 1.0 / r);
             let Some((lo, hi)) = steering_range else {
-                return Motion::Orientable { a, b, inv_radius, branch: Branch::Free };
+                return Motion::Orientable { forms, inv_radius, branch: Branch::Free };
             };
             if two_quadrant((lo, hi)) {
-                return Motion::Orientable { a, b, inv_radius, branch: Branch::TwoQuadrant };
+                return Motion::Orientable { forms, inv_radius, branch: Branch::TwoQuadrant };
             }
             if narrow((lo, hi)) {
                 // At most one branch is reachable, the one within a quarter turn of the
@@ -217,13 +219,12 @@ fn motion(w: &Wheel, class: &Classification, omega: &Omega) -> Motion {
                     w: p * a.w + q * b.w,
                 };
                 return Motion::Orientable {
-                    a: rot(cm, -sm),
-                    b: rot(sm, cm),
+                    forms: Lin2::new(rot(cm, -sm), rot(sm, cm)),
                     inv_radius,
                     branch: Branch::Narrow { lo, hi, mid, sin_mid: sm, cos_mid: cm },
                 };
             }
-            Motion::Orientable { a, b, inv_radius, branch: Branch::Wide { lo, hi } }
+            Motion::Orientable { forms, inv_radius, branch: Branch::Wide { lo, hi } }
         }
         KindParams::Castor { offset: d, delta, .. } => {
             let (sd, cd) = delta.sin_cos();

@@ -41,7 +41,7 @@ pub fn omega<F: Float>(plan: &Plan<F>, u: F, v: F, given: Option<F>) -> Result<F
 #[inline]
 pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelCommand<F> {
     let mut c = WheelCommand::Fixed(FixedCommand { phi_dot: F::ZERO });
-    wheel_into(motion, (u, v, w), w, angle, &mut c);
+    wheel_into(motion, (u, v, w), w, &angle, &mut c);
     c
 }
 
@@ -49,13 +49,14 @@ pub fn wheel<F: Float>(motion: &Motion<F>, u: F, v: F, w: F, angle: F) -> WheelC
 /// returning the sum of its outputs and of the angle it read (orientable and castor
 /// wheels; 0 for the others), for the one finiteness test. The linear forms take omega
 /// as `w_forms`: zero where the plan substituted it (eq. 12: their w coefficients are
-/// zero), so that they need not wait for it; a castor's forms take `w`.
+/// zero), so that they need not wait for it; a castor's forms take `w`. The angle is
+/// passed by reference so that only the arms that read it load it.
 #[inline(always)]
 fn wheel_into<F: Float>(
     motion: &Motion<F>,
     (u, v, w): (F, F, F),
     w_forms: F,
-    angle: F,
+    angle: &F,
     slot: &mut WheelCommand<F>,
 ) -> F {
     match motion {
@@ -69,12 +70,15 @@ fn wheel_into<F: Float>(
             *slot = WheelCommand::Swedish(SwedishCommand { phi_dot, roller_phi_dot });
             phi_dot + roller_phi_dot
         }
-        Motion::Orientable { a, b, inv_radius, branch } => {
-            let c = steer(branch, a.eval(u, v, w_forms), b.eval(u, v, w_forms), *inv_radius, angle);
+        Motion::Orientable { forms, inv_radius, branch } => {
+            let angle = *angle;
+            let [a, b] = forms.eval(u, v, w_forms);
+            let c = steer(branch, a, b, *inv_radius, angle);
             *slot = WheelCommand::Orientable(c);
             c.phi_dot + c.beta + angle
         }
         Motion::Castor { beta_dot, phi } => {
+            let angle = *angle;
             let sc = angle.sin_cos();
             let (beta_dot, phi_dot) = (beta_dot.eval(sc, u, v, w), phi.eval(sc, u, v, w));
             *slot = WheelCommand::Castor(CastorCommand { beta: angle, beta_dot, phi_dot });
@@ -162,7 +166,7 @@ fn wheels_summed<F: Float>(
     (uvw, w_forms): ((F, F, F), F),
     mut sum: F,
 ) -> F {
-    for ((wp, &angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
+    for ((wp, angle), slot) in wheels.iter().zip(angles).zip(out.iter_mut()) {
         sum = sum + wheel_into(&wp.motion, uvw, w_forms, angle, slot);
     }
     sum
@@ -188,7 +192,7 @@ fn wheels_n<F: Float, const N: usize>(
     // spilled to the stack): `get` on the arrays with a constant index folds away.
     macro_rules! each {
         ($($i:literal)*) => {$(
-            if let (Some(wp), Some(&angle), Some(slot)) =
+            if let (Some(wp), Some(angle), Some(slot)) =
                 (wheels.get($i), angles.get($i), out.get_mut($i))
             {
                 sum = sum + wheel_into(&wp.motion, uvw, w_forms, angle, slot);

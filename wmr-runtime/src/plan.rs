@@ -401,10 +401,8 @@ pub enum Motion<F = f64> {
     /// Centred orientable wheel: its contact point moves at (-a, b) in R (eq. 7); the
     /// branch rule picks beta, and phi_dot = -/+ sqrt(a^2 + b^2) / r (eqs. 8, 10, 43).
     Orientable {
-        /// The form a (for a narrow range: rotated by -mid).
-        a: Lin<F>,
-        /// The form b (likewise).
-        b: Lin<F>,
+        /// The forms a (0) and b (1), for a narrow range rotated by -mid.
+        forms: Lin2<F>,
         /// 1 / r.
         inv_radius: F,
         /// The branch rule.
@@ -434,9 +432,8 @@ impl<F: Float> Motion<F> {
         match *self {
             Motion::Fixed { phi } => Motion::Fixed { phi: phi.cast() },
             Motion::Swedish { forms } => Motion::Swedish { forms: forms.cast() },
-            Motion::Orientable { a, b, inv_radius, branch } => Motion::Orientable {
-                a: a.cast(),
-                b: b.cast(),
+            Motion::Orientable { forms, inv_radius, branch } => Motion::Orientable {
+                forms: forms.cast(),
                 inv_radius: G::from_f64(inv_radius.to_f64()),
                 branch: branch.cast(),
             },
@@ -508,11 +505,12 @@ impl<F: Float> Motion<F> {
             Motion::Swedish { forms } => {
                 MotionDerivative::Swedish { phi: forms.form(0), roller: forms.form(1) }
             }
-            Motion::Orientable { a, b, inv_radius, branch } => {
+            Motion::Orientable { forms, inv_radius, branch } => {
                 let mid = match branch {
                     Branch::Narrow { mid, .. } => mid,
                     _ => F::ZERO,
                 };
+                let (a, b) = (forms.form(0), forms.form(1));
                 MotionDerivative::Orientable { a, b, inv_radius, mid }
             }
             Motion::Castor { beta_dot, phi } => MotionDerivative::Castor {

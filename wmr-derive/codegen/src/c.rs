@@ -1424,7 +1424,8 @@ static inline const char *{p}_strerror({p}_status status)
                 wrap(&self.lin(&forms.form(0)), 24 + f.len(), 8),
                 wrap(&self.lin(&forms.form(1)), 31 + f.len(), 8)
             ),
-            Motion::Orientable { a, b, inv_radius, branch } => {
+            Motion::Orientable { forms, inv_radius, branch } => {
+                let (a, b) = (&forms.form(0), &forms.form(1));
                 let inv_r = self.lit(*inv_radius);
                 let prev = format!("sensed->{f}");
                 let call = match *branch {

@@ -800,8 +800,8 @@ fn motion_code(g: &Gen, w: &WheelPlan, field: &Ident) -> TokenStream {
             let (phi, roller) = (g.lin(&forms.form(0)), g.lin(&forms.form(1)));
             quote!(#rt::SwedishCommand { phi_dot: #phi, roller_phi_dot: #roller })
         }
-        Motion::Orientable { a, b, inv_radius, branch } => {
-            let (a, b, inv_r) = (g.lin(a), g.lin(b), g.lit(*inv_radius));
+        Motion::Orientable { forms, inv_radius, branch } => {
+            let (a, b, inv_r) = (g.lin(&forms.form(0)), g.lin(&forms.form(1)), g.lit(*inv_radius));
             let prev = quote!(sensed.#field);
             let choose = match *branch {
                 Branch::Free => quote!(#rt::steer_free(a, b, #inv_r, #prev)),
