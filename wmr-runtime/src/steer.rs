@@ -46,8 +46,10 @@ pub fn steer<F: Float>(
 
 /// [`Branch::Free`] (no range): the branch nearest the previous angle, so that the angle
 /// is continuous and a reversal rolls the wheel backwards instead of turning it by half
-/// a turn (what WPILib calls optimizing a module state).
-#[inline]
+/// a turn (what WPILib calls optimizing a module state). Inlined always, as the other
+/// rules: in the evaluator's wheel arms the compiler otherwise calls it, returning the
+/// command through memory.
+#[inline(always)]
 pub fn steer_free<F: Float>(a: F, b: F, inv_radius: F, previous: F) -> OrientableCommand<F> {
     let n = speed(a, b);
     if n <= F::STANDSTILL {
@@ -101,7 +103,7 @@ pub fn steer_two_quadrant<F: Float>(
 /// b cos mid)`, already folded into the forms by the plan; `(sin_mid, cos_mid)` undoes
 /// it on the rare path. One atan, no atan2 and no rounding; out of the range (or not
 /// finite), the same answer as [`steer_wide`].
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn steer_narrow<F: Float>(
     a: F,
@@ -140,7 +142,7 @@ pub fn steer_narrow<F: Float>(
 /// [`Branch::Wide`], a range of a half turn or more: the reachable branch nearest the
 /// previous angle (eq. 43 is this for the range [-pi/2, pi/2]); if none is reachable,
 /// the one nearest the range, flagged `reorient` (the wheel must stop and reorient).
-#[inline]
+#[inline(always)]
 pub fn steer_wide<F: Float>(
     a: F,
     b: F,
