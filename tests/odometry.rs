@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use wmr::model::Model;
 use wmr::model::constraints::{Row, rolling, sliding};
 use wmr::model::{KindParams, WheelReading};
-use wmr::{Kinematics, Posture, Velocity, WheelCommand};
+use wmr::{Kinematics, Posture, Velocity, WheelCommand, WheelKind};
 use wmr_sim::sim::Rng;
 
 /// Every no-slip row the readings give, `row . (u, v, w) = rhs`, written from the
@@ -737,4 +737,41 @@ fn every_field_the_odometry_reads_is_tested_finite() {
     // The forklift, mecanum, omni and swerve among them: the path is taken.
     assert!(folded_without_test >= 4, "{folded_without_test} robots skip the test");
     assert!(cases >= 250, "{cases} cases");
+}
+
+#[test]
+fn a_reading_of_another_kind_is_refused_by_its_wheel() {
+    // The odometry reads each wheel's command as that wheel's kind; a command of another
+    // kind in any position (a caller's buffers out of order) is refused naming the wheel,
+    // on the folded path and on the rows path, for every wheel count.
+    let kinds = [WheelKind::Fixed, WheelKind::Orientable, WheelKind::Castor, WheelKind::Swedish];
+    let mut cases = 0;
+    for (path, m) in common::catalogue() {
+        let name = path.display();
+        let theta = -0.7;
+        let v = common::admissible(&m, theta, 0.5, -0.1, 0.2);
+        let good: Vec<WheelCommand> = m
+            .inverse(&Posture::new(0.0, 0.0, theta), &v, &common::angles(&m, 0.2))
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .wheels
+            .iter()
+            .map(|w| w.command)
+            .collect();
+        assert!(m.forward_from(theta, &good).is_ok(), "{name}");
+        for i in 0..good.len() {
+            for &kind in kinds.iter().filter(|&&k| k != good[i].kind()) {
+                let mut bad = good.clone();
+                bad[i] = WheelCommand::rest(kind, 0.0);
+                let got = m.forward_from(theta, &bad);
+                assert_eq!(got, Err(wmr::FkError::WrongKind { wheel: i }), "{name}: wheel {i}");
+                let text = got.unwrap_err().to_string();
+                let expected =
+                    format!("the reading of wheel {} is of another kind than the wheel", i + 1);
+                assert_eq!(text, expected, "{name}");
+                cases += 1;
+            }
+        }
+    }
+    // Three other kinds for each wheel of the 19 robots.
+    assert!(cases >= 150, "{cases} cases");
 }

@@ -410,15 +410,11 @@ pub fn forward_from<F: Float>(
     // Every field a robot reads is tested, also those the fold leaves out (a castor's
     // angle on a differential drive): one sum, as the derived code tests them. Where
     // every read field enters the fold's sums, their result shows a non-finite reading.
-    let mut sum = theta;
-    for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
-        if c.kind() != wp.spec.kind {
-            return Err(FkError::WrongKind { wheel: i });
-        }
-        if !folded.reads_in_terms {
-            sum = sum + read_sum(&wp.spec, c);
-        }
-    }
+    let sum = match n {
+        3 => checked_sum_n::<F, 3>(specs, wheels, folded.reads_in_terms, theta)?,
+        4 => checked_sum_n::<F, 4>(specs, wheels, folded.reads_in_terms, theta)?,
+        _ => checked_sum(specs, wheels, folded.reads_in_terms, theta)?,
+    };
     // Most robots leave few residual components: a small accumulator for them.
     let sums = match folded.n_residual {
         0..=1 => folded_sums::<F, 1>(folded, wheels),
@@ -440,6 +436,40 @@ pub fn forward_from<F: Float>(
         }
     }
     result
+}
+
+/// Every reading's kind checked against its wheel's, and (unless the fold reads every
+/// field, `in_terms`) the readings summed onto `sum` for the one finiteness test.
+#[inline(always)]
+fn checked_sum<F: Float>(
+    specs: &[crate::plan::WheelPlan<F>],
+    wheels: &[WheelCommand<F>],
+    in_terms: bool,
+    mut sum: F,
+) -> Result<F, FkError> {
+    for (i, (wp, c)) in specs.iter().zip(wheels).enumerate() {
+        if c.kind() != wp.spec.kind {
+            return Err(FkError::WrongKind { wheel: i });
+        }
+        if !in_terms {
+            sum = sum + read_sum(&wp.spec, c);
+        }
+    }
+    Ok(sum)
+}
+
+/// [`checked_sum`] over the first `N` wheels: the count a constant, the loop unrolled.
+#[inline(always)]
+fn checked_sum_n<F: Float, const N: usize>(
+    specs: &[crate::plan::WheelPlan<F>],
+    wheels: &[WheelCommand<F>],
+    in_terms: bool,
+    sum: F,
+) -> Result<F, FkError> {
+    match (specs.first_chunk::<N>(), wheels.first_chunk::<N>()) {
+        (Some(specs), Some(wheels)) => checked_sum(specs, wheels, in_terms, sum),
+        _ => checked_sum(specs, wheels, in_terms, sum),
+    }
 }
 
 /// The sum of [`read_fields`], without the iterator (the fast path's test).
