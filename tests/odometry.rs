@@ -742,10 +742,12 @@ fn every_field_the_odometry_reads_is_tested_finite() {
 #[test]
 fn a_reading_of_another_kind_is_refused_by_its_wheel() {
     // The odometry reads each wheel's command as that wheel's kind; a command of another
-    // kind in any position (a caller's buffers out of order) is refused naming the wheel,
-    // on the folded path and on the rows path, for every wheel count.
+    // kind in any position (a caller's buffers out of order) is refused naming the first
+    // such wheel, on the folded path and on the rows path, for every wheel count. Too few
+    // readings are refused before their kinds; readings past the robot's wheels are not
+    // read.
     let kinds = [WheelKind::Fixed, WheelKind::Orientable, WheelKind::Castor, WheelKind::Swedish];
-    let mut cases = 0;
+    let (mut cases, mut wheels, mut folded, mut rows) = (0, 0, 0, 0);
     for (path, m) in common::catalogue() {
         let name = path.display();
         let theta = -0.7;
@@ -757,8 +759,19 @@ fn a_reading_of_another_kind_is_refused_by_its_wheel() {
             .iter()
             .map(|w| w.command)
             .collect();
-        assert!(m.forward_from(theta, &good).is_ok(), "{name}");
-        for i in 0..good.len() {
+        let reference = m.forward_from(theta, &good).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let n = good.len();
+        let other = |c: &WheelCommand| {
+            let k = kinds.into_iter().find(|&k| k != c.kind()).unwrap();
+            WheelCommand::rest(k, 0.0)
+        };
+        wheels += n;
+        if m.plan.forward.folded.is_some() {
+            folded += 1
+        } else {
+            rows += 1
+        }
+        for i in 0..n {
             for &kind in kinds.iter().filter(|&&k| k != good[i].kind()) {
                 let mut bad = good.clone();
                 bad[i] = WheelCommand::rest(kind, 0.0);
@@ -770,8 +783,28 @@ fn a_reading_of_another_kind_is_refused_by_its_wheel() {
                 assert_eq!(text, expected, "{name}");
                 cases += 1;
             }
+            // With the last wheel wrong too, the first is named.
+            if i + 1 < n {
+                let j = n - 1;
+                let mut bad = good.clone();
+                (bad[i], bad[j]) = (other(&good[i]), other(&good[j]));
+                let got = m.forward_from(theta, &bad);
+                assert_eq!(got, Err(wmr::FkError::WrongKind { wheel: i }), "{name}: {i}, {j}");
+            }
         }
+        // One reading short, the first also of another kind: the count is what is wrong.
+        let mut short = good[..n - 1].to_vec();
+        short[0] = other(&good[0]);
+        let got = m.forward_from(theta, &short);
+        assert_eq!(got, Err(wmr::FkError::ReadingCount { expected: n, found: n - 1 }), "{name}");
+        let text = got.unwrap_err().to_string();
+        assert_eq!(text, format!("{} wheel readings given for {n} wheels", n - 1), "{name}");
+        // A reading past the robot's wheels, of any kind, is not read.
+        let mut long = good.clone();
+        long.push(other(&good[0]));
+        assert_eq!(m.forward_from(theta, &long), Ok(reference), "{name}");
     }
-    // Three other kinds for each wheel of the 19 robots.
-    assert!(cases >= 150, "{cases} cases");
+    // Each wheel of each robot, in each of the three other kinds; both paths taken.
+    assert_eq!(cases, 3 * wheels, "{cases} cases for {wheels} wheels");
+    assert!(folded > 0 && rows > 0, "{folded} folded, {rows} by rows");
 }

@@ -92,11 +92,11 @@ fn wheel_into<F: Float>(
 /// (orientable) or the sensed one (castor); other entries are ignored. Where the plan
 /// decides the flips for the robot ([`Flip::Robot`]), [`crate::steer::flip_robot`] does.
 ///
-/// Out of line: compiled once per float type, its registers are allocated for it alone.
+/// Not inlined: its registers are allocated for it alone, not with its caller's loop.
 /// Inlined into a caller's loop it kept the body velocity on the stack, reloaded in
 /// every wheel's arm, and its time moved with the caller's code (the mecanum's from 31
-/// to 40 ns per call between two timing loops); the call costs about 35 instructions
-/// and saves 10-20% of the time.
+/// to 40 ns per call between two timing loops); the call costs 35-42 instructions and
+/// saves 10-20% of the time.
 #[inline(never)]
 pub fn inverse_into<F: Float>(
     plan: &Plan<F>,
