@@ -689,6 +689,15 @@ fn read_fields(model: &Model, i: usize) -> Vec<Field> {
     out
 }
 
+/// The loaded model's wheel commands at `p` for `v` (castors sensed at `castor`), as the
+/// odometry's readings.
+fn commands(m: &Model, p: &Posture, v: &Velocity, castor: f64) -> Vec<WheelCommand> {
+    let sol = m
+        .inverse(p, v, &common::angles(m, castor))
+        .unwrap_or_else(|e| panic!("{}: {e}", m.description.name));
+    sol.wheels.iter().map(|w| w.command).collect()
+}
+
 #[test]
 fn every_field_the_odometry_reads_is_tested_finite() {
     // The loaded model's folded odometry skips its own test of the readings where its
@@ -702,13 +711,7 @@ fn every_field_the_odometry_reads_is_tested_finite() {
         let theta = 0.4;
         let p = Posture::new(0.1, -0.2, theta);
         let v = common::admissible(&m, theta, 0.6, 0.2, 0.3);
-        let good: Vec<WheelCommand> = m
-            .inverse(&p, &v, &common::angles(&m, 0.3))
-            .unwrap_or_else(|e| panic!("{name}: {e}"))
-            .wheels
-            .iter()
-            .map(|w| w.command)
-            .collect();
+        let good = commands(&m, &p, &v, 0.3);
         let reference = m.forward_from(theta, &good).unwrap_or_else(|e| panic!("{name}: {e}"));
         if m.plan.forward.folded.is_some_and(|f| f.reads_in_terms) {
             folded_without_test += 1;
@@ -752,13 +755,7 @@ fn a_reading_of_another_kind_is_refused_by_its_wheel() {
         let name = path.display();
         let theta = -0.7;
         let v = common::admissible(&m, theta, 0.5, -0.1, 0.2);
-        let good: Vec<WheelCommand> = m
-            .inverse(&Posture::new(0.0, 0.0, theta), &v, &common::angles(&m, 0.2))
-            .unwrap_or_else(|e| panic!("{name}: {e}"))
-            .wheels
-            .iter()
-            .map(|w| w.command)
-            .collect();
+        let good = commands(&m, &Posture::new(0.0, 0.0, theta), &v, 0.2);
         let reference = m.forward_from(theta, &good).unwrap_or_else(|e| panic!("{name}: {e}"));
         let n = good.len();
         let other = |c: &WheelCommand| {
